@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.18)
+project(loopsim VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+add_compile_options(-Wall -Wextra)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+
+# --- sim: the paper's method, no graphics ------------------------------------
+add_library(loopsim_sim STATIC
+  sim/actuator.cpp
+  sim/json_reader.cpp
+  sim/mechanism_io.cpp
+  sim/model.cpp
+  sim/scene.cpp
+  sim/simulation.cpp)
+target_include_directories(loopsim_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(loopsim_sim PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+
+# --- app: the loopsim executable ----------------------------------------------
+add_library(loopsim_app STATIC
+  app/cli.cpp
+  app/cmd_inspect.cpp
+  app/cmd_simulate.cpp
+  app/trajectory_csv.cpp)
+target_link_libraries(loopsim_app PUBLIC loopsim_sim)
+
+add_executable(loopsim app/main.cpp)
+target_link_libraries(loopsim PRIVATE loopsim_app)
+
+# --- tests and benchmarks -------------------------------------------------------
+option(LOOPSIM_BUILD_TESTS "Build the tests" ON)
+if(LOOPSIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,40 @@
+// Command-line parsing shared by the loopsim commands.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "sim/scene.hpp"
+
+namespace loopsim::cli {
+
+// Arguments after the command name, consumed flag by flag.
+class Args {
+ public:
+  Args(int argc, char** argv, int first);
+  bool flag(const std::string& name);                     // --name
+  bool value(const std::string& name, std::string& out);  // --name VALUE or --name=VALUE
+  std::vector<std::string> positional();                  // the rest; unknown flags are errors
+  bool help() const { return help_; }
+
+ private:
+  std::vector<std::string> args_;
+  std::vector<bool> used_;
+  bool help_ = false;
+};
+
+double parse_double(const std::string& flag, const std::string& v);
+long parse_long(const std::string& flag, const std::string& v);
+bool parse_on_off(const std::string& flag, const std::string& v);
+
+// --method, --integrator, --dt, --duration, --projection: read before the
+// scene is loaded, applied after, so that flags override the scene.
+struct SolverFlags {
+  std::string method, integrator, dt, duration, projection;
+};
+SolverFlags read_solver_flags(Args& a);
+void apply_solver_flags(const SolverFlags& f, Scene& s);
+
+extern const char* kVersion;
+
+}  // namespace loopsim::cli

@@ -1,0 +1,58 @@
+// loopsim inspect SCENE: the model summary and the conditioning at the start.
+#include <cmath>
+#include <cstdio>
+
+#include "app/cli.hpp"
+#include "app/commands.hpp"
+#include "sim/error.hpp"
+#include "sim/simulation.hpp"
+
+namespace loopsim {
+
+int cmd_inspect(int argc, char** argv) {
+  cli::Args args(argc, argv, 2);
+  if (args.help()) {
+    std::fputs("usage: loopsim inspect SCENE\n\nPrints the mechanism of SCENE: N_L, N_j, N_a, N_p, N_o, bodies,\n"
+               "actuated joints, the home pose and whether the start configuration is singular.\n",
+               stdout);
+    return 0;
+  }
+  const auto pos = args.positional();
+  if (pos.size() != 1) throw InputError("inspect: expected one SCENE file (see loopsim inspect --help)");
+  const Scene scene = load_scene(pos[0]);
+  auto sim = make_simulation(scene);
+  const MechanismDesc& m = scene.mechanism;
+  const int n = sim->dof();
+  std::printf("scene      %s (%s)\n", scene.name.c_str(), scene.file.c_str());
+  std::printf("mechanism  %s (%s), task space %s\n", m.name.c_str(), m.file.c_str(),
+              m.task == TaskSpace::Planar ? "planar u = (x, y, theta)" : "spatial u = platform twist (v, w)");
+  std::printf("sizes      N_L = %d chains, N_j = %d joints each, N_a = %d, N_p = %d, N_o = %d\n", n, n, n, n * (n - 1), n);
+  double total = m.platform.mass;
+  std::printf("bodies     %-16s %8.4f kg\n", m.platform.name.c_str(), m.platform.mass);
+  for (const auto& c : m.chains)
+    for (const auto& b : c.bodies) {
+      std::printf("           %-16s %8.4f kg on joint %s\n", b.name.c_str(), b.mass, c.joints[b.link].name.c_str());
+      total += b.mass;
+    }
+  std::printf("           total %.4f kg\n", total);
+  const ConditionReport rep = sim->conditioning();
+  std::printf("actuated  ");
+  for (int r = 0; r < n; ++r) {
+    const auto& j = m.chains[r].joints[m.chains[r].actuated_index()];
+    std::printf(" %s.%s (%s)", m.chains[r].name.c_str(), j.name.c_str(), j.type == JointType::Revolute ? "rad" : "m");
+  }
+  std::printf("\nhome q_a  ");
+  for (double q : rep.q_home) std::printf(" %.6f", q);
+  std::printf("\nstart q_a ");
+  for (double q : rep.q_start) std::printf(" %.6f", q);
+  std::printf("\nconditioning at the start (reciprocal condition numbers, 1 = perfect, 0 = singular):\n");
+  std::printf("  HOCM [A] %dx%d        %.3e\n", n * (n - 1), n * (n - 1), rep.rcond_A);
+  std::printf("  ICTM [G_u^a] %dx%d     %.3e\n", n, n, rep.rcond_G_ua);
+  std::printf("  chain Jacobians      ");
+  for (double r : rep.rcond_chain) std::printf(" %.3e", r);
+  const bool singular = !(std::min(rep.rcond_A, rep.rcond_G_ua) >= scene.solver.singular_rcond_min);
+  std::printf("\nsingular   %s\n", singular ? "yes" : "no");
+  return 0;
+}
+
+}  // namespace loopsim

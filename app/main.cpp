@@ -1,0 +1,51 @@
+// loopsim: closed-chain robot simulation with minimal-coordinate dynamics
+// (Kang & Freeman, loop constraints by PCDM, HOCM and ICTM).
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+
+#include "app/cli.hpp"
+#include "app/commands.hpp"
+#include "sim/error.hpp"
+
+namespace {
+
+const char* kUsage =
+    "usage: loopsim <command> [options]\n"
+    "\n"
+    "commands:\n"
+    "  simulate SCENE   integrate a scene and write its trajectory CSV\n"
+    "  inspect SCENE    print the mechanism summary and its conditioning\n"
+    "\n"
+    "  loopsim <command> --help   options of a command\n"
+    "  loopsim --version          version\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
+    std::fputs(kUsage, argc < 2 ? stderr : stdout);
+    return argc < 2 ? 2 : 0;
+  }
+  if (!std::strcmp(argv[1], "--version")) {
+    std::printf("loopsim %s\n", loopsim::cli::kVersion);
+    return 0;
+  }
+  const std::string cmd = argv[1];
+  try {
+    if (cmd == "simulate") return loopsim::cmd_simulate(argc, argv);
+    if (cmd == "inspect") return loopsim::cmd_inspect(argc, argv);
+    std::fprintf(stderr, "loopsim: unknown command '%s' (see loopsim --help)\n", cmd.c_str());
+    return 2;
+  } catch (const loopsim::InputError& e) {
+    std::fprintf(stderr, "loopsim: error: %s\n", e.what());
+    return 2;
+  } catch (const loopsim::SimulationError& e) {
+    std::fprintf(stderr, "loopsim: simulation stopped: %s\n", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "loopsim: internal error: %s\n", e.what());
+    return 1;
+  }
+}

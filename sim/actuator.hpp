@@ -1,0 +1,37 @@
+// The actuator law of a scene (shared/spec/scenarios.md): a digital controller
+// sampled at a fixed control period and held in between (zero-order hold).
+//   pd:   tau_i = Kp (r_i(t_k) - q_i(t_k)) - Kd qdot_i(t_k),
+//         r_i(t) = q_home_i + amplitude_i sin(2 pi f t + phase_i)
+//   csv:  tau(t_k) from a torque history, the last row with t <= t_k
+//   none: tau = 0
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace loopsim {
+
+struct ActuatorLaw {
+  enum class Kind { None, Pd, Csv } kind = Kind::None;
+  double period = 1e-3;  // control period, s
+  // pd
+  double kp = 0.0, kd = 0.0;
+  std::vector<double> offset;     // reference offset, default the home actuated values
+  std::vector<double> amplitude;  // per actuator
+  std::vector<double> phase;      // per actuator, rad
+  double frequency = 0.0;         // Hz
+  // csv
+  std::string csv_file;
+  std::vector<double> csv_t;                 // row times, increasing
+  std::vector<std::vector<double>> csv_tau;  // one row per time
+
+  double reference(int i, double t) const;
+  // Effort of actuator i at control instant t for state (q_i, qd_i).
+  double effort(int i, double t, double q, double qd) const;
+};
+
+// Reads a torque history: a header line, then rows "t, tau_a0, ..., tau_a{n-1}"
+// (more columns may follow and are ignored; a simulate CSV works as input).
+void load_torque_csv(ActuatorLaw& law, const std::string& path, int n_actuators);
+
+}  // namespace loopsim

@@ -1,0 +1,70 @@
+// Open-chain dynamics of chain r (paper section 2.1, eqs 4-5):
+//   rT_phi = [rI*_phiphi] r_phi_ddot + C(r_phi, r_phi_dot)
+// [rI*] by the composite-rigid-body algorithm and C (centrifugal, Coriolis and
+// gravity) by recursive Newton-Euler with r_phi_ddot = 0, both in world-frame
+// spatial coordinates. Joints past the last massive link (a Stewart leg's
+// spherical joint) have zero rows and columns and are skipped.
+//
+// The platform is not carried by any chain: its dynamics are written in the
+// intermediate coordinates u (platform_dynamics) and enter the closed-chain
+// model through [G_a^u] and H_a (closed_chain_dynamics.hpp). This keeps all
+// chains alike (the paper's parallelism of eqs 13-14) and reuses the external
+// kinematics of eqs 52-55, which the forward dynamics needs anyway.
+#pragma once
+
+#include "sim/data.hpp"
+
+namespace loopsim {
+
+template <int N>
+void chain_dynamics(const ChainModel<N>& c, const ChainFrames<double, N>& f, const ChainMotion<double, N>& m,
+                    const Eigen::Vector3d& gravity, Eigen::Matrix<double, N, N>& M, Eigen::Matrix<double, N, 1>& C) {
+  M.setZero();
+  C.setZero();
+  SpatialInertia Ic;                    // composite inertia of links j..end
+  Vec6<double> F = Vec6<double>::Zero();  // net force of links j..end
+  Vec6<double> a_grav;
+  a_grav << 0, 0, 0, -gravity;          // base acceleration -g models gravity
+  for (int j = c.n_massive - 1; j >= 0; --j) {
+    for (int b = 0; b < c.n_bodies; ++b) {
+      const BodyModel& body = c.bodies[b];
+      if (body.link != j) continue;
+      const Eigen::Vector3d com = f.p[j] + f.R[j] * body.com;
+      const Eigen::Matrix3d Icw = f.R[j] * body.inertia * f.R[j].transpose();
+      const SpatialInertia Ib = SpatialInertia::from_body(body.mass, com, Icw);
+      Ic += Ib;
+      const Vec6<double> h = Ib * m.V[j];
+      F += Ib * (m.A[j] + a_grav) + force_cross<double>(m.V[j], h);
+    }
+    C[j] = m.Sj[j].dot(F);
+    const Vec6<double> Fj = Ic * m.Sj[j];
+    for (int i = 0; i <= j; ++i) M(i, j) = M(j, i) = m.Sj[i].dot(Fj);
+  }
+}
+
+// Platform dynamics in u: F_u = M_u u_ddot + C_u, where u_dot is the classical
+// twist (v_o, w) of the platform origin (its task rows for a planar mechanism)
+// and F_u the generalized force conjugate to it.
+template <int N>
+void platform_dynamics(const BodyModel& P, const ChainFrames<double, N>& f0, const Eigen::Matrix<double, N, 1>& ud,
+                       const Eigen::Vector3d& gravity, Eigen::Matrix<double, N, N>& M_u,
+                       Eigen::Matrix<double, N, 1>& C_u) {
+  constexpr auto rows = Model<N>::task_rows();
+  Vec6<double> t = Vec6<double>::Zero();
+  for (int i = 0; i < N; ++i) t[rows[i]] = ud[i];
+  const Eigen::Vector3d w = t.tail<3>();
+  const Eigen::Vector3d r = f0.R_P * P.com;
+  const Eigen::Matrix3d Ic = f0.R_P * P.inertia * f0.R_P.transpose();
+  const Eigen::Matrix3d rx = skew<double>(r);
+  Mat6<double> M6;
+  M6 << P.mass * Eigen::Matrix3d::Identity(), -P.mass * rx, P.mass * rx, Ic - P.mass * rx * rx;
+  const Eigen::Vector3d Fb = P.mass * (w.cross(w.cross(r)) - gravity);
+  Vec6<double> C6;
+  C6 << Fb, w.cross(Ic * w) + r.cross(Fb);
+  for (int i = 0; i < N; ++i) {
+    C_u[i] = C6[rows[i]];
+    for (int k = 0; k < N; ++k) M_u(i, k) = M6(rows[i], rows[k]);
+  }
+}
+
+}  // namespace loopsim

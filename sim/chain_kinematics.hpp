@@ -1,0 +1,134 @@
+// Open-chain kinematics of chain r (paper section 2.1, eqs 1-3).
+//
+//   u_dot  = [rG_phi^u] r_phi_dot                       (eq 1)
+//   u_ddot = [rG_phi^u] r_phi_ddot + H(r_phi, r_phi_dot) (eq 3)
+//
+// chain_frames() is generic in the scalar type so that PCDM differentiates the
+// very same forward kinematics with dual numbers, and the operation counts run
+// it with a counting scalar.
+#pragma once
+
+#include <array>
+
+#include "sim/model.hpp"
+#include "sim/spatial.hpp"
+
+namespace loopsim {
+
+// World poses along one chain at joint coordinates q.
+template <class S, int N>
+struct ChainFrames {
+  std::array<Mat3<S>, N> R;     // link j orientation (after joint j)
+  std::array<Vec3<S>, N> p;     // link j origin (on joint j's axis for a revolute)
+  std::array<Vec3<S>, N> axis;  // joint j axis, world
+  Mat3<S> R_P;                  // platform orientation as carried by this chain
+  Vec3<S> o_P;                  // platform origin as carried by this chain
+};
+
+template <class S, int N, class QVec>
+void chain_frames(const ChainModel<N>& c, const QVec& q, ChainFrames<S, N>& f) {
+  Mat3<S> R = Mat3<S>::Identity();
+  Vec3<S> p = Vec3<S>::Zero();
+  for (int j = 0; j < N; ++j) {
+    const JointModel& jm = c.joints[j];
+    const Mat3<S> Rj = R * jm.R0.template cast<S>();       // joint frame
+    const Vec3<S> pj = p + R * jm.t0.template cast<S>();
+    const Vec3<S> w = Rj * jm.axis.template cast<S>();
+    if (jm.type == JointType::Revolute) {
+      R = Rj * axis_rotation<S>(jm.axis, S(q[j]));
+      p = pj;
+    } else {
+      R = Rj;
+      p = pj + w * S(q[j]);
+    }
+    f.R[j] = R;
+    f.p[j] = p;
+    f.axis[j] = w;
+  }
+  f.R_P = R * c.R_end.template cast<S>();
+  f.o_P = p + R * c.t_end.template cast<S>();
+}
+
+// Spatial motion subspace of joint j, (w; v_O) in the world frame.
+template <class S, int N>
+Vec6<S> joint_motion(const ChainModel<N>& c, const ChainFrames<S, N>& f, int j) {
+  Vec6<S> s;
+  if (c.joints[j].type == JointType::Revolute) {
+    s.template head<3>() = f.axis[j];
+    s.template tail<3>() = cross<S>(f.p[j], f.axis[j]);
+  } else {
+    s.template head<3>().setZero();
+    s.template tail<3>() = f.axis[j];
+  }
+  return s;
+}
+
+// Task rows of the classical twist at point o of a spatial motion vector.
+template <class S, int N>
+Eigen::Matrix<S, N, 1> task_twist(const Vec6<S>& V, const Vec3<S>& o) {
+  Vec6<S> t;
+  t.template head<3>() = V.template tail<3>() + cross<S>(V.template head<3>(), o);
+  t.template tail<3>() = V.template head<3>();
+  constexpr auto rows = Model<N>::task_rows();
+  Eigen::Matrix<S, N, 1> u;
+  for (int i = 0; i < N; ++i) u[i] = t[rows[i]];
+  return u;
+}
+
+// Velocity-level state of one chain: joint motions S_j, link velocities V_j and
+// velocity-product (bias) accelerations A_j of every link, all spatial, world.
+template <class S, int N>
+struct ChainMotion {
+  std::array<Vec6<S>, N> Sj;
+  std::array<Vec6<S>, N> V;
+  std::array<Vec6<S>, N> A;  // link acceleration at r_phi_ddot = 0, no gravity
+};
+
+// Jacobian [rG_phi^u] (eq 2): column j is the task twist of joint j at o_P.
+template <class S, int N>
+void chain_jacobian(const ChainModel<N>& c, const ChainFrames<S, N>& f, ChainMotion<S, N>& m,
+                    Eigen::Matrix<S, N, N>& J) {
+  for (int j = 0; j < N; ++j) {
+    m.Sj[j] = joint_motion(c, f, j);
+    J.col(j) = task_twist<S, N>(m.Sj[j], f.o_P);
+  }
+}
+
+// Link velocities and H(r_phi, r_phi_dot) (eq 3): the platform-origin
+// acceleration produced by the joint rates alone. Needs m.Sj from chain_jacobian.
+template <class S, int N, class QdVec>
+void chain_velocity(const ChainFrames<S, N>& f, const QdVec& qd, ChainMotion<S, N>& m,
+                    Eigen::Matrix<S, N, 1>& H) {
+  Vec6<S> V = Vec6<S>::Zero(), A = Vec6<S>::Zero();
+  for (int j = 0; j < N; ++j) {
+    const Vec6<S> sq = m.Sj[j] * S(qd[j]);
+    V += sq;
+    A += motion_cross<S>(V, sq);
+    m.V[j] = V;
+    m.A[j] = A;
+  }
+  // Classical acceleration of the platform origin: a_o = A_lin + A_ang x o + w x v_o.
+  const Vec3<S> w = V.template head<3>();
+  const Vec3<S> v_o = V.template tail<3>() + cross<S>(w, f.o_P);
+  Vec6<S> a;
+  a.template head<3>() = A.template tail<3>() + cross<S>(A.template head<3>(), f.o_P) + cross<S>(w, v_o);
+  a.template tail<3>() = A.template head<3>();
+  constexpr auto rows = Model<N>::task_rows();
+  for (int i = 0; i < N; ++i) H[i] = a[rows[i]];
+}
+
+// Position-level loop-closure residual of chain r against chain 0: task rows
+// of (o_r - o_0, rotation_error(R_r, R_0)). This is f(phi) of eq 15 for PCDM
+// and the residual that loop_closure drives to zero.
+template <class S, int N>
+Eigen::Matrix<S, N, 1> closure_residual(const ChainFrames<S, N>& fr, const ChainFrames<S, N>& f0) {
+  Vec6<S> e;
+  e.template head<3>() = fr.o_P - f0.o_P;
+  e.template tail<3>() = rotation_error<S>(fr.R_P, f0.R_P);
+  constexpr auto rows = Model<N>::task_rows();
+  Eigen::Matrix<S, N, 1> out;
+  for (int i = 0; i < N; ++i) out[i] = e[rows[i]];
+  return out;
+}
+
+}  // namespace loopsim

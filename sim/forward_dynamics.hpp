@@ -1,0 +1,129 @@
+// The evaluation pipeline of one state (paper section 4.3, steps 1-3):
+//   open-chain kinematics -> loop constraints (G, Gdot qdot) -> open-chain
+//   dynamics -> closed-chain dynamics -> phi_a_ddot = I_aa^-1 (T_a - C_a).
+// Each stage writes named fields of Data (data.hpp).
+#pragma once
+
+#include "sim/chain_dynamics.hpp"
+#include "sim/closed_chain_dynamics.hpp"
+#include "sim/ictm.hpp"
+#include "sim/pcdm.hpp"
+
+namespace loopsim {
+
+struct ConstraintSettings {
+  Method method = Method::Ictm;
+  double ictm_rcond_min = 1e-6;   // below: ICTM falls back to HOCM for that evaluation
+  double singular_rcond_min = 1e-10;  // below: the mechanism itself is singular
+};
+
+template <int N> using PhiVector = Eigen::Matrix<double, Dims<N>::NPHI, 1>;
+template <int N> using JointVector = Eigen::Matrix<double, N, 1>;
+
+// Stage 1: frames and [rG_phi^u] of every chain at phi.
+template <int N>
+void open_chain_positions(const Model<N>& model, Data<N>& d, const PhiVector<N>& phi) {
+  for (int r = 0; r < N; ++r) {
+    chain_frames<double, N>(model.chains[r], phi.template segment<N>(r * N), d.frames[r]);
+    chain_jacobian(model.chains[r], d.frames[r], d.motion[r], d.J[r]);
+  }
+}
+
+// Stage 2.
+template <int N>
+void loop_constraints_first_order(const Model<N>& model, Data<N>& d, const ConstraintSettings& s,
+                                  const PhiVector<N>& phi) {
+  switch (s.method) {
+    case Method::Pcdm: pcdm_first_order(model, d, phi); break;
+    case Method::Hocm: hocm_first_order(model, d); break;
+    case Method::Ictm: ictm_first_order(model, d, s.ictm_rcond_min); break;
+  }
+  ++d.evaluations;
+}
+
+// Stage 3: phi_dot = [G_a^phi] phi_a_dot (eq 48).
+template <int N>
+void dependent_rates(const Model<N>& model, Data<N>& d, const JointVector<N>& qd_a) {
+  const Eigen::Matrix<double, Dims<N>::NP, 1> qd_p = d.G_ap * qd_a;
+  for (int r = 0; r < N; ++r)
+    for (int j = 0; j < N; ++j)
+      d.phid[model.phi_index(r, j)] = j == d.indep[r] ? qd_a[r] : qd_p[d.passive_index(r, j)];
+}
+
+// Stage 4: link velocities and H of every chain.
+template <int N>
+void open_chain_velocities(const Model<N>& model, Data<N>& d) {
+  (void)model;
+  for (int r = 0; r < N; ++r)
+    chain_velocity(d.frames[r], d.phid.template segment<N>(r * N), d.motion[r], d.H[r]);
+}
+
+// Stage 5.
+template <int N>
+void loop_constraints_second_order(const Model<N>& model, Data<N>& d, const ConstraintSettings& s,
+                                   const PhiVector<N>& phi) {
+  switch (s.method) {
+    case Method::Pcdm: pcdm_second_order(model, d, phi); break;
+    case Method::Hocm: hocm_second_order(model, d); break;
+    case Method::Ictm: ictm_second_order(model, d); break;
+  }
+}
+
+// Stages 1-5: everything kinematic at (phi, phi_a_dot).
+template <int N>
+void kinematics(const Model<N>& model, Data<N>& d, const ConstraintSettings& s, const PhiVector<N>& phi,
+                const JointVector<N>& qd_a) {
+  open_chain_positions(model, d, phi);
+  loop_constraints_first_order(model, d, s, phi);
+  dependent_rates(model, d, qd_a);
+  open_chain_velocities(model, d);
+  loop_constraints_second_order(model, d, s, phi);
+}
+
+// Stages 6-7: [I_aa] and C_a (needs kinematics()).
+template <int N>
+void dynamics_terms(const Model<N>& model, Data<N>& d, const Eigen::Vector3d& gravity, const JointVector<N>& qd_a) {
+  for (int r = 0; r < N; ++r)
+    chain_dynamics(model.chains[r], d.frames[r], d.motion[r], gravity, d.M[r], d.C[r]);
+  const Eigen::Matrix<double, N, 1> ud = d.G_au * qd_a;
+  platform_dynamics(model.platform, d.frames[0], ud, gravity, d.M_u, d.C_u);
+  closed_chain_dynamics(model, d);
+}
+
+// Generalized forces on the independent coordinates from the actuator
+// efforts, by virtual work: T_a = sum_r tau_r (row of [G_a^phi] of chain r's
+// actuated joint)^T. With the default partition (independent = actuated)
+// this is T_a = tau.
+template <int N>
+JointVector<N> independent_forces(const Model<N>& model, const Data<N>& d, const JointVector<N>& tau) {
+  JointVector<N> T = JointVector<N>::Zero();
+  for (int r = 0; r < N; ++r) {
+    const int k = model.chains[r].actuated;
+    if (k == d.indep[r]) T[r] += tau[r];
+    else T.noalias() += tau[r] * d.G_ap.row(d.passive_index(r, k)).transpose();
+  }
+  return T;
+}
+
+// Forward dynamics: phi_a_ddot = [I_aa]^-1 (T_a - C_a) (section 4.3), with tau
+// the actuator efforts. Result in d.qdd_a.
+template <int N>
+void forward_dynamics(const Model<N>& model, Data<N>& d, const ConstraintSettings& s, const Eigen::Vector3d& gravity,
+                      const PhiVector<N>& phi, const JointVector<N>& qd_a, const JointVector<N>& tau) {
+  kinematics(model, d, s, phi, qd_a);
+  dynamics_terms(model, d, gravity, qd_a);
+  d.llt.compute(d.I_aa);
+  d.qdd_a = d.llt.solve(independent_forces(model, d, tau) - d.C_a);
+}
+
+// Inverse dynamics: T_a = [I_aa] phi_a_ddot + C_a (eqs 9-10).
+template <int N>
+JointVector<N> inverse_dynamics(const Model<N>& model, Data<N>& d, const ConstraintSettings& s,
+                                const Eigen::Vector3d& gravity, const PhiVector<N>& phi, const JointVector<N>& qd_a,
+                                const JointVector<N>& qdd_a) {
+  kinematics(model, d, s, phi, qd_a);
+  dynamics_terms(model, d, gravity, qd_a);
+  return d.I_aa * qdd_a + d.C_a;
+}
+
+}  // namespace loopsim

@@ -1,0 +1,67 @@
+// Intermediate coordinate transfer method, ICTM (paper section 3.3, eqs 34-51).
+//
+// Each chain is inverted on its own, r_phi_dot = [rG_u^phi] u_dot with
+// [rG_u^phi] = [rG_phi^u]^-1 (eq 34) and rV = -[rG_u^phi] H_r (eq 36). Their
+// actuated rows stack into [G_u^a], the passive rows into [G_u^p] (eq 37), and
+//   [G_a^u] = [G_u^a]^-1,  H_a = -[G_a^u] V_a          (eq 41)
+//   [G_a^p] = [G_u^p][G_a^u]                             (eq 45)
+//   ([Gdot_a^p] phi_a_dot) = V_p - [G_a^p] V_a          (eq 46)
+//
+// A chain whose own Jacobian is singular (a planar elbow at full extension)
+// makes the per-chain inversion meaningless although the mechanism is fine:
+// the paper's "algorithmic singularity" (section 5). When the worst chain's
+// reciprocal condition number falls below ictm_rcond_min, this evaluation is
+// done by HOCM instead and counted in Data::fallbacks.
+#pragma once
+
+#include "sim/hocm.hpp"
+
+namespace loopsim {
+
+template <int N, class S>
+void ictm_first_order(const Model<N>& model, Data<N, S>& d, double ictm_rcond_min) {
+  d.fell_back = false;
+  d.rcond_chain_min = 1.0;
+  for (int r = 0; r < N; ++r) {
+    d.luN.compute(d.J[r]);
+    const double rc = static_cast<double>(d.luN.rcond());
+    if (rc < d.rcond_chain_min || !(rc == rc)) d.rcond_chain_min = rc;
+    if (!(rc >= ictm_rcond_min)) {  // also catches NaN
+      d.fell_back = true;
+      ++d.fallbacks;
+      hocm_first_order(model, d);
+      return;
+    }
+    d.Jinv[r] = d.luN.inverse();  // eq 34
+    const int k = d.indep[r];
+    for (int j = 0; j < N; ++j) {
+      if (j == k) d.G_ua.row(r) = d.Jinv[r].row(j);
+      else d.G_up.row(d.passive_index(r, j)) = d.Jinv[r].row(j);
+    }
+  }
+  d.luN.compute(d.G_ua);
+  d.rcond_mech = static_cast<double>(d.luN.rcond());
+  d.G_au = d.luN.inverse();             // eq 41
+  d.G_ap.noalias() = d.G_up * d.G_au;   // eq 45
+}
+
+template <int N, class S>
+void ictm_second_order(const Model<N>& model, Data<N, S>& d) {
+  if (d.fell_back) {
+    hocm_second_order(model, d);
+    return;
+  }
+  for (int r = 0; r < N; ++r) {
+    const Eigen::Matrix<S, N, 1> V = -(d.Jinv[r] * d.H[r]);  // eq 36
+    const int k = d.indep[r];
+    for (int j = 0; j < N; ++j) {
+      if (j == k) d.V_a[r] = V[j];
+      else d.V_p[d.passive_index(r, j)] = V[j];
+    }
+  }
+  d.Gd_p = d.V_p;
+  d.Gd_p.noalias() -= d.G_ap * d.V_a;   // eq 46
+  d.H_a.noalias() = -(d.G_au * d.V_a);  // eq 41
+}
+
+}  // namespace loopsim

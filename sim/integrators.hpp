@@ -1,0 +1,59 @@
+// Time integration of the minimal-coordinate model (paper section 4.3).
+//
+// The state is y = (phi, phi_a_dot): all joint positions and the independent
+// rates; the dependent rates are always phi_p_dot = [G_a^p](phi) phi_a_dot.
+// f(y) = (phi_dot, phi_a_ddot) comes from forward_dynamics.
+//   euler:            the paper's explicit scheme: phi_a_dot += phi_a_ddot dt,
+//                     phi += phi_dot dt for all joints (no loop-closure solve,
+//                     so the closure drifts unless projection is on).
+//   symplectic-euler: phi_a_dot first, then phi += [G_a^phi] phi_a_dot_new dt.
+//   rk4:              classical fourth-order Runge-Kutta on y.
+// Deriv:  void(const PhiVector&, const JointVector&, PhiVector& phid, JointVector& qdd)
+// Rates:  void(const JointVector& qd_a, PhiVector& phid), with the G of the last Deriv call
+#pragma once
+
+#include "sim/forward_dynamics.hpp"
+#include "sim/scene.hpp"
+
+namespace loopsim {
+
+template <int N>
+struct IntegratorWorkspace {
+  PhiVector<N> phid[4], phi_stage;
+  JointVector<N> qdd[4], qd_stage;
+};
+
+template <int N, class Deriv, class Rates>
+void integrate_step(Integrator kind, IntegratorWorkspace<N>& w, PhiVector<N>& phi, JointVector<N>& qd, double dt,
+                    Deriv&& f, Rates&& rates) {
+  switch (kind) {
+    case Integrator::Euler:
+      f(phi, qd, w.phid[0], w.qdd[0]);
+      phi += dt * w.phid[0];
+      qd += dt * w.qdd[0];
+      break;
+    case Integrator::SymplecticEuler:
+      f(phi, qd, w.phid[0], w.qdd[0]);
+      qd += dt * w.qdd[0];
+      rates(qd, w.phid[0]);
+      phi += dt * w.phid[0];
+      break;
+    case Integrator::Rk4: {
+      f(phi, qd, w.phid[0], w.qdd[0]);
+      w.phi_stage = phi + 0.5 * dt * w.phid[0];
+      w.qd_stage = qd + 0.5 * dt * w.qdd[0];
+      f(w.phi_stage, w.qd_stage, w.phid[1], w.qdd[1]);
+      w.phi_stage = phi + 0.5 * dt * w.phid[1];
+      w.qd_stage = qd + 0.5 * dt * w.qdd[1];
+      f(w.phi_stage, w.qd_stage, w.phid[2], w.qdd[2]);
+      w.phi_stage = phi + dt * w.phid[2];
+      w.qd_stage = qd + dt * w.qdd[2];
+      f(w.phi_stage, w.qd_stage, w.phid[3], w.qdd[3]);
+      phi += (dt / 6.0) * (w.phid[0] + 2.0 * w.phid[1] + 2.0 * w.phid[2] + w.phid[3]);
+      qd += (dt / 6.0) * (w.qdd[0] + 2.0 * w.qdd[1] + 2.0 * w.qdd[2] + w.qdd[3]);
+      break;
+    }
+  }
+}
+
+}  // namespace loopsim

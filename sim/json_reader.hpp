@@ -1,0 +1,48 @@
+// Strict reading of JSON scene and mechanism files: every error names the file
+// and the field, and unknown fields are errors (finish()).
+#pragma once
+
+#include <set>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+namespace loopsim {
+
+class JsonObject {
+ public:
+  JsonObject(const nlohmann::json& j, std::string file, std::string path);
+  static nlohmann::json parse_file(const std::string& file);
+
+  bool has(const std::string& key) const { return j_.contains(key); }
+  const nlohmann::json& raw(const std::string& key);
+  double number(const std::string& key);
+  double number(const std::string& key, double fallback);
+  double positive(const std::string& key);
+  bool boolean(const std::string& key, bool fallback);
+  std::string string(const std::string& key);
+  std::string string(const std::string& key, const std::string& fallback);
+  std::vector<double> numbers(const std::string& key, int size = -1);
+  Eigen::Vector3d vec3(const std::string& key);
+  JsonObject object(const std::string& key);
+  std::vector<JsonObject> objects(const std::string& key);
+  // Throws if the object holds a field that was never read.
+  void finish() const;
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+  std::string where(const std::string& key) const;
+  const std::string& file() const { return file_; }
+
+ private:
+  const nlohmann::json& j_;
+  std::string file_, path_;
+  std::set<std::string> used_;
+  const nlohmann::json& get(const std::string& key);
+};
+
+// A rotation given as "rpy" (roll, pitch, yaw in rad: R = Rz Ry Rx) or as "R"
+// (9 numbers, row-major, checked to be a rotation).
+Eigen::Matrix3d read_rotation(JsonObject& o);
+
+}  // namespace loopsim

@@ -1,0 +1,72 @@
+// Runtime description of a fully parallel closed-chain mechanism, as read from
+// a mechanism file (assets/mechanisms/*.json). It is converted once into the
+// fixed-size Model<N> (model.hpp) that the algorithms use.
+//
+// A mechanism is a fixed base, N_L serial chains of 1-DOF joints that all end
+// on one platform, and the platform itself. Universal and spherical joints are
+// written as consecutive revolutes with intersecting axes. The paper's "fully
+// parallel" case is required: every chain has N_j = N_o joints, exactly one of
+// them actuated, and N_L = N_o chains, so N_a = N_o and each chain Jacobian
+// rG_phi^u is square (needed by ICTM, eq 34).
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace loopsim {
+
+enum class JointType { Revolute, Prismatic };
+enum class TaskSpace { Planar, Spatial };  // u = (x, y, theta) or the platform twist (v, w)
+
+inline int task_dim(TaskSpace t) { return t == TaskSpace::Planar ? 3 : 6; }
+
+struct Pose {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+};
+
+struct JointDesc {
+  std::string name;
+  JointType type = JointType::Revolute;
+  Pose origin;                                     // parent link frame -> joint frame at q = 0
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ(); // unit, in the joint frame
+  bool actuated = false;
+  double seed = 0.0;                               // Newton start for the assembly solve
+  double lower = -1e300, upper = 1e300;            // admissible range at assembly (stroke, branch)
+};
+
+struct BodyDesc {
+  std::string name;
+  int link = -1;  // index of the joint whose child link carries the body; -1: the platform
+  double mass = 0.0;
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();       // in the link frame
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();   // about the COM, in the link frame
+};
+
+struct ChainDesc {
+  std::string name;
+  std::vector<JointDesc> joints;
+  Pose platform_frame;             // last link frame -> platform frame
+  std::vector<BodyDesc> bodies;
+  int actuated_index() const {
+    for (size_t j = 0; j < joints.size(); ++j)
+      if (joints[j].actuated) return static_cast<int>(j);
+    return -1;
+  }
+};
+
+struct MechanismDesc {
+  std::string name;
+  std::string file;
+  TaskSpace task = TaskSpace::Spatial;
+  std::vector<ChainDesc> chains;
+  BodyDesc platform;
+  Pose home;  // platform pose at the home configuration
+};
+
+// Throws loopsim::InputError naming the file and field on any inconsistency
+// (chain count, joint count, actuated joints, masses, inertia, planar axes).
+void validate(const MechanismDesc& m);
+
+}  // namespace loopsim

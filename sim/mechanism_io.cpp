@@ -1,0 +1,149 @@
+#include "sim/mechanism_io.hpp"
+
+#include <cmath>
+#include <set>
+
+#include <Eigen/Eigenvalues>
+
+#include "sim/error.hpp"
+#include "sim/json_reader.hpp"
+
+namespace loopsim {
+namespace {
+
+Pose read_pose(JsonObject o, const char* position_key) {
+  Pose X;
+  if (o.has(position_key)) X.p = o.vec3(position_key);
+  X.R = read_rotation(o);
+  o.finish();
+  return X;
+}
+
+Eigen::Matrix3d read_inertia(JsonObject& o, const std::string& key) {
+  const auto v = o.numbers(key);
+  Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
+  if (v.size() == 3) {
+    I.diagonal() << v[0], v[1], v[2];
+  } else if (v.size() == 6) {  // Ixx Iyy Izz Ixy Ixz Iyz
+    I << v[0], v[3], v[4], v[3], v[1], v[5], v[4], v[5], v[2];
+  } else {
+    o.fail(key, "expected 3 principal moments or 6 components (Ixx Iyy Izz Ixy Ixz Iyz)");
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(I);
+  const Eigen::Vector3d ev = es.eigenvalues();
+  if (!(ev.minCoeff() >= 0.0)) o.fail(key, "inertia tensor is not positive semi-definite");
+  // triangle inequality of principal moments (physical rigid body)
+  if (ev[0] + ev[1] < ev[2] * (1.0 - 1e-9)) o.fail(key, "principal moments violate the triangle inequality");
+  return I;
+}
+
+BodyDesc read_body(JsonObject o, const ChainDesc* chain) {
+  BodyDesc b;
+  b.name = o.string("name");
+  b.mass = o.number("mass");
+  if (!(b.mass > 0.0)) o.fail("mass", "must be positive, got " + std::to_string(b.mass));
+  b.com = o.vec3("com");
+  b.inertia = read_inertia(o, "inertia");
+  if (chain) {
+    const std::string link = o.string("link");
+    b.link = -1;
+    for (size_t j = 0; j < chain->joints.size(); ++j)
+      if (chain->joints[j].name == link) b.link = static_cast<int>(j);
+    if (b.link < 0) o.fail("link", "no joint named '" + link + "' in chain '" + chain->name + "'");
+  }
+  o.finish();
+  return b;
+}
+
+JointDesc read_joint(JsonObject o) {
+  JointDesc j;
+  j.name = o.string("name");
+  const std::string type = o.string("type");
+  if (type == "revolute") j.type = JointType::Revolute;
+  else if (type == "prismatic") j.type = JointType::Prismatic;
+  else o.fail("type", "unknown joint type '" + type + "' (revolute, prismatic)");
+  if (o.has("origin")) j.origin = read_pose(o.object("origin"), "xyz");
+  j.axis = o.vec3("axis");
+  const double n = j.axis.norm();
+  if (!(n > 1e-12)) o.fail("axis", "zero axis");
+  if (std::abs(n - 1.0) > 1e-9) o.fail("axis", "axis must be a unit vector (norm " + std::to_string(n) + ")");
+  j.axis /= n;
+  j.actuated = o.boolean("actuated", false);
+  j.seed = o.number("seed", 0.0);
+  if (o.has("range")) {
+    const auto r = o.numbers("range", 2);
+    if (!(r[0] < r[1])) o.fail("range", "lower bound must be below upper bound");
+    j.lower = r[0];
+    j.upper = r[1];
+  }
+  o.finish();
+  return j;
+}
+
+}  // namespace
+
+MechanismDesc load_mechanism(const std::string& path) {
+  const nlohmann::json j = JsonObject::parse_file(path);
+  JsonObject o(j, path, "");
+  MechanismDesc m;
+  m.file = path;
+  m.name = o.string("name");
+  o.string("note", "");
+  const std::string task = o.string("task_space");
+  if (task == "planar") m.task = TaskSpace::Planar;
+  else if (task == "spatial") m.task = TaskSpace::Spatial;
+  else o.fail("task_space", "unknown task space '" + task + "' (planar, spatial)");
+  m.home = read_pose(o.object("home"), "position");
+  m.platform = read_body(o.object("platform"), nullptr);
+  for (JsonObject& co : o.objects("chains")) {
+    ChainDesc c;
+    c.name = co.string("name");
+    for (JsonObject& jo : co.objects("joints")) c.joints.push_back(read_joint(jo));
+    c.platform_frame = read_pose(co.object("platform_frame"), "xyz");
+    for (JsonObject& bo : co.objects("bodies")) c.bodies.push_back(read_body(bo, &c));
+    co.finish();
+    m.chains.push_back(std::move(c));
+  }
+  o.finish();
+  validate(m);
+  return m;
+}
+
+void validate(const MechanismDesc& m) {
+  const int no = task_dim(m.task);
+  const std::string f = m.file + ": ";
+  if (static_cast<int>(m.chains.size()) != no)
+    throw InputError(f + "field 'chains': a fully parallel " + std::string(no == 3 ? "planar" : "spatial") +
+                     " mechanism needs " + std::to_string(no) + " chains, got " + std::to_string(m.chains.size()));
+  for (size_t r = 0; r < m.chains.size(); ++r) {
+    const ChainDesc& c = m.chains[r];
+    const std::string where = f + "field 'chains[" + std::to_string(r) + "].joints': ";
+    if (static_cast<int>(c.joints.size()) != no)
+      throw InputError(where + "each chain needs N_j = N_o = " + std::to_string(no) + " joints, got " +
+                       std::to_string(c.joints.size()));
+    int actuated = 0;
+    for (const JointDesc& jd : c.joints) actuated += jd.actuated ? 1 : 0;
+    if (actuated != 1)
+      throw InputError(where + "exactly one actuated joint per chain is required, got " + std::to_string(actuated));
+    if (m.task == TaskSpace::Planar) {
+      // planar: every joint frame must keep z along world z, revolutes about z, prismatics in the plane
+      Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+      for (const JointDesc& jd : c.joints) {
+        R = R * jd.origin.R;
+        const Eigen::Vector3d w = R * jd.axis;
+        const bool ok = jd.type == JointType::Revolute ? std::abs(std::abs(w.z()) - 1.0) < 1e-12
+                                                       : std::abs(w.z()) < 1e-12;
+        if (!ok || std::abs(jd.origin.p.z()) > 1e-12 || std::abs(std::abs(R(2, 2)) - 1.0) > 1e-12)
+          throw InputError(where + "joint '" + jd.name + "' leaves the plane (planar mechanisms need revolute axes "
+                           "along z, prismatic axes and offsets in the xy plane)");
+      }
+    }
+    std::set<std::string> names;
+    for (const BodyDesc& b : c.bodies)
+      if (!names.insert(b.name).second) throw InputError(f + "body name '" + b.name + "' is used twice");
+    if (static_cast<int>(c.bodies.size()) > no)
+      throw InputError(f + "chain '" + c.name + "' has more bodies than joints");
+  }
+}
+
+}  // namespace loopsim

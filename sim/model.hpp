@@ -1,0 +1,71 @@
+// The immutable, fixed-size model of a fully parallel mechanism with N chains
+// of N joints each (N = N_L = N_j = N_o = N_a; N_p = N (N - 1)).
+// Built once from a MechanismDesc; every algorithm takes it by const reference.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "sim/mechanism.hpp"
+
+namespace loopsim {
+
+template <int N>
+struct Dims {
+  static constexpr int NJ = N;            // joints per chain
+  static constexpr int NL = N;            // chains
+  static constexpr int NO = N;            // task-space dimension of u
+  static constexpr int NA = N;            // actuated (independent) joints
+  static constexpr int NP = N * (N - 1);  // passive (dependent) joints
+  static constexpr int NPHI = N * N;      // all joints, chain-major
+};
+
+struct JointModel {
+  JointType type = JointType::Revolute;
+  Eigen::Matrix3d R0 = Eigen::Matrix3d::Identity();  // parent link -> joint frame rotation
+  Eigen::Vector3d t0 = Eigen::Vector3d::Zero();      // parent link -> joint frame offset
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();   // unit axis in the joint frame
+};
+
+struct BodyModel {
+  int link = 0;        // carried by the child link of this joint
+  double mass = 0.0;
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();  // link frame
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // about the COM, link frame
+};
+
+template <int N>
+struct ChainModel {
+  std::array<JointModel, N> joints;
+  Eigen::Matrix3d R_end = Eigen::Matrix3d::Identity();  // last link -> platform frame
+  Eigen::Vector3d t_end = Eigen::Vector3d::Zero();
+  Eigen::Vector3d attach_P = Eigen::Vector3d::Zero();   // last link origin in the platform frame
+  std::array<BodyModel, N> bodies{};
+  int n_bodies = 0;
+  int n_massive = 0;   // joints 0..n_massive-1 carry mass; the rest of rI*, rC is zero
+  int actuated = 0;    // index k_r of the actuated joint in the chain
+};
+
+template <int N>
+struct Model {
+  using D = Dims<N>;
+  TaskSpace task = N == 3 ? TaskSpace::Planar : TaskSpace::Spatial;
+  std::array<ChainModel<N>, N> chains;
+  BodyModel platform;  // link unused; com/inertia in the platform frame
+  Pose home;
+  const MechanismDesc* desc = nullptr;  // names, for output only
+
+  // Rows of the 6-D classical twist (v, w) that form u_dot: planar (vx, vy, wz).
+  static constexpr std::array<int, N> task_rows() {
+    if constexpr (N == 3) return {0, 1, 5};
+    else return {0, 1, 2, 3, 4, 5};
+  }
+  static constexpr int phi_index(int r, int j) { return r * N + j; }
+};
+
+template <int N>
+Model<N> build_model(const MechanismDesc& desc);
+
+}  // namespace loopsim

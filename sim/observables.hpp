@@ -1,0 +1,77 @@
+// What a snapshot reports about a state: every body's pose and velocity,
+// the joint axes (for drawing), loop-closure residuals at the cut joints, and
+// the total energy. Needs kinematics() at the state.
+#pragma once
+
+#include "sim/data.hpp"
+#include "sim/snapshot.hpp"
+
+namespace loopsim {
+
+inline double body_energy(double m, const Eigen::Matrix3d& Ic_world, const Eigen::Vector3d& x,
+                          const Eigen::Vector3d& v, const Eigen::Vector3d& w, const Eigen::Vector3d& gravity) {
+  return 0.5 * m * v.squaredNorm() + 0.5 * w.dot(Ic_world * w) - m * gravity.dot(x);
+}
+
+template <int N>
+void fill_observables(const Model<N>& model, const Data<N>& d, const Eigen::Vector3d& gravity, Snapshot& s) {
+  int n_bodies = 1;
+  for (const auto& c : model.chains) n_bodies += c.n_bodies;
+  s.bodies.resize(n_bodies);
+  s.joints.resize(N * N);
+  s.chain_ends.resize(N);
+  double energy = 0.0;
+  // platform, carried by chain 1 (index 0): its last link's velocity
+  {
+    const ChainFrames<double, N>& f = d.frames[0];
+    const Vec6<double>& V = d.motion[0].V[N - 1];
+    BodyState& b = s.bodies[0];
+    b.x = f.o_P + f.R_P * model.platform.com;
+    b.w = V.head<3>();
+    b.v = V.tail<3>() + b.w.cross(b.x);
+    b.q = Eigen::Quaterniond(f.R_P);
+    energy += body_energy(model.platform.mass, f.R_P * model.platform.inertia * f.R_P.transpose(), b.x, b.v, b.w,
+                          gravity);
+  }
+  int k = 1;
+  double gap = 0.0, gap_rot = 0.0, gap_vel = 0.0;
+  const Vec6<double>& VP = d.motion[0].V[N - 1];
+  for (int r = 0; r < N; ++r) {
+    const ChainModel<N>& c = model.chains[r];
+    const ChainFrames<double, N>& f = d.frames[r];
+    for (int bi = 0; bi < c.n_bodies; ++bi) {
+      const BodyModel& bm = c.bodies[bi];
+      const Vec6<double>& V = d.motion[r].V[bm.link];
+      BodyState& b = s.bodies[k++];
+      b.x = f.p[bm.link] + f.R[bm.link] * bm.com;
+      b.w = V.head<3>();
+      b.v = V.tail<3>() + b.w.cross(b.x);
+      b.q = Eigen::Quaterniond(f.R[bm.link]);
+      energy += body_energy(bm.mass, f.R[bm.link] * bm.inertia * f.R[bm.link].transpose(), b.x, b.v, b.w, gravity);
+    }
+    for (int j = 0; j < N; ++j) {
+      JointState& js = s.joints[r * N + j];
+      js.type = c.joints[j].type;
+      js.actuated = j == c.actuated;
+      js.axis = f.axis[j];
+      js.p = f.p[j];  // link origin: on the axis of a revolute, the slider's end for a prismatic
+    }
+    // cut joint r: where chain r ends vs where the platform (chain 1) has that point
+    const Eigen::Vector3d end_r = f.p[N - 1];
+    const Eigen::Vector3d end_0 = d.frames[0].o_P + d.frames[0].R_P * c.attach_P;
+    s.chain_ends[r] = end_r;
+    gap = std::max(gap, (end_r - end_0).norm());
+    const Eigen::AngleAxisd err(f.R_P * d.frames[0].R_P.transpose());
+    gap_rot = std::max(gap_rot, std::abs(err.angle()));
+    const Vec6<double>& Vr = d.motion[r].V[N - 1];
+    const Eigen::Vector3d v_r = Vr.tail<3>() + Vr.head<3>().cross(end_r);
+    const Eigen::Vector3d v_0 = VP.tail<3>() + VP.head<3>().cross(end_0);
+    gap_vel = std::max(gap_vel, (v_r - v_0).norm());
+  }
+  s.closure_pos = gap;
+  s.closure_rot = gap_rot;
+  s.closure_vel = gap_vel;
+  s.energy = energy;
+}
+
+}  // namespace loopsim

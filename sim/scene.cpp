@@ -1,0 +1,153 @@
+#include "sim/scene.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include "sim/error.hpp"
+#include "sim/json_reader.hpp"
+#include "sim/mechanism_io.hpp"
+
+namespace loopsim {
+
+const char* method_name(Method m) {
+  switch (m) {
+    case Method::Pcdm: return "pcdm";
+    case Method::Hocm: return "hocm";
+    case Method::Ictm: return "ictm";
+  }
+  return "?";
+}
+
+const char* integrator_name(Integrator i) {
+  switch (i) {
+    case Integrator::Euler: return "euler";
+    case Integrator::SymplecticEuler: return "symplectic-euler";
+    case Integrator::Rk4: return "rk4";
+  }
+  return "?";
+}
+
+bool parse_method(const std::string& s, Method& m) {
+  if (s == "pcdm") m = Method::Pcdm;
+  else if (s == "hocm") m = Method::Hocm;
+  else if (s == "ictm") m = Method::Ictm;
+  else return false;
+  return true;
+}
+
+bool parse_integrator(const std::string& s, Integrator& i) {
+  if (s == "euler") i = Integrator::Euler;
+  else if (s == "symplectic-euler") i = Integrator::SymplecticEuler;
+  else if (s == "rk4") i = Integrator::Rk4;
+  else return false;
+  return true;
+}
+
+void check_step(const Scene& s, const std::string& what) {
+  const double dt = s.solver.dt;
+  if (!(dt > 0.0) || !std::isfinite(dt)) throw InputError(what + ": time step must be positive, got " + std::to_string(dt));
+  if (s.actuator.kind == ActuatorLaw::Kind::None) return;
+  const double n = s.actuator.period / dt;
+  if (std::abs(n - std::round(n)) > 1e-9 * n || std::round(n) < 1)
+    throw InputError(what + ": time step " + std::to_string(dt) + " s must divide the control period " +
+                     std::to_string(s.actuator.period) + " s");
+}
+
+namespace {
+
+ActuatorLaw read_actuator(JsonObject o, int n, const std::string& scene_dir, bool& offset_is_home) {
+  ActuatorLaw a;
+  const std::string law = o.string("law");
+  a.period = o.has("period") ? o.positive("period") : 1e-3;
+  offset_is_home = true;
+  if (law == "none") {
+    a.kind = ActuatorLaw::Kind::None;
+  } else if (law == "pd") {
+    a.kind = ActuatorLaw::Kind::Pd;
+    a.kp = o.number("kp");
+    a.kd = o.number("kd");
+    if (a.kp < 0) o.fail("kp", "must not be negative");
+    if (a.kd < 0) o.fail("kd", "must not be negative");
+    JsonObject ref = o.object("reference");
+    a.amplitude = ref.numbers("amplitude", n);
+    a.frequency = ref.number("frequency");
+    a.phase = ref.has("phase") ? ref.numbers("phase", n) : std::vector<double>(n, 0.0);
+    if (ref.has("offset")) {
+      if (ref.raw("offset").is_string()) {
+        if (ref.string("offset") != "home") ref.fail("offset", "expected \"home\" or " + std::to_string(n) + " numbers");
+      } else {
+        a.offset = ref.numbers("offset", n);
+        offset_is_home = false;
+      }
+    }
+    ref.finish();
+  } else if (law == "csv") {
+    a.kind = ActuatorLaw::Kind::Csv;
+    std::filesystem::path p = o.string("file");
+    if (p.is_relative()) p = std::filesystem::path(scene_dir) / p;
+    a.csv_file = p.string();
+    load_torque_csv(a, a.csv_file, n);
+  } else {
+    o.fail("law", "unknown actuator law '" + law + "' (none, pd, csv)");
+  }
+  o.finish();
+  return a;
+}
+
+SolverSettings read_solver(JsonObject o) {
+  SolverSettings s;
+  if (o.has("method") && !parse_method(o.string("method"), s.method))
+    o.fail("method", "unknown method '" + o.string("method") + "' (ictm, hocm, pcdm)");
+  if (o.has("integrator") && !parse_integrator(o.string("integrator"), s.integrator))
+    o.fail("integrator", "unknown integrator '" + o.string("integrator") + "' (euler, symplectic-euler, rk4)");
+  if (o.has("dt")) s.dt = o.positive("dt");
+  s.projection = o.boolean("projection", s.projection);
+  if (o.has("ictm_rcond_min")) s.ictm_rcond_min = o.positive("ictm_rcond_min");
+  if (o.has("singular_rcond_min")) s.singular_rcond_min = o.positive("singular_rcond_min");
+  o.finish();
+  return s;
+}
+
+}  // namespace
+
+Scene load_scene(const std::string& path) {
+  const nlohmann::json j = JsonObject::parse_file(path);
+  JsonObject o(j, path, "");
+  Scene s;
+  s.file = path;
+  s.name = o.string("name");
+  s.description = o.string("description", "");
+  std::filesystem::path mech = o.string("mechanism");
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  if (mech.is_relative()) mech = std::filesystem::path(dir) / mech;
+  if (!std::filesystem::exists(mech)) o.fail("mechanism", "file not found: " + mech.string());
+  s.mechanism = load_mechanism(mech.lexically_normal().string());
+  const int n = task_dim(s.mechanism.task);
+  s.gravity = o.vec3("gravity");
+  s.duration = o.positive("duration");
+  if (o.has("initial")) {
+    JsonObject in = o.object("initial");
+    if (in.has("pose")) {
+      if (in.raw("pose").is_string()) {
+        if (in.string("pose") != "home") in.fail("pose", "expected \"home\" or an object {position, rpy|R}");
+      } else {
+        JsonObject po = in.object("pose");
+        s.initial.home = false;
+        s.initial.pose.p = po.vec3("position");
+        s.initial.pose.R = read_rotation(po);
+        po.finish();
+      }
+    }
+    if (in.has("actuated_positions")) s.initial.actuated_positions = in.numbers("actuated_positions", n);
+    if (in.has("actuated_velocities")) s.initial.actuated_velocities = in.numbers("actuated_velocities", n);
+    in.finish();
+  }
+  if (s.initial.actuated_velocities.empty()) s.initial.actuated_velocities.assign(n, 0.0);
+  s.actuator = read_actuator(o.object("actuator"), n, dir, s.offset_is_home);
+  if (o.has("solver")) s.solver = read_solver(o.object("solver"));
+  o.finish();
+  check_step(s, path + ": field 'solver.dt'");
+  return s;
+}
+
+}  // namespace loopsim

@@ -1,0 +1,60 @@
+// A scene: one complete experiment on a mechanism (shared/spec/scenarios.md):
+// the mechanism, gravity, initial state, actuator law, duration and the
+// default solver settings. Read from assets/scenes/<name>.json.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sim/actuator.hpp"
+#include "sim/data.hpp"
+#include "sim/mechanism.hpp"
+
+namespace loopsim {
+
+enum class Integrator { Euler, SymplecticEuler, Rk4 };
+
+struct SolverSettings {
+  Method method = Method::Ictm;
+  Integrator integrator = Integrator::Rk4;
+  double dt = 1e-3;
+  bool projection = true;
+  double ictm_rcond_min = 1e-6;
+  double singular_rcond_min = 1e-10;
+};
+
+struct InitialState {
+  bool home = true;                          // start at the mechanism's home pose
+  Pose pose;                                 // else this platform pose
+  std::vector<double> actuated_positions;    // optional: move the actuated joints here (continuation)
+  std::vector<double> actuated_velocities;   // default zero; passive rates follow from G_a^p
+};
+
+struct Scene {
+  std::string file;
+  std::string name;
+  std::string description;
+  MechanismDesc mechanism;
+  Eigen::Vector3d gravity = Eigen::Vector3d::Zero();
+  double duration = 1.0;
+  InitialState initial;
+  ActuatorLaw actuator;  // offsets default to the home actuated values (filled at assembly)
+  bool offset_is_home = true;
+  SolverSettings solver;
+};
+
+Scene load_scene(const std::string& path);
+
+// Names used on the command line and in files.
+const char* method_name(Method m);
+const char* integrator_name(Integrator i);
+bool parse_method(const std::string& s, Method& m);
+bool parse_integrator(const std::string& s, Integrator& i);
+
+// Checks that the integration step divides the control period (scenarios.md),
+// naming `what` (a field or a flag) in the error.
+void check_step(const Scene& s, const std::string& what);
+
+}  // namespace loopsim

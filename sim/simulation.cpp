@@ -1,0 +1,59 @@
+#include "sim/simulation.hpp"
+
+#include "sim/simulator.hpp"
+
+namespace loopsim {
+namespace {
+
+template <int N>
+class SimulationN final : public Simulation {
+ public:
+  explicit SimulationN(const Scene& s) : sim_(s) {}
+  int dof() const override { return N; }
+  double time() const override { return sim_.time(); }
+  long steps() const override { return sim_.steps(); }
+  void step() override { sim_.step(); }
+  void observe(Snapshot& s) override { sim_.observe(s); }
+  long fallbacks() const override { return sim_.fallbacks(); }
+  long partition_switches() const override { return sim_.partition_switches(); }
+  long evaluations() const override { return const_cast<Simulator<N>&>(sim_).data().evaluations; }
+  double worst_rcond_chain() const override { return sim_.worst_rcond_chain(); }
+  double worst_rcond_mech() const override { return sim_.worst_rcond_mech(); }
+  const Scene& scene() const override { return sim_.scene(); }
+  ConditionReport conditioning() override {
+    ConditionReport rep;
+    const Model<N>& m = sim_.model();
+    Data<N>& d = sim_.data();
+    rep.q_home.assign(sim_.q_home().data(), sim_.q_home().data() + N);
+    for (int r = 0; r < N; ++r) rep.q_start.push_back(sim_.phi()[Model<N>::phi_index(r, m.chains[r].actuated)]);
+    open_chain_positions(m, d, sim_.phi());
+    hocm_first_order(m, d);
+    rep.rcond_A = d.rcond_mech;
+    for (int r = 0; r < N; ++r) rep.rcond_chain.push_back(d.luN.compute(d.J[r]).rcond());
+    const long fb = d.fallbacks;
+    ictm_first_order(m, d, 0.0);
+    d.fallbacks = fb;
+    rep.rcond_G_ua = d.rcond_mech;
+    return rep;
+  }
+
+ private:
+  Simulator<N> sim_;
+};
+
+}  // namespace
+
+std::vector<std::string> Simulation::body_names() const {
+  const MechanismDesc& m = scene().mechanism;
+  std::vector<std::string> names{m.platform.name};
+  for (const auto& c : m.chains)
+    for (const auto& b : c.bodies) names.push_back(b.name);
+  return names;
+}
+
+std::unique_ptr<Simulation> make_simulation(const Scene& scene) {
+  if (scene.mechanism.task == TaskSpace::Planar) return std::make_unique<SimulationN<3>>(scene);
+  return std::make_unique<SimulationN<6>>(scene);
+}
+
+}  // namespace loopsim

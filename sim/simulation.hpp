@@ -1,0 +1,44 @@
+// Simulation: the runtime face of Simulator<N>, chosen by the mechanism's
+// task space (planar: N = 3, spatial: N = 6).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/scene.hpp"
+#include "sim/snapshot.hpp"
+
+namespace loopsim {
+
+// Conditioning of the initial configuration, for `loopsim inspect`.
+struct ConditionReport {
+  std::vector<double> q_home;    // actuated coordinates at the home pose
+  std::vector<double> q_start;   // actuated coordinates at the start of the scene
+  double rcond_A = 0.0;          // HOCM [A] (N_p x N_p)
+  double rcond_G_ua = 0.0;       // ICTM [G_u^a] (N_a x N_o)
+  std::vector<double> rcond_chain;  // each chain's [rG_phi^u]
+};
+
+class Simulation {
+ public:
+  virtual ~Simulation() = default;
+  virtual int dof() const = 0;
+  virtual double time() const = 0;
+  virtual long steps() const = 0;
+  virtual void step() = 0;              // allocates nothing
+  virtual void observe(Snapshot& s) = 0;  // the current state
+  virtual long fallbacks() const = 0;     // ICTM evaluations done by HOCM
+  virtual long evaluations() const = 0;   // forward-dynamics evaluations so far
+  virtual long partition_switches() const = 0;  // changes of the independent joints (partition.hpp)
+  virtual double worst_rcond_chain() const = 0;
+  virtual double worst_rcond_mech() const = 0;
+  virtual const Scene& scene() const = 0;
+  virtual ConditionReport conditioning() = 0;  // at the current state
+  // Body names in snapshot order (platform first).
+  std::vector<std::string> body_names() const;
+};
+
+std::unique_ptr<Simulation> make_simulation(const Scene& scene);
+
+}  // namespace loopsim
