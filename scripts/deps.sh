@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Installs the Debian packages loopsim needs, only those that are missing.
+# Sourced by scripts/run and scripts/test.
+set -euo pipefail
+LOOPSIM_PACKAGES=(cmake ninja-build g++ pkg-config libeigen3-dev libode-dev libosmesa6-dev libimgui-dev
+                  libstb-dev libgtest-dev libbenchmark-dev nlohmann-json3-dev zlib1g-dev ffmpeg)
+missing=()
+for p in "${LOOPSIM_PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}"
+  SUDO=""
+  [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
