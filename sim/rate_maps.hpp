@@ -9,7 +9,7 @@ namespace loopsim {
 // [rG_a] (eq 47): row k_r selects the chain's own actuated rate, the other rows
 // are the chain's rows of [G_a^p].
 template <int N, class S>
-void chain_rate_map(const Model<N>& model, const Data<N, S>& d, int r, Eigen::Matrix<S, N, N>& Gr) {
+void chain_rate_map(const Model<N>& /*model*/, const Data<N, S>& d, int r, Eigen::Matrix<S, N, N>& Gr) {
   const int k = d.indep[r];
   for (int j = 0; j < N; ++j) {
     if (j == k) {
@@ -23,7 +23,7 @@ void chain_rate_map(const Model<N>& model, const Data<N, S>& d, int r, Eigen::Ma
 
 // ([rGdot_a] phi_a_dot) (eq 49): zero on the actuated joint.
 template <int N, class S>
-void chain_rate_bias(const Model<N>& model, const Data<N, S>& d, int r, Eigen::Matrix<S, N, 1>& g) {
+void chain_rate_bias(const Model<N>& /*model*/, const Data<N, S>& d, int r, Eigen::Matrix<S, N, 1>& g) {
   const int k = d.indep[r];
   for (int j = 0; j < N; ++j) g[j] = j == k ? S(0.0) : d.Gd_p[d.passive_index(r, j)];
 }

@@ -1,0 +1,52 @@
+// Shared test fixtures: the canonical scenes and random closed states.
+#pragma once
+
+#include <random>
+#include <string>
+
+#include "sim/simulator.hpp"
+
+namespace loopsim::test {
+
+inline std::string scene_path(const std::string& name) { return std::string(LOOPSIM_ASSETS) + "/scenes/" + name + ".json"; }
+inline Scene scene(const std::string& name) { return load_scene(scene_path(name)); }
+
+inline const char* shoulder = "shoulder-track";
+inline const char* stewart = "stewart-track";
+
+// A closed configuration near home with random actuated offsets, reached by
+// continuation so the assembly branch is kept; rejects near-singular ones.
+template <int N>
+PhiVector<N> random_closed_state(Simulator<N>& sim, std::mt19937& rng, double spread) {
+  const Model<N>& m = sim.model();
+  Data<N>& d = sim.data();
+  std::uniform_real_distribution<double> u(-spread, spread);
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    PhiVector<N> phi = sim.phi();
+    JointVector<N> dq;
+    for (int r = 0; r < N; ++r) dq[r] = u(rng);
+    bool ok = true;
+    for (int s = 1; s <= 10 && ok; ++s) {
+      for (int r = 0; r < N; ++r) phi[Model<N>::phi_index(r, m.chains[r].actuated)] += dq[r] / 10.0;
+      ok = project_to_closure(m, d, phi).converged;
+    }
+    if (!ok) continue;
+    open_chain_positions(m, d, phi);
+    hocm_first_order(m, d);
+    if (d.rcond_mech < 1e-4) continue;
+    bool chains_ok = true;
+    for (int r = 0; r < N; ++r) chains_ok = chains_ok && d.luN.compute(d.J[r]).rcond() > 1e-3;
+    if (chains_ok) return phi;
+  }
+  throw std::runtime_error("no random closed state found");
+}
+
+template <int N>
+JointVector<N> random_vector(std::mt19937& rng, double spread) {
+  std::uniform_real_distribution<double> u(-spread, spread);
+  JointVector<N> v;
+  for (int i = 0; i < N; ++i) v[i] = u(rng);
+  return v;
+}
+
+}  // namespace loopsim::test
