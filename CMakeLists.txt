@@ -20,10 +20,18 @@ add_library(loopsim_sim STATIC
   sim/json_reader.cpp
   sim/mechanism_io.cpp
   sim/model.cpp
+  sim/ode_settings.cpp
   sim/scene.cpp
   sim/simulation.cpp)
 target_include_directories(loopsim_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(loopsim_sim PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+
+# --- ode: the ODE comparison world (maximal coordinates), no graphics ---------
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+add_library(loopsim_ode STATIC
+  sim/ode_compare.cpp
+  sim/ode_world.cpp)
+target_link_libraries(loopsim_ode PUBLIC loopsim_sim PRIVATE PkgConfig::ODE)
 
 # --- app: the loopsim executable ----------------------------------------------
 add_library(loopsim_app STATIC
@@ -31,7 +39,7 @@ add_library(loopsim_app STATIC
   app/cmd_inspect.cpp
   app/cmd_simulate.cpp
   app/trajectory_csv.cpp)
-target_link_libraries(loopsim_app PUBLIC loopsim_sim)
+target_link_libraries(loopsim_app PUBLIC loopsim_sim loopsim_ode)
 
 add_executable(loopsim app/main.cpp)
 target_link_libraries(loopsim PRIVATE loopsim_app)

@@ -1,4 +1,5 @@
 // loopsim simulate SCENE [options]: integrate a scene, write a trajectory CSV.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -8,6 +9,7 @@
 #include "app/commands.hpp"
 #include "app/trajectory_csv.hpp"
 #include "sim/error.hpp"
+#include "sim/ode_compare.hpp"
 #include "sim/simulation.hpp"
 
 namespace loopsim {
@@ -27,7 +29,17 @@ const char* kHelp =
     "  --projection on|off              put the dependent joints back on the loop-closure\n"
     "                                   manifold after each step (off: the paper's scheme)\n"
     "  --out FILE.csv                   trajectory output (default: <scene name>.csv)\n"
-    "  --every N                        write every N-th step (default 1; t = 0 always)\n";
+    "  --every N                        write every N-th step (default 1; t = 0 always)\n"
+    "\n"
+    "ODE comparison (defaults from the scene's \"ode\" section):\n"
+    "  --compare-ode                    run the same mechanism in the Open Dynamics Engine\n"
+    "                                   alongside; adds ode.* columns, dev_pos, dev_rot\n"
+    "  --ode-drive law|replay           the actuator law on the ODE world's own state, or\n"
+    "                                   the minimal model's efforts (open loop)\n"
+    "  --ode-stepper world|quick        dWorldStep or dWorldQuickStep\n"
+    "  --ode-iterations N               dWorldQuickStep iterations (default 20)\n"
+    "  --ode-erp X --ode-cfm X          error reduction / constraint force mixing\n"
+    "  --ode-dt SECONDS                 ODE step (default: --dt)\n";
 
 }  // namespace
 
@@ -45,18 +57,45 @@ int cmd_simulate(int argc, char** argv) {
     if (every < 1) throw InputError("--every: must be at least 1, got '" + v + "'");
   }
   const cli::SolverFlags flags = cli::read_solver_flags(args);
+  const bool compare_ode = args.flag("--compare-ode");
+  OdeFlags ode_flags;
+  args.value("--ode-stepper", ode_flags.stepper);
+  args.value("--ode-iterations", ode_flags.iterations);
+  args.value("--ode-erp", ode_flags.erp);
+  args.value("--ode-cfm", ode_flags.cfm);
+  args.value("--ode-dt", ode_flags.dt);
+  args.value("--ode-drive", ode_flags.drive);
   const std::vector<std::string> pos = args.positional();
   if (pos.size() != 1) throw InputError("simulate: expected one SCENE file (see loopsim simulate --help)");
   Scene scene = load_scene(pos[0]);
   cli::apply_solver_flags(flags, scene);
+  const bool any_ode_flag = !(ode_flags.stepper + ode_flags.iterations + ode_flags.erp + ode_flags.cfm + ode_flags.dt +
+                               ode_flags.drive).empty();
+  if (any_ode_flag && !compare_ode) throw InputError("--ode-*: the ODE options need --compare-ode");
+  apply_ode_flags(ode_flags, scene.ode);
+  if (compare_ode) check_ode_rows(scene, every, ode_flags.dt.empty() ? scene.file + ": field 'ode.dt'" : "--ode-dt");
   if (out.empty()) out = scene.name + ".csv";
 
   std::unique_ptr<Simulation> sim = make_simulation(scene);
-  TrajectoryCsv csv(out, sim->dof(), sim->body_names());
-  Snapshot snap;
-  sim->observe(snap);
-  csv.write(snap);
-  const double e0 = snap.energy;
+  std::unique_ptr<OdeComparison> ode;
+  if (compare_ode) ode = std::make_unique<OdeComparison>(*sim);
+  TrajectoryCsv csv(out, sim->dof(), sim->body_names(), compare_ode);
+  Snapshot snap, ode_snap;
+  Deviation dev, dev_max;
+  double closure_max = 0.0, ode_closure_max = 0.0;
+  auto write_row = [&] {
+    sim->observe(snap);
+    closure_max = std::max(closure_max, snap.closure_pos);
+    if (!ode) return csv.write(snap);
+    ode->world().observe(ode_snap);
+    ode_closure_max = std::max(ode_closure_max, ode_snap.closure_pos);
+    dev = platform_deviation(snap, ode_snap);
+    dev_max.pos = std::max(dev_max.pos, dev.pos);
+    dev_max.rot = std::max(dev_max.rot, dev.rot);
+    csv.write(snap, &ode_snap);
+  };
+  write_row();
+  const double e0 = snap.energy, ode_e0 = ode_snap.energy;
   const long n_steps = std::lround(scene.duration / scene.solver.dt);
   double step_seconds = 0.0;
   const auto wall0 = std::chrono::steady_clock::now();
@@ -65,10 +104,8 @@ int cmd_simulate(int argc, char** argv) {
       const auto t0 = std::chrono::steady_clock::now();
       sim->step();
       step_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (i % every == 0 || i == n_steps) {
-        sim->observe(snap);
-        csv.write(snap);
-      }
+      if (ode) ode->follow();
+      if (i % every == 0 || i == n_steps) write_row();
     }
   } catch (const SimulationError&) {
     csv.flush();
@@ -78,10 +115,22 @@ int cmd_simulate(int argc, char** argv) {
   sim->observe(snap);
   std::printf(
       "simulate %s: %s %s dt=%g projection=%s: %ld steps, wall %.3f s, %.0f ns/step, final closure %.2e m, "
-      "energy change %.6g J (actuator work %.6g J, balance error %.2e J), ictm fallbacks %ld, partition switches %ld -> %s\n",
+      "energy change %.6g J (actuator work %.6g J, balance error %.2e J), ictm fallbacks %ld, partition switches %ld",
       scene.name.c_str(), method_name(scene.solver.method), integrator_name(scene.solver.integrator), scene.solver.dt,
       scene.solver.projection ? "on" : "off", n_steps, wall, 1e9 * step_seconds / std::max(1L, n_steps),
-      snap.closure_pos, snap.energy - e0, snap.work, snap.energy - e0 - snap.work, sim->fallbacks(), sim->partition_switches(), out.c_str());
+      snap.closure_pos, snap.energy - e0, snap.work, snap.energy - e0 - snap.work, sim->fallbacks(), sim->partition_switches());
+  if (ode) {
+    const OdeSettings& o = scene.ode;
+    const std::string stepper = o.stepper == OdeStepper::World ? "world" : "quick:" + std::to_string(o.iterations);
+    std::printf(
+        "; ode %s dt=%g erp=%g cfm=%g drive=%s: %.0f ns/step (minimal %.0f ns/step), deviation final %.2e m %.2e rad, "
+        "largest %.2e m %.2e rad, largest closure minimal %.2e m ode %.2e m, ode balance error %.2e J",
+        stepper.c_str(), ode->world().dt(),
+        o.erp, o.cfm, ode_drive_name(o.drive), 1e9 * ode->ode_seconds() / std::max(1L, ode->ode_steps()),
+        1e9 * step_seconds / std::max(1L, n_steps), dev.pos, dev.rot, dev_max.pos, dev_max.rot, closure_max,
+        ode_closure_max, ode_snap.energy - ode_e0 - ode_snap.work);
+  }
+  std::printf(" -> %s\n", out.c_str());
   return 0;
 }
 

@@ -145,6 +145,7 @@ Scene load_scene(const std::string& path) {
   if (s.initial.actuated_velocities.empty()) s.initial.actuated_velocities.assign(n, 0.0);
   s.actuator = read_actuator(o.object("actuator"), n, dir, s.offset_is_home);
   if (o.has("solver")) s.solver = read_solver(o.object("solver"));
+  if (o.has("ode")) s.ode = read_ode_settings(o.object("ode"));
   o.finish();
   check_step(s, path + ": field 'solver.dt'");
   return s;

@@ -11,6 +11,7 @@
 #include "sim/actuator.hpp"
 #include "sim/data.hpp"
 #include "sim/mechanism.hpp"
+#include "sim/ode_settings.hpp"
 
 namespace loopsim {
 
@@ -43,6 +44,7 @@ struct Scene {
   ActuatorLaw actuator;  // offsets default to the home actuated values (filled at assembly)
   bool offset_is_home = true;
   SolverSettings solver;
+  OdeSettings ode;  // the ODE comparison world (ode_world.hpp), used only when asked for
 };
 
 Scene load_scene(const std::string& path);

@@ -20,6 +20,7 @@ loopsim_test(test_closed_chain_dynamics)
 loopsim_test(test_simulation)
 loopsim_test(test_allocation)
 loopsim_test(test_cli)
+loopsim_test(test_ode_world)
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
