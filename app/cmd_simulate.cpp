@@ -83,18 +83,20 @@ int cmd_simulate(int argc, char** argv) {
   Snapshot snap, ode_snap;
   Deviation dev, dev_max;
   double closure_max = 0.0, ode_closure_max = 0.0;
-  auto write_row = [&] {
+  // With the ODE world: both observed at every instant they share (the
+  // largest deviation and closure are over all of them, not only the rows).
+  auto observe = [&] {
     sim->observe(snap);
     closure_max = std::max(closure_max, snap.closure_pos);
-    if (!ode) return csv.write(snap);
+    if (!ode) return;
     ode->world().observe(ode_snap);
     ode_closure_max = std::max(ode_closure_max, ode_snap.closure_pos);
     dev = platform_deviation(snap, ode_snap);
     dev_max.pos = std::max(dev_max.pos, dev.pos);
     dev_max.rot = std::max(dev_max.rot, dev.rot);
-    csv.write(snap, &ode_snap);
   };
-  write_row();
+  observe();
+  csv.write(snap, ode ? &ode_snap : nullptr);
   const double e0 = snap.energy, ode_e0 = ode_snap.energy;
   const long n_steps = std::lround(scene.duration / scene.solver.dt);
   double step_seconds = 0.0;
@@ -104,8 +106,14 @@ int cmd_simulate(int argc, char** argv) {
       const auto t0 = std::chrono::steady_clock::now();
       sim->step();
       step_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (ode) ode->follow();
-      if (i % every == 0 || i == n_steps) write_row();
+      const bool row = i % every == 0 || i == n_steps;
+      if (ode) {
+        ode->follow();
+        if (ode->aligned()) observe();
+      } else if (row) {
+        observe();
+      }
+      if (row) csv.write(snap, ode ? &ode_snap : nullptr);
     }
   } catch (const SimulationError&) {
     csv.flush();

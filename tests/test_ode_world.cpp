@@ -362,12 +362,14 @@ std::vector<std::string> cells(const std::string& line) {
 TEST(OdeCli, CompareOdeAddsColumnsAndLeavesTheMinimalModelsUntouched) {
   const fs::path dir = temp_dir("cli");
   const std::string scene = test::scene_path("stewart-track");
-  const CliRun plain = run("simulate " + scene + " --duration 0.02 --out " + (dir / "plain.csv").string());
+  // --every 5: with the ODE world both are observed at every step, rows or not
+  const CliRun plain = run("simulate " + scene + " --duration 0.02 --every 5 --out " + (dir / "plain.csv").string());
   ASSERT_EQ(plain.code, 0) << plain.out;
   const std::vector<std::string> base = lines(dir / "plain.csv");
   for (const char* drive : {"law", "replay"}) {
     const fs::path out = dir / (std::string(drive) + ".csv");
-    const CliRun r = run("simulate " + scene + " --duration 0.02 --compare-ode --ode-drive " + drive + " --out " + out.string());
+    const CliRun r = run("simulate " + scene + " --duration 0.02 --every 5 --compare-ode --ode-drive " + drive + " --out " +
+                         out.string());
     ASSERT_EQ(r.code, 0) << r.out;
     EXPECT_NE(r.out.find("; ode world dt=0.001"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("largest closure minimal"), std::string::npos) << r.out;
