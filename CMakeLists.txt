@@ -21,6 +21,7 @@ add_library(loopsim_sim STATIC
   sim/mechanism_io.cpp
   sim/model.cpp
   sim/ode_settings.cpp
+  sim/render_settings.cpp
   sim/scene.cpp
   sim/simulation.cpp)
 target_include_directories(loopsim_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -33,13 +34,45 @@ add_library(loopsim_ode STATIC
   sim/ode_world.cpp)
 target_link_libraries(loopsim_ode PUBLIC loopsim_sim PRIVATE PkgConfig::ODE)
 
+# --- render: headless frames (OSMesa, Dear ImGui, PNG, ffmpeg) ----------------
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(ZLIB REQUIRED)
+find_package(Threads REQUIRED)
+# Debian's prebuilt ImGui OpenGL3 backend loads GL through GLX and fails under
+# OSMesa: compile the shipped source against OSMesa's GL entry points instead.
+find_file(IMGUI_OPENGL3_BACKEND imgui_impl_opengl3.cpp
+  PATHS /usr/share/doc/libimgui-dev/examples/backends /usr/share/imgui/backends NO_DEFAULT_PATH REQUIRED)
+set_source_files_properties(${IMGUI_OPENGL3_BACKEND} PROPERTIES
+  COMPILE_DEFINITIONS "IMGUI_IMPL_OPENGL_LOADER_CUSTOM;GL_GLEXT_PROTOTYPES"
+  COMPILE_OPTIONS "-include;${CMAKE_CURRENT_SOURCE_DIR}/render/gl.hpp;-w")
+add_library(loopsim_render STATIC
+  render/camera.cpp
+  render/context_osmesa.cpp
+  render/frame_renderer.cpp
+  render/frame_writer.cpp
+  render/gl_objects.cpp
+  render/image.cpp
+  render/mechanism_view.cpp
+  render/meshes.cpp
+  render/overlay.cpp
+  render/plot_history.cpp
+  render/postprocess.cpp
+  render/scene_draw.cpp
+  render/video.cpp
+  ${IMGUI_OPENGL3_BACKEND})
+target_include_directories(loopsim_render PRIVATE /usr/include/imgui/backends)
+target_link_libraries(loopsim_render PUBLIC loopsim_sim
+  PRIVATE PkgConfig::IMGUI PkgConfig::OSMESA ZLIB::ZLIB Threads::Threads)
+
 # --- app: the loopsim executable ----------------------------------------------
 add_library(loopsim_app STATIC
   app/cli.cpp
   app/cmd_inspect.cpp
+  app/cmd_render.cpp
   app/cmd_simulate.cpp
   app/trajectory_csv.cpp)
-target_link_libraries(loopsim_app PUBLIC loopsim_sim loopsim_ode)
+target_link_libraries(loopsim_app PUBLIC loopsim_sim loopsim_ode loopsim_render)
 
 add_executable(loopsim app/main.cpp)
 target_link_libraries(loopsim PRIVATE loopsim_app)

@@ -9,6 +9,10 @@
 #include "app/commands.hpp"
 #include "sim/error.hpp"
 
+namespace loopsim {
+int cmd_render(int argc, char** argv);  // app/cmd_render.cpp
+}
+
 namespace {
 
 const char* kUsage =
@@ -17,6 +21,7 @@ const char* kUsage =
     "commands:\n"
     "  simulate SCENE   integrate a scene and write its trajectory CSV\n"
     "  inspect SCENE    print the mechanism summary and its conditioning\n"
+    "  render SCENE     simulate a scene and draw its frames (PNG, MP4) off-screen\n"
     "\n"
     "  loopsim <command> --help   options of a command\n"
     "  loopsim --version          version\n";
@@ -36,6 +41,7 @@ int main(int argc, char** argv) {
   try {
     if (cmd == "simulate") return loopsim::cmd_simulate(argc, argv);
     if (cmd == "inspect") return loopsim::cmd_inspect(argc, argv);
+    if (cmd == "render") return loopsim::cmd_render(argc, argv);
     std::fprintf(stderr, "loopsim: unknown command '%s' (see loopsim --help)\n", cmd.c_str());
     return 2;
   } catch (const loopsim::InputError& e) {

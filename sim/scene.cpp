@@ -146,6 +146,7 @@ Scene load_scene(const std::string& path) {
   s.actuator = read_actuator(o.object("actuator"), n, dir, s.offset_is_home);
   if (o.has("solver")) s.solver = read_solver(o.object("solver"));
   if (o.has("ode")) s.ode = read_ode_settings(o.object("ode"));
+  if (o.has("render")) s.render = read_render_settings(o.object("render"));
   o.finish();
   check_step(s, path + ": field 'solver.dt'");
   return s;

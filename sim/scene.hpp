@@ -12,6 +12,7 @@
 #include "sim/data.hpp"
 #include "sim/mechanism.hpp"
 #include "sim/ode_settings.hpp"
+#include "sim/render_settings.hpp"
 
 namespace loopsim {
 
@@ -45,6 +46,7 @@ struct Scene {
   bool offset_is_home = true;
   SolverSettings solver;
   OdeSettings ode;  // the ODE comparison world (ode_world.hpp), used only when asked for
+  RenderSettings render;  // camera and overlay plots of `loopsim render`
 };
 
 Scene load_scene(const std::string& path);

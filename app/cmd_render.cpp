@@ -1,0 +1,299 @@
+// loopsim render SCENE --out DIR [options]: simulate a scene and write its
+// frames (PNG sequence and/or an MP4 through ffmpeg) and its trajectory CSV.
+#include <malloc.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <thread>
+
+#include "app/cli.hpp"
+#include "app/commands.hpp"
+#include "app/trajectory_csv.hpp"
+#include "render/frame_renderer.hpp"
+#include "render/plot_history.hpp"
+#include "render/frame_writer.hpp"
+#include "render/video.hpp"
+#include "sim/error.hpp"
+#include "sim/simulation.hpp"
+
+namespace loopsim {
+namespace {
+
+const char* kHelp =
+    "usage: loopsim render SCENE --out DIR [options]\n"
+    "\n"
+    "Simulates SCENE and draws a frame every 1/fps of simulated time (independent\n"
+    "of the integration step) off-screen with OSMesa: DIR/frame_00000.png, ...,\n"
+    "DIR/trajectory.csv (the simulate format, one row per frame) and optionally a\n"
+    "video. Camera and overlay plots come from the scene's \"render\" section.\n"
+    "\n"
+    "options:\n"
+    "  --out DIR                 output directory (created if missing)\n"
+    "  --size WxH                frame size in pixels (default 1280x720)\n"
+    "  --fps N                   frames per second of simulated time (default 60)\n"
+    "  --duration SECONDS        simulated time (default: the scene's)\n"
+    "  --method ictm|hocm|pcdm   --integrator euler|symplectic-euler|rk4   --dt SECONDS\n"
+    "  --projection on|off       as for simulate\n"
+    "  --camera AZ,EL,DIST       orbit camera: azimuth and elevation in degrees, distance in m\n"
+    "  --aa fxaa|msaa4|none      anti-aliasing (default fxaa; msaa4 is ~3x slower here)\n"
+    "  --video FILE.mp4          also pipe the frames into ffmpeg (H.264, yuv420p)\n"
+    "  --no-png                  write no PNG files (with --video: the video only)\n"
+    "  --no-overlay              no plots, status line or joint key\n"
+    "  --threads N               PNG encoding threads (default: the number of cores)\n"
+    "\n"
+    "A progress bar is shown on stderr when it is a terminal. Ctrl-C stops cleanly:\n"
+    "every frame written so far is complete, in order, and the video is closed.\n"
+    "Exit codes: 0 done, 2 bad input, 3 simulation failed, 130 interrupted.\n";
+
+volatile std::sig_atomic_t g_stop = 0;
+
+extern "C" void on_signal(int) {
+  g_stop = 1;
+  // a second Ctrl-C ends the process at once (frames on disk stay valid)
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+}
+
+struct SignalGuard {
+  struct sigaction old_int {}, old_term {};
+  SignalGuard() {
+    g_stop = 0;
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+  }
+  ~SignalGuard() {
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+  }
+};
+
+void parse_size(const std::string& v, int& w, int& h) {
+  char x = 0;
+  char rest = 0;
+  if (std::sscanf(v.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X'))
+    throw InputError("--size: expected WxH, e.g. 1280x720, got '" + v + "'");
+  if (w < 16 || h < 16 || w > 8192 || h > 8192) throw InputError("--size: width and height must lie in 16..8192, got '" + v + "'");
+}
+
+void parse_camera(const std::string& v, CameraSettings& c) {
+  double az, el, d;
+  char rest = 0;
+  if (std::sscanf(v.c_str(), "%lf,%lf,%lf%c", &az, &el, &d, &rest) != 3)
+    throw InputError("--camera: expected AZ,EL,DIST (degrees, degrees, metres), got '" + v + "'");
+  if (!(std::abs(el) < 89.0)) throw InputError("--camera: elevation must lie strictly between -89 and 89 degrees");
+  if (!(d > 0.0)) throw InputError("--camera: distance must be positive");
+  c.azimuth_deg = az;
+  c.elevation_deg = el;
+  c.distance = d;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string format_dt(double dt) {
+  char buf[32];
+  if (dt >= 1e-3) std::snprintf(buf, sizeof buf, "%g ms", dt * 1e3);
+  else std::snprintf(buf, sizeof buf, "%g us", dt * 1e6);
+  return buf;
+}
+
+class Progress {
+ public:
+  explicit Progress(long total) : total_(total), on_(::isatty(STDERR_FILENO) == 1), t0_(std::chrono::steady_clock::now()) {}
+  void update(long done) {
+    if (!on_) return;
+    const double t = seconds_since(t0_);
+    if (done < total_ && t - last_ < 0.2) return;
+    last_ = t;
+    const int width = 30;
+    const int fill = static_cast<int>(width * done / std::max(1L, total_));
+    const double fps = done / std::max(t, 1e-9);
+    const double eta = fps > 0 ? (total_ - done) / fps : 0.0;
+    std::fprintf(stderr, "\r[%.*s%*s] %ld/%ld frames  %.1f fps  %.0f s left ", fill,
+                 "##############################", width - fill, "", done, total_, fps, eta);
+    std::fflush(stderr);
+  }
+  void clear() {
+    if (on_) std::fprintf(stderr, "\r\033[K");
+  }
+
+ private:
+  long total_;
+  bool on_;
+  std::chrono::steady_clock::time_point t0_;
+  double last_ = -1.0;
+};
+
+}  // namespace
+
+int cmd_render(int argc, char** argv) {
+  cli::Args args(argc, argv, 2);
+  if (args.help()) {
+    std::fputs(kHelp, stdout);
+    return 0;
+  }
+  std::string out, v, video;
+  render::FrameOptions opt;
+  double fps = 60.0;
+  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  CameraSettings camera_flag;
+  bool camera_given = false;
+  args.value("--out", out);
+  if (args.value("--size", v)) parse_size(v, opt.width, opt.height);
+  if (args.value("--fps", v)) {
+    fps = cli::parse_double("--fps", v);
+    if (!(fps > 0.0 && fps <= 1000.0)) throw InputError("--fps: must lie in (0, 1000], got '" + v + "'");
+  }
+  if (args.value("--camera", v)) {
+    parse_camera(v, camera_flag);
+    camera_given = true;
+  }
+  if (args.value("--aa", v) && !render::parse_antialias(v, opt.antialias))
+    throw InputError("--aa: unknown anti-aliasing '" + v + "' (fxaa, msaa4, none)");
+  args.value("--video", video);
+  const bool no_png = args.flag("--no-png");
+  opt.overlay = !args.flag("--no-overlay");
+  if (args.value("--threads", v)) {
+    threads = static_cast<int>(cli::parse_long("--threads", v));
+    if (threads < 1 || threads > 64) throw InputError("--threads: must lie in 1..64, got '" + v + "'");
+  }
+  const cli::SolverFlags flags = cli::read_solver_flags(args);
+  const std::vector<std::string> pos = args.positional();
+  if (pos.size() != 1) throw InputError("render: expected one SCENE file (see loopsim render --help)");
+  if (out.empty()) throw InputError("render: --out DIR is required");
+  Scene scene = load_scene(pos[0]);
+  cli::apply_solver_flags(flags, scene);
+  // llvmpipe allocates and frees large scene buffers every frame: keep them in
+  // the heap instead of returning them to the kernel (halves the draw time here)
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+
+  std::string ffmpeg;
+  if (!video.empty()) {
+    ffmpeg = render::find_ffmpeg();
+    if (ffmpeg.empty()) {
+      std::fprintf(stderr, "loopsim: --video: ffmpeg is not on PATH (Debian package ffmpeg): no video is written%s\n",
+                   no_png ? "" : "; the PNG frames still are");
+      if (no_png) throw InputError("--video with --no-png needs ffmpeg on PATH");
+      video.clear();
+    }
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (!std::filesystem::is_directory(out)) throw InputError("--out: cannot create directory '" + out + "'");
+
+  std::unique_ptr<Simulation> sim = make_simulation(scene);
+  const Scene& sc = sim->scene();  // actuator offsets filled at assembly
+  render::MechanismView probe(sc.mechanism);
+  CameraSettings cs = sc.render.camera;
+  if (camera_given) {
+    cs.azimuth_deg = camera_flag.azimuth_deg;
+    cs.elevation_deg = camera_flag.elevation_deg;
+    cs.distance = camera_flag.distance;
+  }
+  render::FrameRenderer renderer(sc.mechanism, sc.render, render::make_camera(probe, cs), opt);
+  render::PlotHistory history(sc, sc.render.plots);
+  TrajectoryCsv csv(out + "/trajectory.csv", sim->dof(), sim->body_names());
+  render::FramePool pool;
+  std::unique_ptr<render::VideoPipe> vid;
+  if (!video.empty()) {
+    const std::filesystem::path vp(video);
+    if (vp.has_parent_path()) std::filesystem::create_directories(vp.parent_path(), ec);
+    vid = std::make_unique<render::VideoPipe>(ffmpeg, video, opt.width, opt.height, fps, out + "/ffmpeg.log");
+  }
+  render::FrameWriter writer(no_png ? "" : out, vid.get(), threads, 2 * threads + 2);
+
+  const double dt = sc.solver.dt;
+  const long n_frames = static_cast<long>(std::floor(sc.duration * fps + 1e-9)) + 1;
+  Progress progress(n_frames);
+  SignalGuard signals;
+  double t_sim = 0, t_step = 0, t_draw = 0, t_read = 0, t_wait = 0;
+  long frames = 0;
+  const auto wall0 = std::chrono::steady_clock::now();
+  Snapshot snap;
+  render::OverlayFrame ov;
+  ov.title = sc.name + "  -  " + sc.mechanism.name;
+  ov.plots = &history;
+  try {
+    for (long k = 0; k < n_frames && !g_stop; ++k) {
+      // simulate up to the step nearest to t_k = k / fps
+      const long target = std::lround(static_cast<double>(k) / fps / dt);
+      auto t0 = std::chrono::steady_clock::now();
+      while (sim->steps() < target && !g_stop) sim->step();
+      t_step += seconds_since(t0);
+      if (g_stop) break;
+      sim->observe(snap);
+      csv.write(snap);
+      history.record(snap);
+      t_sim += seconds_since(t0);
+
+      t0 = std::chrono::steady_clock::now();
+      char status[160];
+      std::snprintf(status, sizeof status, "t = %.3f s   %s / %s   dt = %s   %.0f ns/step   frame %ld/%ld", snap.t,
+                    method_name(sc.solver.method), integrator_name(sc.solver.integrator), format_dt(dt).c_str(),
+                    sim->steps() > 0 ? 1e9 * t_step / sim->steps() : 0.0, k, n_frames - 1);
+      ov.status = status;
+      const std::uint8_t* px = renderer.render(snap, opt.overlay ? &ov : nullptr);
+      t_draw += seconds_since(t0);
+
+      if (!no_png || vid) {
+        t0 = std::chrono::steady_clock::now();
+        std::shared_ptr<render::Frame> f = pool.acquire(opt.width, opt.height);
+        f->index = k;
+        f->fxaa = renderer.post_fxaa();
+        f->keep = renderer.overlay_panels();
+        std::memcpy(f->rgba.data(), px, f->rgba.size());
+        t_read += seconds_since(t0);
+        t0 = std::chrono::steady_clock::now();
+        writer.push(std::move(f));
+        t_wait += seconds_since(t0);
+      }
+      ++frames;
+      progress.update(frames);
+    }
+  } catch (const SimulationError&) {
+    progress.clear();
+    csv.flush();
+    writer.finish();
+    if (vid) vid->finish();
+    throw;
+  }
+  csv.flush();
+  const auto t_fin = std::chrono::steady_clock::now();
+  writer.finish();
+  if (vid) vid->finish();
+  const double t_finish = seconds_since(t_fin);
+  const double wall = seconds_since(wall0);
+  progress.clear();
+
+  const double per = 1e3 / std::max(1L, frames);
+  const render::FrameWriter::Times wt = writer.times();
+  std::string where = out + "/trajectory.csv";
+  if (!no_png && frames > 0)
+    where = out + "/frame_00000.png .. " + render::FrameWriter::file_name(frames - 1) + ", " + where;
+  if (vid) where += ", " + video;
+  std::printf(
+      "render %s: %s%ld frames %dx%d (%s%s) in %.2f s = %.1f fps; main thread per frame: sim %.1f ms, draw %.1f ms, "
+      "read-back %.1f ms, queue wait %.1f ms; %d worker threads per frame: finish %.1f ms, PNG %.1f ms, write %.1f "
+      "ms -> %s\n",
+      sc.name.c_str(), g_stop ? "interrupted after " : "", frames, opt.width, opt.height,
+      render::antialias_name(opt.antialias), opt.overlay ? ", overlay" : "", wall, frames / std::max(wall, 1e-9),
+      t_sim * per, t_draw * per, t_read * per, (t_wait + t_finish) * per, threads, wt.finish * per, wt.encode * per,
+      wt.write * per, where.c_str());
+  return g_stop ? 130 : 0;
+}
+
+}  // namespace loopsim

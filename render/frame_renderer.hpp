@@ -1,0 +1,77 @@
+// One frame: the mechanism at a snapshot, anti-aliased, with the overlay on
+// top, in an off-screen OSMesa context. The pixels are RGBA8, bottom row first.
+//
+// Anti-aliasing:
+// - fxaa (default): FXAA on the CPU when the frame is finished
+//   (postprocess.hpp; the frame writer does it on its worker threads), outside
+//   the overlay panels, which ImGui anti-aliases itself;
+// - msaa4: a 4x multisampled framebuffer resolved by a blit (true
+//   multisampling; on llvmpipe it costs about 1.5x the whole frame);
+// - none.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "render/camera.hpp"
+#include "render/context_osmesa.hpp"
+#include "render/image.hpp"
+#include "render/mechanism_view.hpp"
+#include "render/overlay.hpp"
+#include "render/postprocess.hpp"
+#include "render/scene_draw.hpp"
+#include "sim/render_settings.hpp"
+
+namespace loopsim::render {
+
+enum class Antialias { None, Fxaa, Msaa4 };
+const char* antialias_name(Antialias a);
+bool parse_antialias(const std::string& s, Antialias& a);
+
+struct FrameOptions {
+  int width = 1280, height = 720;
+  Antialias antialias = Antialias::Fxaa;
+  bool overlay = true;
+  OverlayFont font = OverlayFont::Auto;
+};
+
+class FrameRenderer {
+ public:
+  FrameRenderer(const MechanismDesc& mechanism, const RenderSettings& settings, const Camera& camera,
+                const FrameOptions& options);
+  ~FrameRenderer();
+  FrameRenderer(const FrameRenderer&) = delete;
+  FrameRenderer& operator=(const FrameRenderer&) = delete;
+
+  // Draws and waits for the rasteriser; the pixels (RGBA, bottom row first, not
+  // yet anti-aliased with fxaa) stay valid until the next call.
+  const std::uint8_t* render(const Snapshot& s, const OverlayFrame* overlay = nullptr);
+  const std::uint8_t* pixels() const { return ctx_.pixels(); }
+  // What finish_frame() needs besides the pixels: FXAA on or off, the overlay panels.
+  bool post_fxaa() const { return options_.antialias == Antialias::Fxaa; }
+  const std::vector<PixelRect>& overlay_panels() const;
+  // The finished image of the last render (flipped, RGB, anti-aliased).
+  Image image() const;
+  int width() const { return options_.width; }
+  int height() const { return options_.height; }
+  const MechanismView& view() const { return view_; }
+  Camera& camera() { return camera_; }
+  std::string describe() const;  // renderer, anti-aliasing, font
+
+ private:
+  void make_targets();
+  FrameOptions options_;
+  OsmesaContext ctx_;
+  MechanismView view_;
+  Camera camera_;
+  std::unique_ptr<SceneDraw> scene_;
+  std::unique_ptr<Overlay> overlay_;
+  GLuint fbo_ = 0, colour_rb_ = 0, depth_rb_ = 0;
+  std::vector<PixelRect> no_panels_;
+  std::vector<DrawItem> items_;
+};
+
+}  // namespace loopsim::render

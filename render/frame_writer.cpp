@@ -1,0 +1,132 @@
+#include "render/frame_writer.hpp"
+
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+
+#include "render/image.hpp"
+
+namespace loopsim::render {
+namespace {
+double since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+std::string FrameWriter::file_name(long index) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "frame_%05ld.png", index);
+  return buf;
+}
+
+FrameWriter::FrameWriter(std::string dir, VideoPipe* video, int threads, int capacity)
+    : dir_(std::move(dir)), video_(video), capacity_(std::max(1, capacity)) {
+  for (int i = 0; i < std::max(1, threads); ++i) workers_.emplace_back([this] { work(); });
+}
+
+FrameWriter::~FrameWriter() {
+  try {
+    finish();
+  } catch (...) {
+  }
+}
+
+void FrameWriter::push(std::shared_ptr<Frame> frame) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  if (next_commit_ < 0) next_commit_ = frame->index;
+  not_full_.wait(lock, [this] { return static_cast<int>(queue_.size()) < capacity_ || failed_; });
+  if (failed_) throw std::runtime_error(error_);
+  queue_.push_back(std::move(frame));
+  not_empty_.notify_one();
+}
+
+void FrameWriter::finish() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    closing_ = true;
+  }
+  not_empty_.notify_all();
+  for (std::thread& t : workers_) t.join();
+  workers_.clear();
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (failed_) throw std::runtime_error(error_);
+}
+
+FrameWriter::Times FrameWriter::times() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return times_;
+}
+
+void FrameWriter::fail(const std::string& what) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!failed_) error_ = what;
+  failed_ = true;
+  queue_.clear();
+  not_full_.notify_all();
+  committed_cv_.notify_all();
+}
+
+void FrameWriter::work() {
+  for (;;) {
+    std::shared_ptr<Frame> f;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      not_empty_.wait(lock, [this] { return !queue_.empty() || closing_ || failed_; });
+      if (failed_ || queue_.empty()) return;
+      f = std::move(queue_.front());
+      queue_.pop_front();
+      not_full_.notify_one();
+    }
+    const std::string path = dir_.empty() ? "" : dir_ + "/" + file_name(f->index);
+    const std::string tmp = path + ".tmp";
+    try {
+      auto t0 = std::chrono::steady_clock::now();
+      finish_frame(f->rgba.data(), f->width, f->height, f->fxaa, f->keep, f->rgb.data());
+      const double t_finish = since(t0);
+      double t_encode = 0, t_write = 0;
+      std::vector<std::uint8_t> png;
+      if (!path.empty()) {
+        t0 = std::chrono::steady_clock::now();
+        png = encode_png(f->rgb.data(), f->width, f->height);
+        t_encode = since(t0);
+        t0 = std::chrono::steady_clock::now();
+        std::FILE* out = std::fopen(tmp.c_str(), "wb");
+        if (!out) throw std::runtime_error(tmp + ": cannot write: " + std::strerror(errno));
+        const bool ok = std::fwrite(png.data(), 1, png.size(), out) == png.size();
+        const int err = errno;
+        if (std::fclose(out) != 0 || !ok)
+          throw std::runtime_error(tmp + ": write failed: " + std::strerror(ok ? errno : err));
+        t_write = since(t0);
+      }
+      // put into place in frame order
+      std::unique_lock<std::mutex> lock(mutex_);
+      times_.finish += t_finish;
+      times_.encode += t_encode;
+      committed_cv_.wait(lock, [&] { return next_commit_ == f->index || failed_; });
+      if (failed_) {
+        if (!path.empty()) std::remove(tmp.c_str());
+        return;
+      }
+      lock.unlock();  // this worker holds the turn until next_commit_ moves on
+      t0 = std::chrono::steady_clock::now();
+      if (!path.empty() && std::rename(tmp.c_str(), path.c_str()) != 0)
+        throw std::runtime_error(path + ": cannot rename into place: " + std::strerror(errno));
+      if (video_) video_->write(f->rgb.data(), f->rgb.size());
+      t_write += since(t0);
+      lock.lock();
+      times_.write += t_write;
+      ++next_commit_;
+      ++written_;
+      bytes_ += static_cast<long>(png.size());
+      committed_cv_.notify_all();
+    } catch (const std::exception& e) {
+      if (!path.empty()) std::remove(tmp.c_str());
+      fail(e.what());
+      return;
+    }
+  }
+}
+
+}  // namespace loopsim::render

@@ -1,0 +1,100 @@
+// What the picture of a mechanism is made of, worked out on the CPU from the
+// mechanism description and a snapshot (no GL): a list of unit primitives
+// under model matrices, each with a material.
+//
+// Geometry comes from the mechanism itself:
+// - a link body is a rod from its link frame origin through its centre of
+//   mass, twice as long as the origin-to-COM distance (uniform rod), with the
+//   radius of a solid cylinder of its axial inertia, r = sqrt(2 I_axial / m):
+//   the shoulder's 0.30 m links, the Stewart legs' 0.70 m lower cylinders
+//   (r = 3 cm) and upper rods (r = 2 cm) come out at their real sizes;
+// - consecutive revolutes of a chain at one point form a universal joint (two)
+//   or a spherical joint (three); a lone revolute is a pin, a prismatic joint
+//   a collar at the end of the body before it;
+// - the platform is a plate through the chains' attachment points, the base a
+//   plate (spatial) or a ground frame (planar) under the chains' first joints.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sim/mechanism.hpp"
+#include "sim/snapshot.hpp"
+
+namespace loopsim::render {
+
+enum class Shape { Cylinder, Sphere, Box, Cone, Platform, Base };
+enum class Material { Link, Rod, Joint, Actuated, Platform, Base, AxisX, AxisY, AxisZ, Count };
+enum class JointKind { Revolute, Prismatic, Universal, Spherical };
+
+struct DrawItem {
+  Shape shape;
+  Material material;
+  Eigen::Matrix4f model;  // unit primitive -> world
+};
+
+// A joint as drawn: `count` consecutive joints of one chain starting at `first`.
+struct JointSymbol {
+  JointKind kind;
+  int chain, first, count;
+  bool actuated;
+};
+
+class MechanismView {
+ public:
+  explicit MechanismView(const MechanismDesc& m);
+
+  // The items of one instant, appended to `out` (which is cleared first).
+  void build(const Snapshot& s, std::vector<DrawItem>& out) const;
+
+  bool planar() const { return planar_; }
+  const Eigen::Vector3d& up() const { return up_; }              // world up (planar: +y)
+  const Eigen::Vector3d& ground_normal() const { return ground_n_; }  // planar: +z (the backdrop)
+  double ground_offset() const { return ground_d_; }  // ground plane: ground_normal . x = offset
+  const Eigen::Vector3d& centre() const { return centre_; }  // of the base joints
+  double extent() const { return extent_; }  // base radius about centre(), m
+  double home_height() const { return home_height_; }  // platform above the base along up(), m
+  const std::vector<JointSymbol>& joints() const { return symbols_; }
+  bool has_kind(JointKind k) const;
+
+  // Outlines (plate frame xy) of the platform plate and the base plate, and
+  // their half-thicknesses: the meshes Shape::Platform and Shape::Base.
+  const std::vector<Eigen::Vector2d>& platform_outline() const { return platform_outline_; }
+  const std::vector<Eigen::Vector2d>& base_outline() const { return base_outline_; }
+  double platform_half_thickness() const { return plate_h_; }
+  double base_half_thickness() const { return base_h_; }
+  double corner_round() const { return round_; }
+
+ private:
+  struct Body {
+    int chain;
+    int link;
+    Eigen::Vector3d com;  // link frame
+    double radius;
+    bool rod;             // carried after a prismatic joint (piston rod)
+  };
+  const MechanismDesc& desc_;
+  bool planar_;
+  int n_;
+  Eigen::Vector3d up_, ground_n_, centre_;
+  double ground_d_ = 0, extent_ = 1, home_height_ = 0;
+  Eigen::Vector3d platform_com_;
+  std::vector<Body> bodies_;     // snapshot order without the platform
+  std::vector<double> chain_radius_;  // reference radius for the symbols of each chain
+  std::vector<JointSymbol> symbols_;
+  std::vector<Eigen::Vector2d> platform_outline_, base_outline_;
+  double plate_h_ = 0, base_h_ = 0, round_ = 0;
+  Eigen::Matrix4f base_model_;
+  std::vector<Eigen::Vector3d> base_points_;
+};
+
+// Model matrices of the unit primitives (meshes.hpp).
+Eigen::Matrix4f cylinder_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius);
+// A box centred at `centre` with its x along `x`, y along the part of `y_hint`
+// perpendicular to x, and half extents (hx, hy, hz).
+Eigen::Matrix4f box_frame(const Eigen::Vector3d& centre, const Eigen::Vector3d& x, const Eigen::Vector3d& y_hint,
+                          double hx, double hy, double hz);
+Eigen::Matrix4f sphere_at(const Eigen::Vector3d& centre, double radius);
+
+}  // namespace loopsim::render

@@ -1,0 +1,294 @@
+#include "render/overlay.hpp"
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include <imgui.h>
+#include <imgui_impl_opengl3.h>
+
+namespace loopsim::render {
+namespace {
+
+// [SECTION] style ---------------------------------------------------------------
+
+const ImU32 kPanel = IM_COL32(255, 255, 255, 222);
+const ImU32 kBorder = IM_COL32(165, 172, 184, 255);
+const ImU32 kText = IM_COL32(28, 32, 40, 255);
+const ImU32 kDim = IM_COL32(96, 102, 114, 255);
+const ImU32 kGridLine = IM_COL32(226, 229, 234, 255);
+const ImU32 kAxis = IM_COL32(130, 136, 148, 255);
+// series colours (Tableau 10)
+const ImU32 kSeries[] = {IM_COL32(78, 121, 167, 255), IM_COL32(242, 142, 43, 255), IM_COL32(225, 87, 89, 255),
+                         IM_COL32(118, 183, 178, 255), IM_COL32(89, 161, 79, 255), IM_COL32(176, 122, 161, 255),
+                         IM_COL32(237, 201, 72, 255), IM_COL32(156, 117, 95, 255)};
+// joint key: the scene's material colours (scene_draw.cpp)
+const ImU32 kJointPassive = IM_COL32(46, 87, 158, 255);
+const ImU32 kJointActuated = IM_COL32(247, 117, 13, 255);
+
+
+const char* kDejaVu = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+const char* kDejaVuBold = "/usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf";
+
+ImVec2 text_size(ImFont* f, float px, const char* s) { return f->CalcTextSizeA(px, FLT_MAX, 0.0f, s); }
+
+void text(ImDrawList* dl, ImFont* f, float px, ImVec2 p, ImU32 col, const char* s) { dl->AddText(f, px, p, col, s); }
+
+// [SECTION] axes ----------------------------------------------------------------
+
+double nice_step(double range, int target) {
+  const double raw = range / target;
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  const double f = raw / mag;
+  return (f < 1.5 ? 1.0 : f < 3.0 ? 2.0 : f < 7.0 ? 5.0 : 10.0) * mag;
+}
+
+int decimals_for(double step) { return std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9))); }
+
+// [SECTION] plot ----------------------------------------------------------------
+
+template <class Fonts>
+void draw_plot(ImDrawList* dl, const Plot& p, ImVec2 a, ImVec2 b, float s, const Fonts& F) {
+  dl->AddRectFilled(a, b, kPanel, 6 * s);
+  dl->AddRect(a, b, kBorder, 6 * s, 0, 1.0f);
+  const float pad = 8 * s;
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%s  [%s]", p.title.c_str(), p.unit.c_str());
+  text(dl, F.bold, F.bold_px, ImVec2(a.x + pad, a.y + 0.6f * pad), kText, buf);
+
+  const float legend_w = 138 * s;
+  const float left = a.x + pad + 50 * s, right = b.x - pad - legend_w - 8 * s;
+  const float top = a.y + 0.6f * pad + F.bold_px + 6 * s, bottom = b.y - pad - F.small_px - 2 * s;
+  if (!p.note.empty() || p.t.empty()) {
+    const char* msg = p.note.empty() ? "no samples yet" : p.note.c_str();
+    text(dl, F.body, F.body_px, ImVec2(left, 0.5f * (top + bottom) - 0.5f * F.body_px), kDim, msg);
+    return;
+  }
+
+  // time window and visible samples
+  const double window = p.settings.window;
+  const double t1 = std::max(p.t.back(), window), t0 = t1 - window;
+  const size_t i0 = static_cast<size_t>(std::lower_bound(p.t.begin(), p.t.end(), t0) - p.t.begin());
+  auto tr = [&](float y) { return p.log_axis ? std::log10(std::max(double(y), 1e-18)) : double(y); };
+  double lo = DBL_MAX, hi = -DBL_MAX;
+  for (const PlotSeries& se : p.series)
+    for (size_t i = i0; i < se.y.size(); ++i) {
+      lo = std::min(lo, tr(se.y[i]));
+      hi = std::max(hi, tr(se.y[i]));
+    }
+  if (!(lo <= hi)) lo = hi = 0;
+  double step;
+  if (p.log_axis) {
+    lo = std::floor(lo);
+    hi = std::max(std::ceil(hi), lo + 2);
+    step = std::max(1.0, std::ceil((hi - lo) / 4.0));
+    hi = lo + step * std::ceil((hi - lo) / step);
+  } else {
+    const double min_range = 1e-4 * std::max(std::abs(lo), std::abs(hi)) + 1e-9;
+    if (hi - lo < min_range) {
+      const double c = 0.5 * (lo + hi);
+      lo = c - 0.5 * min_range;
+      hi = c + 0.5 * min_range;
+    }
+    step = nice_step(hi - lo, 4);
+    lo = step * std::floor(lo / step);
+    hi = step * std::ceil(hi / step);
+  }
+  const int dec = decimals_for(step);
+  auto X = [&](double t) { return float(left + (right - left) * (t - t0) / window); };
+  auto Y = [&](double v) { return float(bottom - (bottom - top) * (v - lo) / (hi - lo)); };
+
+  // grid, ticks and their labels
+  for (double v = lo; v <= hi + 0.5 * step; v += step) {
+    const float y = Y(v);
+    dl->AddLine(ImVec2(left, y), ImVec2(right, y), kGridLine, 1.0f);
+    if (p.log_axis) std::snprintf(buf, sizeof buf, "1e%d", static_cast<int>(std::lround(v)));
+    else std::snprintf(buf, sizeof buf, "%.*f", dec, std::abs(v) < 0.5 * step ? 0.0 : v);
+    const ImVec2 sz = text_size(F.small, F.small_px, buf);
+    text(dl, F.small, F.small_px, ImVec2(left - 5 * s - sz.x, y - 0.5f * sz.y), kDim, buf);
+  }
+  const double tstep = nice_step(window, 5);
+  for (double t = tstep * std::ceil(t0 / tstep - 1e-9); t <= t1 + 1e-9; t += tstep) {
+    const float x = X(t);
+    dl->AddLine(ImVec2(x, top), ImVec2(x, bottom), kGridLine, 1.0f);
+    std::snprintf(buf, sizeof buf, "%.*f s", decimals_for(tstep), std::abs(t) < 0.5 * tstep ? 0.0 : t);
+    const ImVec2 sz = text_size(F.small, F.small_px, buf);
+    text(dl, F.small, F.small_px, ImVec2(x - 0.5f * sz.x, bottom + 2 * s), kDim, buf);
+  }
+  dl->AddRect(ImVec2(left, top), ImVec2(right, bottom), kAxis, 0.0f, 0, 1.0f);
+
+  // the series
+  std::vector<ImVec2> pts;
+  dl->PushClipRect(ImVec2(left, top), ImVec2(right + 1, bottom + 1), true);
+  for (size_t k = 0; k < p.series.size(); ++k) {
+    const PlotSeries& se = p.series[k];
+    pts.clear();
+    for (size_t i = i0; i < se.y.size(); ++i) pts.emplace_back(X(p.t[i]), Y(tr(se.y[i])));
+    if (pts.size() == 1) pts.push_back(pts[0]);
+    dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), kSeries[k % 8], ImDrawFlags_None, 1.8f * s);
+  }
+  dl->PopClipRect();
+
+  // legend with current values
+  const float lx = right + 12 * s, row = F.body_px + 2 * s;
+  const float ly = top + std::max(0.0f, 0.5f * ((bottom - top) - row * p.series.size()));
+  for (size_t k = 0; k < p.series.size(); ++k) {
+    const float y = ly + row * k;
+    dl->AddLine(ImVec2(lx, y + 0.55f * F.body_px), ImVec2(lx + 16 * s, y + 0.55f * F.body_px), kSeries[k % 8], 3.0f * s);
+    text(dl, F.body, F.body_px, ImVec2(lx + 21 * s, y), kText, p.series[k].label.c_str());
+    const float v = p.series[k].y.back();
+    if (p.log_axis) std::snprintf(buf, sizeof buf, "%.2e", v);
+    else std::snprintf(buf, sizeof buf, "%.*f", std::min(dec + 1, 6), v);
+    const ImVec2 sz = text_size(F.body, F.body_px, buf);
+    text(dl, F.body, F.body_px, ImVec2(b.x - pad - sz.x, y), kText, buf);
+  }
+}
+
+// [SECTION] joint key -------------------------------------------------------------
+
+void draw_joint_icon(ImDrawList* dl, JointKind k, ImVec2 c, float r, ImU32 col) {
+  switch (k) {
+    case JointKind::Revolute:  // a pin seen from the side
+      dl->AddRectFilled(ImVec2(c.x - 0.55f * r, c.y - r), ImVec2(c.x + 0.55f * r, c.y + r), col, 0.25f * r);
+      break;
+    case JointKind::Universal:  // crossed pins
+      dl->AddRectFilled(ImVec2(c.x - r, c.y - 0.28f * r), ImVec2(c.x + r, c.y + 0.28f * r), col);
+      dl->AddRectFilled(ImVec2(c.x - 0.28f * r, c.y - r), ImVec2(c.x + 0.28f * r, c.y + r), col);
+      break;
+    case JointKind::Spherical:  // a ball
+      dl->AddCircleFilled(c, 0.85f * r, col, 20);
+      break;
+    case JointKind::Prismatic:  // a collar on a rod
+      dl->AddLine(ImVec2(c.x - 1.2f * r, c.y), ImVec2(c.x + 1.2f * r, c.y), kAxis, 0.5f * r);
+      dl->AddRectFilled(ImVec2(c.x - 0.6f * r, c.y - 0.6f * r), ImVec2(c.x + 0.6f * r, c.y + 0.6f * r), col);
+      break;
+  }
+}
+
+}  // namespace
+
+Overlay::Overlay(int width, int height, const MechanismView& view, const RenderSettings& settings, OverlayFont font)
+    : width_(width), height_(height), scale_(height / 720.0f), view_(view), settings_(settings) {
+  ctx_ = ImGui::CreateContext();
+  ImGui::SetCurrentContext(ctx_);
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;
+  io.LogFilename = nullptr;
+  io.DisplaySize = ImVec2(float(width), float(height));
+  const bool dejavu = font == OverlayFont::Auto && std::filesystem::exists(kDejaVu) && std::filesystem::exists(kDejaVuBold);
+  Fonts f;
+  if (dejavu) {
+    f.body_px = std::max(10.0f, std::round(14.0f * scale_));
+    f.bold_px = std::max(10.0f, std::round(15.0f * scale_));
+    f.small_px = std::max(9.0f, std::round(12.5f * scale_));
+    ImFontConfig cfg;
+    cfg.OversampleH = 2;
+    cfg.OversampleV = 1;
+    f.body = io.Fonts->AddFontFromFileTTF(kDejaVu, f.body_px, &cfg);
+    f.small = io.Fonts->AddFontFromFileTTF(kDejaVu, f.small_px, &cfg);
+    f.bold = io.Fonts->AddFontFromFileTTF(kDejaVuBold, f.bold_px, &cfg);
+    font_name_ = "DejaVu Sans";
+  }
+  if (!f.body || !f.small || !f.bold) {
+    io.Fonts->Clear();
+    ImFontConfig cfg;
+    cfg.SizePixels = 13.0f * std::max(1.0f, std::round(scale_));
+    f.body = f.bold = f.small = io.Fonts->AddFontDefault(&cfg);
+    f.body_px = f.bold_px = f.small_px = cfg.SizePixels;
+    font_name_ = "ProggyClean (embedded)";
+  }
+  fonts_ = f;
+  if (!ImGui_ImplOpenGL3_Init("#version 330 core")) throw std::runtime_error("ImGui OpenGL3 backend: init failed");
+}
+
+Overlay::~Overlay() {
+  ImGui::SetCurrentContext(ctx_);
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui::DestroyContext(ctx_);
+}
+
+void Overlay::draw(const OverlayFrame& fr) {
+  ImGui::SetCurrentContext(ctx_);
+  const Fonts& F = fonts_;
+  ImGuiIO& io = ImGui::GetIO();
+  io.DisplaySize = ImVec2(float(width_), float(height_));
+  io.DeltaTime = 1.0f / 60.0f;
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui::NewFrame();
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  panels_.clear();
+  auto panel = [this](ImVec2 a, ImVec2 b) {
+    panels_.push_back({int(std::floor(a.x)) - 1, int(std::floor(a.y)) - 1, int(std::ceil(b.x)) + 1, int(std::ceil(b.y)) + 1});
+  };
+  const float s = scale_, margin = 12 * s, gap = 10 * s;
+  // next free position along each corner's stack: top-left, top-right, bottom-left, bottom-right
+  float stack[4] = {margin, margin, float(height_) - margin, float(height_) - margin};
+
+  if (settings_.info && (!fr.title.empty() || !fr.status.empty())) {
+    const ImVec2 t1 = text_size(F.bold, F.bold_px, fr.title.c_str());
+    const ImVec2 t2 = text_size(F.body, F.body_px, fr.status.c_str());
+    const float pad = 8 * s, w = std::max(t1.x, t2.x) + 2 * pad, h = F.bold_px + F.body_px + 2 * pad + 3 * s;
+    const ImVec2 a(margin, stack[0]);
+    panel(a, ImVec2(a.x + w, a.y + h));
+    dl->AddRectFilled(a, ImVec2(a.x + w, a.y + h), kPanel, 6 * s);
+    dl->AddRect(a, ImVec2(a.x + w, a.y + h), kBorder, 6 * s, 0, 1.0f);
+    text(dl, F.bold, F.bold_px, ImVec2(a.x + pad, a.y + pad), kText, fr.title.c_str());
+    text(dl, F.body, F.body_px, ImVec2(a.x + pad, a.y + pad + F.bold_px + 3 * s), kText, fr.status.c_str());
+    stack[0] += h + gap;
+  }
+
+  if (settings_.legend) {
+    // one row per joint kind present: its icon in each colour it appears in
+    struct Row { JointKind k; const char* name; bool passive = false, actuated = false; };
+    Row rows[] = {{JointKind::Revolute, "revolute"}, {JointKind::Universal, "universal"},
+                  {JointKind::Spherical, "spherical"}, {JointKind::Prismatic, "prismatic"}};
+    int n = 0;
+    for (Row& r : rows)
+      for (const JointSymbol& js : view_.joints())
+        if (js.kind == r.k) (js.actuated ? r.actuated : r.passive) = true;
+    for (const Row& r : rows) n += (r.passive || r.actuated) ? 1 : 0;
+    const float pad = 8 * s, row = F.body_px + 5 * s, icon = 0.42f * F.body_px;
+    const float w = 232 * s, h = 2 * pad + row * (n + 1);
+    const ImVec2 a(margin, stack[2] - h);
+    panel(a, ImVec2(a.x + w, a.y + h));
+    dl->AddRectFilled(a, ImVec2(a.x + w, a.y + h), kPanel, 6 * s);
+    dl->AddRect(a, ImVec2(a.x + w, a.y + h), kBorder, 6 * s, 0, 1.0f);
+    float y = a.y + pad;
+    text(dl, F.bold, F.bold_px, ImVec2(a.x + pad, y), kText, "Joints");
+    y += row;
+    for (const Row& r : rows) {
+      if (!r.passive && !r.actuated) continue;
+      float x = a.x + pad + icon;
+      const ImVec2 c0(x, y + 0.5f * F.body_px);
+      if (r.passive) draw_joint_icon(dl, r.k, c0, icon, kJointPassive);
+      if (r.actuated) draw_joint_icon(dl, r.k, ImVec2(c0.x + (r.passive ? 3.0f * icon : 0.0f), c0.y), icon, kJointActuated);
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%s%s", r.name,
+                    r.passive && r.actuated ? "  (orange: actuated)" : r.actuated ? "  (actuated)" : "");
+      text(dl, F.body, F.body_px, ImVec2(a.x + pad + 6.5f * icon, y), kText, buf);
+      y += row;
+    }
+    stack[2] -= h + gap;
+  }
+
+  if (fr.plots) {
+    const float w = 440 * s, h = 160 * s;
+    for (const Plot& p : fr.plots->plots()) {
+      const int c = static_cast<int>(p.settings.corner);
+      const bool right = c == 1 || c == 3, bottom = c >= 2;
+      const float x = right ? float(width_) - margin - w : margin;
+      const float y = bottom ? stack[c] - h : stack[c];
+      panel(ImVec2(x, y), ImVec2(x + w, y + h));
+      draw_plot(dl, p, ImVec2(x, y), ImVec2(x + w, y + h), s, F);
+      stack[c] += bottom ? -(h + gap) : (h + gap);
+    }
+  }
+
+  ImGui::Render();
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+}
+
+}  // namespace loopsim::render

@@ -1,0 +1,58 @@
+// The 2-D overlay drawn over the scene with Dear ImGui (its OpenGL 3 backend,
+// compiled into loopsim_render so that it calls OSMesa's GL): scrolling plots
+// with axes, units, a legend and current values; a status line; a key of the
+// joint symbols. Everything is laid out for the frame height (sizes below are
+// at 720 px and scale with it).
+#pragma once
+
+#include <string>
+
+#include "render/mechanism_view.hpp"
+#include "render/plot_history.hpp"
+#include "render/postprocess.hpp"
+#include "sim/render_settings.hpp"
+
+struct ImGuiContext;
+struct ImFont;
+
+namespace loopsim::render {
+
+struct OverlayFrame {
+  std::string title;                 // first line of the status box (scene name)
+  std::string status;                // second line: time, method, integrator, dt, ns/step
+  const PlotHistory* plots = nullptr;
+};
+
+enum class OverlayFont { Auto, Embedded };  // Auto: DejaVu Sans if installed, else ImGui's own font
+
+class Overlay {
+ public:
+  Overlay(int width, int height, const MechanismView& view, const RenderSettings& settings,
+          OverlayFont font = OverlayFont::Auto);
+  ~Overlay();
+  Overlay(const Overlay&) = delete;
+  Overlay& operator=(const Overlay&) = delete;
+  // Draws into the bound framebuffer (the GL context must be current).
+  void draw(const OverlayFrame& f);
+  const std::string& font_name() const { return font_name_; }
+  // The panels the last draw() covered (kept out of FXAA).
+  const std::vector<PixelRect>& panels() const { return panels_; }
+
+ private:
+  int width_, height_;
+  float scale_;
+  const MechanismView& view_;
+  RenderSettings settings_;
+  ImGuiContext* ctx_ = nullptr;
+  struct Fonts {
+    ImFont* body = nullptr;
+    ImFont* bold = nullptr;
+    ImFont* small = nullptr;
+    float body_px = 13, bold_px = 13, small_px = 13;
+  };
+  Fonts fonts_;
+  std::string font_name_;
+  std::vector<PixelRect> panels_;
+};
+
+}  // namespace loopsim::render

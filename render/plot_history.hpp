@@ -1,0 +1,44 @@
+// The time series behind the overlay plots (sim/render_settings.hpp): one
+// sample per recorded snapshot, plain data, no GL.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "sim/scene.hpp"
+#include "sim/snapshot.hpp"
+
+namespace loopsim::render {
+
+struct PlotSeries {
+  std::string label;
+  std::vector<float> y;  // in the plot's display unit, one per sample
+};
+
+struct Plot {
+  PlotSettings settings;
+  std::string title;  // "Actuator effort"
+  std::string unit;   // "N"
+  bool log_axis = false;
+  std::string note;   // shown instead of data when the quantity does not apply
+  std::vector<double> t;
+  std::vector<PlotSeries> series;
+};
+
+class PlotHistory {
+ public:
+  // `scene` supplies the actuator law (references for the tracking error) and
+  // the actuator names; keep it alive as long as the history.
+  PlotHistory(const Scene& scene, const std::vector<PlotSettings>& plots);
+  void record(const Snapshot& s);
+  void clear();
+  const std::vector<Plot>& plots() const { return plots_; }
+
+ private:
+  const Scene& scene_;
+  std::vector<Plot> plots_;
+  bool have_e0_ = false;
+  double e0_ = 0.0;
+};
+
+}  // namespace loopsim::render

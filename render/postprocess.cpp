@@ -1,0 +1,125 @@
+#include "render/postprocess.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace loopsim::render {
+namespace {
+
+// An edge: luma contrast at least 8/255 and at least 1/8 of the local maximum,
+// next to a pixel flagged by its alpha.
+constexpr int kEdgeMin = 8, kEdgeRelShift = 3, kFlagAlpha = 64;
+constexpr float kReduceMul = 1.0f / 8.0f, kReduceMin = 1.0f / 128.0f, kSpanMax = 8.0f;
+
+struct Src {
+  const std::uint8_t* p;  // RGBA, bottom row first
+  int w, h;
+  // RGB at integer pixel (x, y), y counted from the top, clamped to the image
+  const std::uint8_t* at(int x, int y) const {
+    x = std::clamp(x, 0, w - 1);
+    y = std::clamp(y, 0, h - 1);
+    return p + (static_cast<size_t>(h - 1 - y) * w + x) * 4;
+  }
+  void bilinear(float x, float y, float out[3]) const {
+    const float fx = std::floor(x), fy = std::floor(y);
+    const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
+    const float ax = x - fx, ay = y - fy;
+    const std::uint8_t *a = at(ix, iy), *b = at(ix + 1, iy), *c = at(ix, iy + 1), *d = at(ix + 1, iy + 1);
+    for (int k = 0; k < 3; ++k)
+      out[k] = ((1 - ay) * ((1 - ax) * a[k] + ax * b[k]) + ay * ((1 - ax) * c[k] + ax * d[k])) * (1.0f / 255.0f);
+  }
+};
+
+inline float luma_of(const float c[3]) { return 0.299f * c[0] + 0.587f * c[1] + 0.114f * c[2]; }
+
+}  // namespace
+
+void finish_frame(const std::uint8_t* rgba, int w, int h, bool fxaa, const std::vector<PixelRect>& keep,
+                  std::uint8_t* rgb) {
+  // one pass over the source: flip, RGBA -> RGB, and (for FXAA) the luma and
+  // edge flag of every pixel with a one-pixel clamped border
+  const int lw = w + 2;
+  thread_local std::vector<std::uint8_t> L, F, col;  // scratch, kept between frames
+  if (fxaa) {
+    L.resize(static_cast<size_t>(lw) * (h + 2));
+    F.resize(L.size());
+    col.resize(static_cast<size_t>(lw));  // flags of 3 rows, ORed per column
+  }
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* s = rgba + static_cast<size_t>(h - 1 - y) * w * 4;
+    std::uint8_t* d = rgb + static_cast<size_t>(y) * w * 3;
+    if (!fxaa) {
+      for (int x = 0; x < w; ++x, s += 4, d += 3) {
+        d[0] = s[0];
+        d[1] = s[1];
+        d[2] = s[2];
+      }
+      continue;
+    }
+    std::uint8_t* l = &L[static_cast<size_t>(y + 1) * lw + 1];
+    std::uint8_t* f = &F[static_cast<size_t>(y + 1) * lw + 1];
+    for (int x = 0; x < w; ++x, s += 4, d += 3) {
+      d[0] = s[0];
+      d[1] = s[1];
+      d[2] = s[2];
+      l[x] = static_cast<std::uint8_t>((77 * s[0] + 150 * s[1] + 29 * s[2]) >> 8);
+      f[x] = s[3] >= kFlagAlpha;
+    }
+    l[-1] = l[0];
+    l[w] = l[w - 1];
+    f[-1] = f[0];
+    f[w] = f[w - 1];
+  }
+  if (!fxaa) return;
+  std::copy_n(&L[static_cast<size_t>(lw)], lw, &L[0]);
+  std::copy_n(&L[static_cast<size_t>(h) * lw], lw, &L[static_cast<size_t>(h + 1) * lw]);
+  std::copy_n(&F[static_cast<size_t>(lw)], lw, &F[0]);
+  std::copy_n(&F[static_cast<size_t>(h) * lw], lw, &F[static_cast<size_t>(h + 1) * lw]);
+
+  const Src src{rgba, w, h};
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* fu = &F[static_cast<size_t>(y) * lw];
+    const std::uint8_t* fm = fu + lw;
+    const std::uint8_t* fd = fm + lw;
+    bool any = false;
+    for (int i = 0; i < lw; ++i) any |= (col[i] = fu[i] | fm[i] | fd[i]) != 0;
+    if (!any) continue;
+    for (const PixelRect& r : keep)
+      if (y >= r.y0 && y < r.y1)
+        for (int x = std::max(0, r.x0); x < std::min(w, r.x1); ++x) col[x] = col[x + 1] = col[x + 2] = 0;
+    const std::uint8_t* up = &L[static_cast<size_t>(y) * lw + 1];
+    const std::uint8_t* mid = up + lw;
+    const std::uint8_t* down = mid + lw;
+    for (int x = 0; x < w; ++x) {
+      if (!(col[x] | col[x + 1] | col[x + 2])) continue;
+      const int lNW = up[x - 1], lNE = up[x + 1], lSW = down[x - 1], lSE = down[x + 1], lM = mid[x];
+      const int lo = std::min(std::min(std::min(lM, lNW), std::min(lNE, lSW)), lSE);
+      const int hi = std::max(std::max(std::max(lM, lNW), std::max(lNE, lSW)), lSE);
+      if (hi - lo < std::max(kEdgeMin, hi >> kEdgeRelShift)) continue;
+      const float nw = lNW / 255.0f, ne = lNE / 255.0f, sw = lSW / 255.0f, se = lSE / 255.0f;
+      // along the edge (perpendicular to the luma gradient), y downwards
+      float dx = -((nw + ne) - (sw + se));
+      float dy = -((nw + sw) - (ne + se));
+      const float reduce = std::max((nw + ne + sw + se) * (0.25f * kReduceMul), kReduceMin);
+      const float rcp = 1.0f / (std::min(std::abs(dx), std::abs(dy)) + reduce);
+      dx = std::clamp(dx * rcp, -kSpanMax, kSpanMax);
+      dy = std::clamp(dy * rcp, -kSpanMax, kSpanMax);
+      float a1[3], a2[3], b1[3], b2[3];
+      src.bilinear(x + dx * (1.0f / 3.0f - 0.5f), y + dy * (1.0f / 3.0f - 0.5f), a1);
+      src.bilinear(x + dx * (2.0f / 3.0f - 0.5f), y + dy * (2.0f / 3.0f - 0.5f), a2);
+      src.bilinear(x - dx * 0.5f, y - dy * 0.5f, b1);
+      src.bilinear(x + dx * 0.5f, y + dy * 0.5f, b2);
+      float A[3], B[3];
+      for (int k = 0; k < 3; ++k) {
+        A[k] = 0.5f * (a1[k] + a2[k]);
+        B[k] = 0.5f * A[k] + 0.25f * (b1[k] + b2[k]);
+      }
+      const float lB = luma_of(B);
+      const float* out = (lB < lo / 255.0f || lB > hi / 255.0f) ? A : B;
+      std::uint8_t* d = rgb + (static_cast<size_t>(y) * w + x) * 3;
+      for (int k = 0; k < 3; ++k) d[k] = static_cast<std::uint8_t>(std::clamp(out[k], 0.0f, 1.0f) * 255.0f + 0.5f);
+    }
+  }
+}
+
+}  // namespace loopsim::render

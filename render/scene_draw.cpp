@@ -1,0 +1,298 @@
+#include "render/scene_draw.hpp"
+
+#include <cmath>
+
+namespace loopsim::render {
+namespace {
+
+// [SECTION] shaders -------------------------------------------------------------
+
+const char* kSolidVs = R"(#version 330 core
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+uniform mat4 u_model;
+uniform mat4 u_view_proj;
+uniform mat3 u_normal_matrix;
+out vec3 v_world;
+out vec3 v_normal;
+void main() {
+  vec4 w = u_model * vec4(a_position, 1.0);
+  v_world = w.xyz;
+  v_normal = u_normal_matrix * a_normal;
+  gl_Position = u_view_proj * w;
+}
+)";
+
+// Colours are linear; the output is gamma encoded with gamma 2 (sqrt: far
+// cheaper than pow on llvmpipe, and close to sRGB for these colours).
+const char* kSolidFs = R"(#version 330 core
+in vec3 v_world;
+in vec3 v_normal;
+uniform vec3 u_albedo;
+uniform float u_specular;
+uniform float u_shininess;
+uniform vec3 u_light;
+uniform vec3 u_eye;
+uniform vec3 u_up;
+out vec4 o_colour;
+void main() {
+  vec3 N = normalize(v_normal);
+  vec3 V = normalize(u_eye - v_world);
+  float ndv = max(dot(N, V), 0.0);
+  float ndl = max(dot(N, u_light), 0.0);
+  vec3 H = normalize(u_light + V);
+  float spec = u_specular * pow(max(dot(N, H), 0.0), u_shininess) * step(0.0, dot(N, u_light));
+  vec3 ambient = mix(vec3(0.16, 0.15, 0.14), vec3(0.30, 0.33, 0.38), 0.5 + 0.5 * dot(N, u_up));
+  vec3 c = u_albedo * (ambient + 0.95 * ndl + 0.22 * ndv) + vec3(spec);
+  c *= 0.72 + 0.28 * sqrt(ndv);  // darker at grazing angles: crisp silhouettes
+  o_colour = vec4(sqrt(clamp(c, 0.0, 1.0)), 1.0);
+}
+)";
+
+const char* kShadowFs = R"(#version 330 core
+uniform float u_strength;
+out vec4 o_colour;
+void main() { o_colour = vec4(0.0, 0.0, 0.0, u_strength); }
+)";
+
+// Ground: a lit plane with anti-aliased grid lines (minor, major), opaque,
+// fading radially into the sky colour behind it. Works in display (gamma) space.
+const char* kGridFs = R"(#version 330 core
+in vec3 v_world;
+in vec3 v_normal;
+uniform vec3 u_centre;
+uniform vec3 u_axis_u;
+uniform vec3 u_axis_v;
+uniform float u_minor;
+uniform float u_major;
+uniform float u_fade0;
+uniform float u_fade1;
+uniform vec3 u_colour;
+uniform vec3 u_sky_top;
+uniform vec3 u_sky_bottom;
+uniform float u_inv_height;
+out vec4 o_colour;
+float lines(vec2 c, float width) {
+  vec2 fw = max(fwidth(c), vec2(1e-6));
+  vec2 g = abs(fract(c - 0.5) - 0.5) / fw;
+  float d = min(g.x, g.y);
+  float fade = 1.0 - smoothstep(0.12, 0.3, max(fw.x, fw.y));  // cells under ~4 px: no lines
+  return (1.0 - clamp(d - 0.5 * width + 0.5, 0.0, 1.0)) * fade;
+}
+void main() {
+  vec3 r = v_world - u_centre;
+  vec2 c = vec2(dot(r, u_axis_u), dot(r, u_axis_v));
+  float minor = lines(c / u_minor, 1.0);
+  float major = lines(c / u_major, 1.6);
+  vec3 g = u_colour * (1.0 - 0.09 * minor) * (1.0 - 0.24 * major);
+  vec3 sky = mix(u_sky_bottom, u_sky_top, gl_FragCoord.y * u_inv_height);
+  o_colour = vec4(mix(g, sky, smoothstep(u_fade0, u_fade1, length(c))), 0.0);  // alpha 0: smooth already
+}
+)";
+
+// Sky: a vertical gradient over a full-screen triangle (no vertex buffer).
+const char* kSkyVs = R"(#version 330 core
+out float v_y;
+void main() {
+  vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2)) * 2.0 - 1.0;
+  v_y = 0.5 * p.y + 0.5;
+  gl_Position = vec4(p, 1.0, 1.0);  // at the far plane: drawn last, only where nothing else is
+}
+)";
+const char* kSkyFs = R"(#version 330 core
+in float v_y;
+uniform vec3 u_top;
+uniform vec3 u_bottom;
+out vec4 o_colour;
+void main() { o_colour = vec4(mix(u_bottom, u_top, v_y), 0.0); }
+)";
+
+// [SECTION] materials -------------------------------------------------------------
+
+struct MaterialDef {
+  float r, g, b;  // sRGB
+  float specular, shininess;
+};
+constexpr MaterialDef kMaterials[] = {
+    {0.74f, 0.76f, 0.79f, 0.35f, 40.f},  // Link: anodised aluminium
+    {0.88f, 0.89f, 0.91f, 0.75f, 90.f},  // Rod: chrome
+    {0.18f, 0.34f, 0.62f, 0.45f, 50.f},  // Joint: passive, steel blue
+    {0.97f, 0.46f, 0.05f, 0.40f, 40.f},  // Actuated: orange
+    {0.30f, 0.50f, 0.54f, 0.25f, 30.f},  // Platform: slate teal
+    {0.50f, 0.52f, 0.55f, 0.15f, 20.f},  // Base: mid grey
+    {0.86f, 0.14f, 0.12f, 0.30f, 30.f},  // AxisX
+    {0.16f, 0.66f, 0.20f, 0.30f, 30.f},  // AxisY
+    {0.14f, 0.32f, 0.90f, 0.30f, 30.f},  // AxisZ
+};
+static_assert(sizeof(kMaterials) / sizeof(kMaterials[0]) == static_cast<size_t>(Material::Count));
+
+Eigen::Vector3f linear(float r, float g, float b) { return Eigen::Vector3f(r * r, g * g, b * b); }  // gamma 2
+
+const Eigen::Vector3f kSkyTop(0.72f, 0.78f, 0.86f), kSkyBottom(0.95f, 0.96f, 0.97f);
+const Eigen::Vector3f kGround(0.90f, 0.90f, 0.88f);  // display space
+constexpr float kShadowStrength = 0.30f;
+
+// Projects along the light direction L (towards the light) onto the plane n . x = d.
+Eigen::Matrix4f planar_shadow(const Eigen::Vector3d& L, const Eigen::Vector3d& n, double d) {
+  const double nl = n.dot(L);
+  Eigen::Matrix4d S = Eigen::Matrix4d::Identity();
+  S.topLeftCorner<3, 3>() -= L * n.transpose() / nl;
+  S.topRightCorner<3, 1>() = L * d / nl;
+  return S.cast<float>();
+}
+
+MeshData ground_quad(const MechanismView& v, double half) {
+  const Eigen::Vector3d n = v.ground_normal();
+  const Eigen::Vector3d c = v.centre() + n * (v.ground_offset() - n.dot(v.centre()));
+  const Eigen::Vector3d u = Eigen::Vector3d::UnitX() * half, w = Eigen::Vector3d::UnitY() * half;
+  MeshData m;
+  const Eigen::Vector3d corners[4] = {c - u - w, c + u - w, c + u + w, c - u + w};
+  for (const Eigen::Vector3d& p : corners)
+    m.vertices.push_back({{float(p.x()), float(p.y()), float(p.z())}, {float(n.x()), float(n.y()), float(n.z())}});
+  m.indices = {0, 1, 2, 0, 2, 3};
+  return m;
+}
+
+}  // namespace
+
+SceneDraw::SceneDraw(const MechanismView& v) : view_(v) {
+  solid_ = std::make_unique<Program>("solid", kSolidVs, kSolidFs);
+  shadow_ = std::make_unique<Program>("shadow", kSolidVs, kShadowFs);
+  grid_ = std::make_unique<Program>("grid", kSolidVs, kGridFs);
+  sky_ = std::make_unique<Program>("sky", kSkyVs, kSkyFs);
+  meshes_[static_cast<int>(Shape::Cylinder)] = std::make_unique<GpuMesh>(cylinder_mesh(28));
+  meshes_[static_cast<int>(Shape::Sphere)] = std::make_unique<GpuMesh>(sphere_mesh(28, 16));
+  meshes_[static_cast<int>(Shape::Box)] = std::make_unique<GpuMesh>(box_mesh());
+  meshes_[static_cast<int>(Shape::Cone)] = std::make_unique<GpuMesh>(cone_mesh(24));
+  meshes_[static_cast<int>(Shape::Platform)] =
+      std::make_unique<GpuMesh>(prism_mesh(v.platform_outline(), v.corner_round(), 8));
+  meshes_[static_cast<int>(Shape::Base)] =
+      std::make_unique<GpuMesh>(v.planar() ? box_mesh() : prism_mesh(v.base_outline(), 0.15 * v.extent(), 8));
+  ground_ = std::make_unique<GpuMesh>(ground_quad(v, 4.0 * v.extent()));
+  // coarse copies for the shadows: a shadow's outline needs few facets
+  shadow_meshes_ = {std::make_unique<GpuMesh>(cylinder_mesh(12)), std::make_unique<GpuMesh>(sphere_mesh(12, 8)),
+                    nullptr, std::make_unique<GpuMesh>(cone_mesh(10)), nullptr, nullptr};
+  glGenVertexArrays(1, &empty_vao_);
+
+  // key light from above, in front and to the side: planar from the viewer's upper left
+  const Eigen::Vector3d L = v.planar() ? Eigen::Vector3d(-0.35, 0.55, 1.0).normalized()
+                                       : Eigen::Vector3d(0.25, -0.45, 1.0).normalized();
+  light_ = L.cast<float>();
+  receivers_.push_back({v.ground_normal(), v.ground_offset(), 4});
+  if (!v.planar()) receivers_.push_back({v.ground_normal(), v.ground_offset() + 2 * v.base_half_thickness(), 1});
+}
+
+SceneDraw::~SceneDraw() { glDeleteVertexArrays(1, &empty_vao_); }
+
+void SceneDraw::draw_items(const Program& p, const std::vector<DrawItem>& items, bool shadow_pass, bool base_only) {
+  const GLint u_model = p.uniform("u_model"), u_nm = p.uniform("u_normal_matrix");
+  const GLint u_albedo = p.uniform("u_albedo"), u_spec = p.uniform("u_specular"), u_shin = p.uniform("u_shininess");
+  for (const DrawItem& it : items) {
+    if ((it.shape == Shape::Base) != base_only) continue;
+    if (shadow_pass && it.shape == Shape::Base) continue;
+    set_uniform(u_model, it.model);
+    if (shadow_pass) {
+      shadow_mesh(it.shape).draw();
+      continue;
+    }
+    const Eigen::Matrix3f nm = it.model.topLeftCorner<3, 3>().inverse().transpose();
+    set_uniform(u_nm, nm);
+    const MaterialDef& m = kMaterials[static_cast<int>(it.material)];
+    set_uniform(u_albedo, linear(m.r, m.g, m.b));
+    set_uniform(u_spec, m.specular);
+    set_uniform(u_shin, m.shininess);
+    mesh(it.shape).draw();
+  }
+}
+
+void SceneDraw::draw(const std::vector<DrawItem>& items, const Camera& cam, int width, int height) {
+  glViewport(0, 0, width, height);
+  glClearDepth(1.0);
+  glClearStencil(0);
+  glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  const Eigen::Matrix4f vp = cam.projection(double(width) / height) * cam.view();
+  const Eigen::Vector3f eye = cam.eye().cast<float>(), up = cam.up().cast<float>();
+
+  // 1. ground, marking its pixels in the stencil buffer as a shadow receiver
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  glEnable(GL_STENCIL_TEST);
+  glStencilFunc(GL_ALWAYS, receivers_[0].stencil, 0xff);
+  glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+  grid_->use();
+  set_uniform(grid_->uniform("u_view_proj"), vp);
+  set_uniform(grid_->uniform("u_model"), Eigen::Matrix4f(Eigen::Matrix4f::Identity()));
+  set_uniform(grid_->uniform("u_normal_matrix"), Eigen::Matrix3f(Eigen::Matrix3f::Identity()));
+  {
+    const Eigen::Vector3d n = view_.ground_normal();
+    const Eigen::Vector3d c = view_.centre() + n * (view_.ground_offset() - n.dot(view_.centre()));
+    set_uniform(grid_->uniform("u_centre"), Eigen::Vector3f(c.cast<float>()));
+    set_uniform(grid_->uniform("u_axis_u"), Eigen::Vector3f(1, 0, 0));
+    set_uniform(grid_->uniform("u_axis_v"), Eigen::Vector3f(0, 1, 0));
+    set_uniform(grid_->uniform("u_minor"), 0.1f);
+    set_uniform(grid_->uniform("u_major"), 0.5f);
+    set_uniform(grid_->uniform("u_fade0"), float(1.6 * view_.extent()));
+    set_uniform(grid_->uniform("u_fade1"), float(3.6 * view_.extent()));
+    set_uniform(grid_->uniform("u_colour"), kGround);
+    set_uniform(grid_->uniform("u_sky_top"), kSkyTop);
+    set_uniform(grid_->uniform("u_sky_bottom"), kSkyBottom);
+    set_uniform(grid_->uniform("u_inv_height"), 1.0f / height);
+  }
+  ground_->draw();
+
+  // 2. base plate, the second receiver
+  solid_->use();
+  set_uniform(solid_->uniform("u_view_proj"), vp);
+  set_uniform(solid_->uniform("u_light"), light_);
+  set_uniform(solid_->uniform("u_eye"), eye);
+  set_uniform(solid_->uniform("u_up"), up);
+  if (receivers_.size() > 1) glStencilFunc(GL_ALWAYS, receivers_[1].stencil, 0xff);
+  draw_items(*solid_, items, false, true);
+
+  // 3. shadows: every part flattened onto each receiver along the light; each
+  //    receiver pixel darkened once (the stencil is incremented on the first hit).
+  //    Only the faces towards the light are needed: their projections cover the shadow.
+  shadow_->use();
+  set_uniform(shadow_->uniform("u_strength"), kShadowStrength);
+  glEnable(GL_BLEND);
+  glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ZERO);  // alpha: the edge flag
+  glDepthMask(GL_FALSE);
+  glDepthFunc(GL_LEQUAL);
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(-2.0f, -8.0f);
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  glStencilOp(GL_KEEP, GL_KEEP, GL_INCR);
+  for (const Receiver& r : receivers_) {
+    glStencilFunc(GL_EQUAL, r.stencil, 0xff);
+    set_uniform(shadow_->uniform("u_view_proj"), Eigen::Matrix4f(vp * planar_shadow(light_.cast<double>(), r.n, r.d)));
+    draw_items(*shadow_, items, true, false);
+  }
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  glDisable(GL_BLEND);
+  glDisable(GL_STENCIL_TEST);
+  glDepthMask(GL_TRUE);
+  glDepthFunc(GL_LESS);
+
+  // 4. solids
+  solid_->use();
+  draw_items(*solid_, items, false, false);
+
+  // 5. sky, at the far plane: shaded only where nothing else was drawn
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_FALSE);
+  sky_->use();
+  set_uniform(sky_->uniform("u_top"), kSkyTop);
+  set_uniform(sky_->uniform("u_bottom"), kSkyBottom);
+  glBindVertexArray(empty_vao_);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glDepthMask(GL_TRUE);
+  glDepthFunc(GL_LESS);
+  glBindVertexArray(0);
+}
+
+}  // namespace loopsim::render
