@@ -24,8 +24,9 @@ void ictm_first_order(const Model<N>& model, Data<N, S>& d, double ictm_rcond_mi
   d.rcond_chain_min = 1.0;
   for (int r = 0; r < N; ++r) {
     d.luN.compute(d.J[r]);
-    const double rc = static_cast<double>(d.luN.rcond());
-    if (rc < d.rcond_chain_min || !(rc == rc)) d.rcond_chain_min = rc;
+    double rc = static_cast<double>(d.luN.rcond());
+    if (!(rc == rc)) rc = 0.0;  // an exactly singular chain gives NaN
+    if (rc < d.rcond_chain_min) d.rcond_chain_min = rc;
     if (!(rc >= ictm_rcond_min)) {  // also catches NaN
       d.fell_back = true;
       ++d.fallbacks;

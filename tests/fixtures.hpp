@@ -21,6 +21,7 @@ PhiVector<N> random_closed_state(Simulator<N>& sim, std::mt19937& rng, double sp
   const Model<N>& m = sim.model();
   Data<N>& d = sim.data();
   std::uniform_real_distribution<double> u(-spread, spread);
+  for (int r = 0; r < N; ++r) d.indep[r] = m.chains[r].actuated;
   for (int attempt = 0; attempt < 100; ++attempt) {
     PhiVector<N> phi = sim.phi();
     JointVector<N> dq;
