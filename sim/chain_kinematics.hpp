@@ -25,21 +25,33 @@ struct ChainFrames {
   Vec3<S> o_P;                  // platform origin as carried by this chain
 };
 
+// R <- R * Rot(e_axis, q): only two columns change.
+template <class S>
+void rotate_about_local_axis(Mat3<S>& R, int axis, const S& q) {
+  using std::cos;
+  using std::sin;
+  const S c = cos(q), s = sin(q);
+  const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+  const Vec3<S> ca = R.col(a), cb = R.col(b);
+  R.col(a) = c * ca + s * cb;
+  R.col(b) = c * cb - s * ca;
+}
+
 template <class S, int N, class QVec>
 void chain_frames(const ChainModel<N>& c, const QVec& q, ChainFrames<S, N>& f) {
   Mat3<S> R = Mat3<S>::Identity();
   Vec3<S> p = Vec3<S>::Zero();
   for (int j = 0; j < N; ++j) {
     const JointModel& jm = c.joints[j];
-    const Mat3<S> Rj = R * jm.R0.template cast<S>();       // joint frame
-    const Vec3<S> pj = p + R * jm.t0.template cast<S>();
-    const Vec3<S> w = Rj * jm.axis.template cast<S>();
+    if (!jm.t0_zero) p += R * jm.t0.template cast<S>();  // joint frame origin
+    if (!jm.R0_identity) R = (R * jm.R0.template cast<S>()).eval();  // joint frame orientation
+    const Vec3<S> w = jm.axis_index >= 0 ? Vec3<S>(R.col(jm.axis_index) * S(jm.axis_sign))
+                                         : Vec3<S>(R * jm.axis.template cast<S>());
     if (jm.type == JointType::Revolute) {
-      R = Rj * axis_rotation<S>(jm.axis, S(q[j]));
-      p = pj;
+      if (jm.axis_index >= 0) rotate_about_local_axis<S>(R, jm.axis_index, S(q[j]) * S(jm.axis_sign));
+      else R = (R * axis_rotation<S>(jm.axis, S(q[j]))).eval();
     } else {
-      R = Rj;
-      p = pj + w * S(q[j]);
+      p += w * S(q[j]);
     }
     f.R[j] = R;
     f.p[j] = p;

@@ -10,6 +10,41 @@
 
 namespace loopsim {
 
+namespace detail {
+// Adds chain r's terms of eqs 13-14, using only its first NM joints: the rows
+// and columns of [rI*] past the last massive link are zero.
+template <int N, int NM>
+void add_chain_terms(const Model<N>& model, Data<N, double>& d, int r) {
+  Eigen::Matrix<double, NM, N> G;
+  Eigen::Matrix<double, NM, 1> g;
+  const int k = d.indep[r];
+  for (int j = 0; j < NM; ++j) {
+    if (j == k) {
+      G.row(j).setZero();
+      G(j, r) = 1.0;
+      g[j] = 0.0;
+    } else {
+      G.row(j) = d.G_ap.row(d.passive_index(r, j));
+      g[j] = d.Gd_p[d.passive_index(r, j)];
+    }
+  }
+  (void)model;
+  const Eigen::Matrix<double, NM, NM> M = d.M[r].template topLeftCorner<NM, NM>();
+  const Eigen::Matrix<double, NM, N> MG = M * G;
+  d.I_aa.noalias() += G.transpose() * MG;
+  const Eigen::Matrix<double, NM, 1> f = d.C[r].template head<NM>() + M * g;
+  d.C_a.noalias() += G.transpose() * f;
+}
+
+template <int N, int NM = 1>
+void add_chain_terms(const Model<N>& model, Data<N, double>& d, int r, int n_massive) {
+  if constexpr (NM <= N) {
+    if (n_massive == NM) add_chain_terms<N, NM>(model, d, r);
+    else add_chain_terms<N, NM + 1>(model, d, r, n_massive);
+  }
+}
+}  // namespace detail
+
 template <int N>
 void closed_chain_dynamics(const Model<N>& model, Data<N, double>& d) {
   using MatN = Eigen::Matrix<double, N, N>;
@@ -19,17 +54,7 @@ void closed_chain_dynamics(const Model<N>& model, Data<N, double>& d) {
   VecN f = d.C_u;
   f.noalias() += d.M_u * d.H_a;
   d.C_a.noalias() = d.G_au.transpose() * f;
-  MatN Gr;
-  VecN gr;
-  for (int r = 0; r < N; ++r) {
-    chain_rate_map(model, d, r, Gr);
-    chain_rate_bias(model, d, r, gr);
-    const MatN MGr = d.M[r] * Gr;
-    d.I_aa.noalias() += Gr.transpose() * MGr;
-    VecN fr = d.C[r];
-    fr.noalias() += d.M[r] * gr;
-    d.C_a.noalias() += Gr.transpose() * fr;
-  }
+  for (int r = 0; r < N; ++r) detail::add_chain_terms(model, d, r, model.chains[r].n_massive);
 }
 
 }  // namespace loopsim

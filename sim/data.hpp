@@ -9,10 +9,10 @@
 #include <array>
 
 #include <Eigen/Cholesky>
-#include <Eigen/LU>
 
 #include "sim/chain_kinematics.hpp"
 #include "sim/model.hpp"
+#include "sim/small_lu.hpp"
 
 namespace loopsim {
 
@@ -55,9 +55,9 @@ struct Data {
   // scratch of the loop-constraint methods
   MatP A;                                  // HOCM [A], or PCDM [df/dp]
   MatPN B;                                 // HOCM [B], or PCDM -[df/da]
-  Eigen::PartialPivLU<MatP> luA;
+  SmallLU<S, D::NP> luA;
   std::array<MatN, N> Jinv;                // ICTM [rG_u^phi] (eq 34)
-  Eigen::PartialPivLU<MatN> luN;
+  SmallLU<S, N> luN;
   MatN G_ua;                               // ICTM [G_u^a] (eq 37)
   MatPN G_up;                              // ICTM [G_u^p] (eq 37)
   VecN V_a;                                // ICTM V_a, V_p (eq 38)

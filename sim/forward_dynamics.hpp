@@ -44,7 +44,7 @@ void loop_constraints_first_order(const Model<N>& model, Data<N>& d, const Const
 // Stage 3: phi_dot = [G_a^phi] phi_a_dot (eq 48).
 template <int N>
 void dependent_rates(const Model<N>& model, Data<N>& d, const JointVector<N>& qd_a) {
-  const Eigen::Matrix<double, Dims<N>::NP, 1> qd_p = d.G_ap * qd_a;
+  const Eigen::Matrix<double, Dims<N>::NP, 1> qd_p = d.G_ap.lazyProduct(qd_a);
   for (int r = 0; r < N; ++r)
     for (int j = 0; j < N; ++j)
       d.phid[model.phi_index(r, j)] = j == d.indep[r] ? qd_a[r] : qd_p[d.passive_index(r, j)];

@@ -26,16 +26,16 @@ void hocm_first_order(const Model<N>& model, Data<N, S>& d) {
     }
   }
   d.luA.compute(d.A);
-  d.rcond_mech = static_cast<double>(d.luA.rcond());
-  d.G_ap.noalias() = d.luA.solve(d.B);  // eq 29
+  d.rcond_mech = d.luA.rcond();
+  d.G_ap = d.B;
+  d.luA.solve_in_place(d.G_ap);  // eq 29
   external_first_order(model, d);
 }
 
 template <int N, class S>
 void hocm_second_order(const Model<N>& model, Data<N, S>& d) {
-  typename Data<N, S>::VecP Q;
-  for (int r = 1; r < N; ++r) Q.template segment<N>((r - 1) * N) = d.H[r] - d.H[0];
-  d.Gd_p.noalias() = d.luA.solve(Q);  // eq 33
+  for (int r = 1; r < N; ++r) d.Gd_p.template segment<N>((r - 1) * N) = d.H[r] - d.H[0];  // Q
+  d.luA.solve_in_place(d.Gd_p);  // eq 33
   external_second_order(model, d);
 }
 

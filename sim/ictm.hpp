@@ -23,9 +23,7 @@ void ictm_first_order(const Model<N>& model, Data<N, S>& d, double ictm_rcond_mi
   d.fell_back = false;
   d.rcond_chain_min = 1.0;
   for (int r = 0; r < N; ++r) {
-    d.luN.compute(d.J[r]);
-    double rc = static_cast<double>(d.luN.rcond());
-    if (!(rc == rc)) rc = 0.0;  // an exactly singular chain gives NaN
+    const double rc = SmallLU<S, N>::invert(d.J[r], d.Jinv[r]);  // eq 34
     if (rc < d.rcond_chain_min) d.rcond_chain_min = rc;
     if (!(rc >= ictm_rcond_min)) {  // also catches NaN
       d.fell_back = true;
@@ -33,17 +31,14 @@ void ictm_first_order(const Model<N>& model, Data<N, S>& d, double ictm_rcond_mi
       hocm_first_order(model, d);
       return;
     }
-    d.Jinv[r] = d.luN.inverse();  // eq 34
     const int k = d.indep[r];
     for (int j = 0; j < N; ++j) {
       if (j == k) d.G_ua.row(r) = d.Jinv[r].row(j);
       else d.G_up.row(d.passive_index(r, j)) = d.Jinv[r].row(j);
     }
   }
-  d.luN.compute(d.G_ua);
-  d.rcond_mech = static_cast<double>(d.luN.rcond());
-  d.G_au = d.luN.inverse();             // eq 41
-  d.G_ap.noalias() = d.G_up * d.G_au;   // eq 45
+  d.rcond_mech = SmallLU<S, N>::invert(d.G_ua, d.G_au);  // eq 41
+  d.G_ap.noalias() = d.G_up.lazyProduct(d.G_au);   // eq 45
 }
 
 template <int N, class S>
@@ -61,7 +56,7 @@ void ictm_second_order(const Model<N>& model, Data<N, S>& d) {
     }
   }
   d.Gd_p = d.V_p;
-  d.Gd_p.noalias() -= d.G_ap * d.V_a;   // eq 46
+  d.Gd_p.noalias() -= d.G_ap.lazyProduct(d.V_a);   // eq 46
   d.H_a.noalias() = -(d.G_au * d.V_a);  // eq 41
 }
 

@@ -59,7 +59,8 @@ ClosureResult project_to_closure(const Model<N>& model, Data<N>& d, PhiVector<N>
       }
     }
     d.luA.compute(d.A);
-    const VecP dp = d.luA.solve(f);
+    VecP dp = f;
+    d.luA.solve_in_place(dp);
     for (int r = 0; r < N; ++r)
       for (int j = 0; j < N; ++j)
         if (j != d.indep[r]) phi[model.phi_index(r, j)] -= dp[d.passive_index(r, j)];

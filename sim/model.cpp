@@ -1,6 +1,7 @@
 #include "sim/model.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace loopsim {
 
@@ -20,6 +21,15 @@ Model<N> build_model(const MechanismDesc& desc) {
       c.joints[j].R0 = cd.joints[j].origin.R;
       c.joints[j].t0 = cd.joints[j].origin.p;
       c.joints[j].axis = cd.joints[j].axis;
+      JointModel& jm = c.joints[j];
+      jm.R0_identity = jm.R0 == Eigen::Matrix3d::Identity();
+      jm.t0_zero = jm.t0.isZero(0.0);
+      jm.axis_index = -1;
+      for (int a = 0; a < 3; ++a)
+        if (std::abs(std::abs(jm.axis[a]) - 1.0) == 0.0) {
+          jm.axis_index = a;
+          jm.axis_sign = jm.axis[a] > 0 ? 1.0 : -1.0;
+        }
     }
     c.R_end = cd.platform_frame.R;
     c.t_end = cd.platform_frame.p;

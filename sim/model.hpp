@@ -27,6 +27,11 @@ struct JointModel {
   Eigen::Matrix3d R0 = Eigen::Matrix3d::Identity();  // parent link -> joint frame rotation
   Eigen::Vector3d t0 = Eigen::Vector3d::Zero();      // parent link -> joint frame offset
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();   // unit axis in the joint frame
+  // derived, for the fast paths of chain_frames
+  bool R0_identity = true;
+  bool t0_zero = true;
+  int axis_index = 2;      // the axis is +-e_{axis_index}, or -1 for a general axis
+  double axis_sign = 1.0;
 };
 
 struct BodyModel {

@@ -54,7 +54,8 @@ void pcdm_first_order(const Model<N>& model, Data<N, double>& d, const PhiVec& p
   }
   d.luA.compute(d.A);
   d.rcond_mech = d.luA.rcond();
-  d.G_ap.noalias() = d.luA.solve(d.B);  // eq 18
+  d.G_ap = d.B;
+  d.luA.solve_in_place(d.G_ap);  // eq 18
   external_first_order(model, d);
 }
 
@@ -76,7 +77,8 @@ void pcdm_second_order(const Model<N>& model, Data<N, double>& d, const PhiVec& 
     const Eigen::Matrix<D2, N, 1> e = pcdm_detail::residual<D2, N>(f[r].R_P, f[r].o_P, f[0].R_P, f[0].o_P);
     for (int i = 0; i < N; ++i) f2[(r - 1) * N + i] = e[i].d.d;
   }
-  d.Gd_p.noalias() = -d.luA.solve(f2);  // eq 20
+  d.Gd_p = -f2;
+  d.luA.solve_in_place(d.Gd_p);  // eq 20
   external_second_order(model, d);
 }
 

@@ -29,7 +29,10 @@ class SimulationN final : public Simulation {
     open_chain_positions(m, d, sim_.phi());
     hocm_first_order(m, d);
     rep.rcond_A = d.rcond_mech;
-    for (int r = 0; r < N; ++r) rep.rcond_chain.push_back(d.luN.compute(d.J[r]).rcond());
+    for (int r = 0; r < N; ++r) {
+      d.luN.compute(d.J[r]);
+      rep.rcond_chain.push_back(d.luN.rcond());
+    }
     const long fb = d.fallbacks;
     ictm_first_order(m, d, 0.0);
     d.fallbacks = fb;

@@ -36,7 +36,10 @@ PhiVector<N> random_closed_state(Simulator<N>& sim, std::mt19937& rng, double sp
     hocm_first_order(m, d);
     if (d.rcond_mech < 1e-4) continue;
     bool chains_ok = true;
-    for (int r = 0; r < N; ++r) chains_ok = chains_ok && d.luN.compute(d.J[r]).rcond() > 1e-3;
+    for (int r = 0; r < N; ++r) {
+      d.luN.compute(d.J[r]);
+      chains_ok = chains_ok && d.luN.rcond() > 1e-3;
+    }
     if (chains_ok) return phi;
   }
   throw std::runtime_error("no random closed state found");

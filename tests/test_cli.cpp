@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -24,9 +25,10 @@ struct Result {
 };
 
 Result run(const std::string& args) {
-  const fs::path dir = fs::temp_directory_path() / "loopsim_cli";
+  static int counter = 0;
+  const fs::path dir = fs::temp_directory_path() / ("loopsim_cli_" + std::to_string(getpid()));
   fs::create_directories(dir);
-  const std::string err_file = (dir / "stderr.txt").string();
+  const std::string err_file = (dir / ("stderr" + std::to_string(counter++) + ".txt")).string();
   const std::string cmd = std::string(LOOPSIM_BIN) + " " + args + " 2>" + err_file;
   Result r;
   FILE* p = popen(cmd.c_str(), "r");
