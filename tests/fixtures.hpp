@@ -21,6 +21,7 @@ PhiVector<N> random_closed_state(Simulator<N>& sim, std::mt19937& rng, double sp
   const Model<N>& m = sim.model();
   Data<N>& d = sim.data();
   std::uniform_real_distribution<double> u(-spread, spread);
+  for (int r = 0; r < N; ++r) d.indep[r] = m.chains[r].actuated;
   for (int attempt = 0; attempt < 100; ++attempt) {
     PhiVector<N> phi = sim.phi();
     JointVector<N> dq;
@@ -35,7 +36,10 @@ PhiVector<N> random_closed_state(Simulator<N>& sim, std::mt19937& rng, double sp
     hocm_first_order(m, d);
     if (d.rcond_mech < 1e-4) continue;
     bool chains_ok = true;
-    for (int r = 0; r < N; ++r) chains_ok = chains_ok && d.luN.compute(d.J[r]).rcond() > 1e-3;
+    for (int r = 0; r < N; ++r) {
+      d.luN.compute(d.J[r]);
+      chains_ok = chains_ok && d.luN.rcond() > 1e-3;
+    }
     if (chains_ok) return phi;
   }
   throw std::runtime_error("no random closed state found");
