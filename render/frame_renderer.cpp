@@ -57,11 +57,15 @@ void FrameRenderer::make_targets() {
 }
 
 const std::uint8_t* FrameRenderer::render(const Snapshot& s, const OverlayFrame* overlay) {
+  view_.build(s, items_);
+  return render_items(items_, overlay);
+}
+
+const std::uint8_t* FrameRenderer::render_items(const std::vector<DrawItem>& items, const OverlayFrame* overlay) {
   ctx_.make_current();
   const int w = options_.width, h = options_.height;
-  view_.build(s, items_);
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo_);  // 0 without anti-aliasing
-  scene_->draw(items_, camera_, w, h);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo_);  // 0: OSMesa's own buffer
+  scene_->draw(items, camera_, w, h);
   if (options_.antialias == Antialias::Msaa4) {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);

@@ -49,6 +49,8 @@ class FrameRenderer {
   // Draws and waits for the rasteriser; the pixels (RGBA, bottom row first, not
   // yet anti-aliased with fxaa) stay valid until the next call.
   const std::uint8_t* render(const Snapshot& s, const OverlayFrame* overlay = nullptr);
+  // The same for a list of items made by view().build() (and possibly edited).
+  const std::uint8_t* render_items(const std::vector<DrawItem>& items, const OverlayFrame* overlay = nullptr);
   const std::uint8_t* pixels() const { return ctx_.pixels(); }
   // What finish_frame() needs besides the pixels: FXAA on or off, the overlay panels.
   bool post_fxaa() const { return options_.antialias == Antialias::Fxaa; }

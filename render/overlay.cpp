@@ -201,6 +201,7 @@ Overlay::Overlay(int width, int height, const MechanismView& view, const RenderS
     font_name_ = "ProggyClean (embedded)";
   }
   fonts_ = f;
+  scale_ = f.body_px / 14.0f;  // the layout follows the text size (14 px at 720 lines with DejaVu)
   if (!ImGui_ImplOpenGL3_Init("#version 330 core")) throw std::runtime_error("ImGui OpenGL3 backend: init failed");
 }
 

@@ -33,7 +33,7 @@ PlotHistory::PlotHistory(const Scene& scene, const std::vector<PlotSettings>& se
         p.title = "Loop-closure residual";
         p.unit = "m";
         p.log_axis = true;
-        p.series.push_back({"max gap", {}});
+        p.series.push_back({"gap", {}});
         break;
       case PlotQuantity::Energy:
         p.title = "Energy";

@@ -1,0 +1,244 @@
+// Visual regression tests: fixed states of both mechanisms rendered off-screen
+// and compared with the golden PNGs in tests/golden/.
+//
+// Tolerance (kThreshold, kMaxFraction): a pixel differs when one of its
+// channels differs by more than 24 of 255; an image matches when at most
+// 0.02% of its pixels differ (15 of 320x240). llvmpipe is deterministic, so on
+// the machine that made the goldens nothing differs. Measured when the
+// goldens were made (Mesa 22.3.6): Mesa's other rasteriser, softpipe
+// (GALLIUM_DRIVER=softpipe), differs from them in 7 (Stewart) and 3
+// (shoulder) pixels, which the bound admits; an actuator moved by 1 cm or a
+// base joint turned by 2 degrees changes ~1250 pixels, a changed joint colour
+// ~240, and one missing spherical joint (the smallest part) ~55: all at least
+// 3x the bound (the ComparisonFailsOn* tests).
+//
+// On a mismatch the actual frame and a difference image (differing pixels red)
+// are written to render_failures/ in the test's working directory and named in
+// the failure message. scripts/regen-goldens rewrites the goldens
+// (LOOPSIM_REGEN_GOLDENS=1); nothing else ever does.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <functional>
+
+#include "fixtures.hpp"
+#include "render/frame_renderer.hpp"
+#include "render/image.hpp"
+#include "sim/simulation.hpp"
+
+namespace loopsim::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Mesa's shader cache stays out of ~/.cache (scripts/test sets it too).
+const int kNoShaderCache = setenv("MESA_SHADER_CACHE_DISABLE", "true", 0);
+
+constexpr int kThreshold = 24;          // per channel, of 255
+constexpr double kMaxFraction = 2e-4;   // of all pixels
+constexpr int kWidth = 320, kHeight = 240;
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+// The scene with its actuated joints moved by `offset` from home (assembled by
+// continuation: a fixed state, no integration).
+struct State {
+  Scene scene;
+  std::unique_ptr<Simulation> sim;
+  Snapshot snap;
+};
+
+std::unique_ptr<State> state(const std::string& name, const std::vector<double>& offset) {
+  auto st = std::make_unique<State>();
+  st->scene = test::scene(name);
+  {
+    auto home = make_simulation(st->scene);
+    Snapshot s;
+    home->observe(s);
+    st->scene.initial.actuated_positions = s.q_a;
+    for (size_t i = 0; i < offset.size(); ++i) st->scene.initial.actuated_positions[i] += offset[i];
+  }
+  st->sim = make_simulation(st->scene);
+  st->sim->observe(st->snap);
+  return st;
+}
+
+const std::vector<double> kStewartPose = {0.04, -0.03, 0.05, -0.02, 0.03, -0.04};  // m
+const std::vector<double> kShoulderPose = {0.15, -0.10, 0.20};                       // rad
+
+// A camera pinned here, not taken from the scene files, so that editing a
+// scene's look does not touch the goldens.
+CameraSettings test_camera(bool planar) {
+  CameraSettings c;
+  if (planar) {
+    c.target = Eigen::Vector3d(0.0, 0.0, 0.0);
+    c.distance = 1.7;
+    c.azimuth_deg = 12.0;
+    c.elevation_deg = 10.0;
+  } else {
+    c.target = Eigen::Vector3d(0.0, 0.0, 0.5);
+    c.distance = 3.4;
+    c.azimuth_deg = -55.0;
+    c.elevation_deg = 20.0;
+  }
+  c.fov_deg = 40.0;
+  return c;
+}
+
+std::unique_ptr<FrameRenderer> renderer(const State& st, int w, int h, bool overlay, const RenderSettings& rs = {}) {
+  FrameOptions o;
+  o.width = w;
+  o.height = h;
+  o.overlay = overlay;
+  o.font = OverlayFont::Embedded;  // no dependence on installed fonts
+  const MechanismView probe(st.sim->scene().mechanism);
+  return std::make_unique<FrameRenderer>(st.sim->scene().mechanism, rs,
+                                         make_camera(probe, test_camera(probe.planar())), o);
+}
+
+Image frame(FrameRenderer& r, const Snapshot& s, const std::function<void(std::vector<DrawItem>&)>& edit = {}) {
+  std::vector<DrawItem> items;
+  r.view().build(s, items);
+  if (edit) edit(items);
+  r.render_items(items);
+  return r.image();
+}
+
+std::string golden_path(const std::string& name) { return std::string(LOOPSIM_GOLDEN_DIR) + "/" + name + ".png"; }
+bool regenerating() { return std::getenv("LOOPSIM_REGEN_GOLDENS") != nullptr; }
+
+// Compares with the golden; writes actual and diff images on a mismatch.
+::testing::AssertionResult matches_golden(const std::string& name, const Image& actual) {
+  if (regenerating()) {
+    write_png(golden_path(name), actual);
+    return ::testing::AssertionSuccess() << "regenerated " << golden_path(name);
+  }
+  const Image golden = read_png(golden_path(name));
+  const ImageDiff d = compare_images(golden, actual, kThreshold);
+  std::printf("%s: %ld pixels differ by more than %d (%.4f%%, bound %.4f%%), largest difference %d\n", name.c_str(),
+              d.differing, kThreshold, 100.0 * d.fraction, 100.0 * kMaxFraction, d.max_delta);
+  if (d.same_size && d.fraction <= kMaxFraction) return ::testing::AssertionSuccess();
+  fs::create_directories("render_failures");
+  const std::string a = fs::absolute("render_failures/" + name + "_actual.png").string();
+  const std::string f = fs::absolute("render_failures/" + name + "_diff.png").string();
+  write_png(a, actual);
+  if (d.same_size) write_png(f, d.diff);
+  return ::testing::AssertionFailure() << name << ": " << d.differing << " pixels (" << 100.0 * d.fraction
+                                       << "%) differ by more than " << kThreshold << " (bound " << 100.0 * kMaxFraction
+                                       << "%), largest difference " << d.max_delta << "; actual: " << a
+                                       << ", difference: " << f;
+}
+
+// How far an image is from the golden (for the must-fail tests).
+ImageDiff against_golden(const std::string& name, const Image& actual) {
+  return compare_images(read_png(golden_path(name)), actual, kThreshold);
+}
+
+// ---------------------------------------------------------------------------
+
+TEST(RenderGolden, StewartPlatformMatchesGolden) {
+  auto st = state(test::stewart, kStewartPose);
+  auto r = renderer(*st, kWidth, kHeight, false);
+  EXPECT_TRUE(matches_golden("stewart", frame(*r, st->snap)));
+}
+
+TEST(RenderGolden, PlanarShoulderMatchesGolden) {
+  auto st = state(test::shoulder, kShoulderPose);
+  auto r = renderer(*st, kWidth, kHeight, false);
+  EXPECT_TRUE(matches_golden("shoulder", frame(*r, st->snap)));
+}
+
+// The overlay with fixed plot data and a fixed status line (no timings).
+TEST(RenderGolden, OverlayPlotsMatchGolden) {
+  auto st = state(test::stewart, kStewartPose);
+  RenderSettings rs;
+  for (PlotQuantity q : {PlotQuantity::Effort, PlotQuantity::Closure})
+    rs.plots.push_back({q, PlotCorner::TopRight, 2.0});
+  auto r = renderer(*st, 960, 540, true, rs);
+  PlotHistory history(st->sim->scene(), rs.plots);
+  Snapshot s = st->snap;
+  for (int k = 0; k <= 90; ++k) {
+    s.t = k / 30.0;
+    for (size_t i = 0; i < s.tau_a.size(); ++i) s.tau_a[i] = 40.0 * std::sin(2.0 * s.t + i) + 10.0 * i;
+    s.closure_pos = 1e-14 * (1.0 + 0.5 * std::sin(7.0 * s.t));
+    history.record(s);
+  }
+  OverlayFrame ov;
+  ov.title = "stewart-track  -  stewart-platform";
+  ov.status = "t = 3.000 s   ictm / rk4   dt = 1 ms   12345 ns/step";
+  ov.plots = &history;
+  r->render(st->snap, &ov);
+  EXPECT_TRUE(matches_golden("stewart_overlay", r->image()));
+}
+
+TEST(RenderGolden, SameStateGivesIdenticalPixels) {
+  auto st = state(test::stewart, kStewartPose);
+  auto other = state(test::stewart, {0.0, 0.02, 0.0, 0.0, -0.02, 0.0});
+  auto r = renderer(*st, kWidth, kHeight, false);
+  const Image a = frame(*r, st->snap);
+  const Image b = frame(*r, other->snap);  // something else in between
+  const Image c = frame(*r, st->snap);
+  ASSERT_EQ(a.rgb.size(), c.rgb.size());
+  EXPECT_EQ(0, std::memcmp(a.rgb.data(), c.rgb.data(), a.rgb.size()));
+  EXPECT_NE(0, std::memcmp(a.rgb.data(), b.rgb.data(), a.rgb.size()));
+}
+
+// The comparison can fail: these must not match the goldens.
+
+TEST(RenderGolden, ComparisonFailsOnActuatorMovedOneCentimetre) {
+  if (regenerating()) GTEST_SKIP() << "regenerating goldens";
+  std::vector<double> moved = kStewartPose;
+  moved[0] += 0.01;
+  auto st = state(test::stewart, moved);
+  auto r = renderer(*st, kWidth, kHeight, false);
+  const ImageDiff d = against_golden("stewart", frame(*r, st->snap));
+  std::printf("%ld pixels differ (%.4f%%)\n", d.differing, 100.0 * d.fraction);
+  EXPECT_GT(d.fraction, 2 * kMaxFraction) << d.differing << " pixels differ";
+}
+
+TEST(RenderGolden, ComparisonFailsOnActuatedJointTurnedTwoDegrees) {
+  if (regenerating()) GTEST_SKIP() << "regenerating goldens";
+  std::vector<double> moved = kShoulderPose;
+  moved[0] += 2.0 * kDeg;
+  auto st = state(test::shoulder, moved);
+  auto r = renderer(*st, kWidth, kHeight, false);
+  const ImageDiff d = against_golden("shoulder", frame(*r, st->snap));
+  std::printf("%ld pixels differ (%.4f%%)\n", d.differing, 100.0 * d.fraction);
+  EXPECT_GT(d.fraction, 2 * kMaxFraction) << d.differing << " pixels differ";
+}
+
+TEST(RenderGolden, ComparisonFailsOnMissingJoint) {
+  if (regenerating()) GTEST_SKIP() << "regenerating goldens";
+  auto st = state(test::stewart, kStewartPose);
+  auto r = renderer(*st, kWidth, kHeight, false);
+  const Image im = frame(*r, st->snap, [](std::vector<DrawItem>& items) {
+    for (auto it = items.begin(); it != items.end(); ++it)
+      if (it->shape == Shape::Sphere) {  // the first spherical joint
+        items.erase(it);
+        return;
+      }
+  });
+  const ImageDiff d = against_golden("stewart", im);
+  std::printf("%ld pixels differ (%.4f%%)\n", d.differing, 100.0 * d.fraction);
+  EXPECT_GT(d.fraction, 2 * kMaxFraction) << d.differing << " pixels differ";
+}
+
+TEST(RenderGolden, ComparisonFailsOnChangedColour) {
+  if (regenerating()) GTEST_SKIP() << "regenerating goldens";
+  auto st = state(test::stewart, kStewartPose);
+  auto r = renderer(*st, kWidth, kHeight, false);
+  const Image im = frame(*r, st->snap, [](std::vector<DrawItem>& items) {
+    for (DrawItem& it : items)
+      if (it.material == Material::Actuated) {  // the first actuator collar drawn as a passive joint
+        it.material = Material::Joint;
+        return;
+      }
+  });
+  const ImageDiff d = against_golden("stewart", im);
+  std::printf("%ld pixels differ (%.4f%%)\n", d.differing, 100.0 * d.fraction);
+  EXPECT_GT(d.fraction, 2 * kMaxFraction) << d.differing << " pixels differ";
+}
+
+}  // namespace
+}  // namespace loopsim::render

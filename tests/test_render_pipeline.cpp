@@ -1,0 +1,343 @@
+// The render pipeline around the pixels: the geometry a mechanism is drawn
+// with, the frame writer (order, completeness, failures), and `loopsim render`
+// (frame times independent of dt, the CSV, Ctrl-C, video, bad input).
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "fixtures.hpp"
+#include "render/frame_writer.hpp"
+#include "render/image.hpp"
+#include "render/mechanism_view.hpp"
+#include "render/video.hpp"
+#include "sim/simulation.hpp"
+
+namespace loopsim::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+const int kNoShaderCache = setenv("MESA_SHADER_CACHE_DISABLE", "true", 0);
+constexpr double kGeomTol = 1e-9;  // m
+
+Snapshot home_snapshot(const Scene& scene) {
+  auto sim = make_simulation(scene);
+  Snapshot s;
+  sim->observe(s);
+  return s;
+}
+
+double length(const DrawItem& it) { return it.model.col(2).head<3>().cast<double>().norm(); }
+Eigen::Vector3d start(const DrawItem& it) { return it.model.col(3).head<3>().cast<double>(); }
+
+// [SECTION] geometry ---------------------------------------------------------------
+
+TEST(MechanismView, StewartLegsHaveTheirRealLengthsAndRadii) {
+  const Scene scene = test::scene(test::stewart);
+  const MechanismView view(scene.mechanism);
+  std::vector<DrawItem> items;
+  view.build(home_snapshot(scene), items);
+  int lower = 0, upper = 0;
+  for (const DrawItem& it : items) {
+    if (it.shape != Shape::Cylinder || (it.material != Material::Link && it.material != Material::Rod)) continue;
+    EXPECT_NEAR(length(it), 0.70, 1e-6);
+    const double r = it.model.col(0).head<3>().cast<double>().norm();
+    if (it.material == Material::Link) {
+      EXPECT_NEAR(r, 0.03, 1e-6);  // lower cylinder: sqrt(2 * 0.000675 / 1.5)
+      ++lower;
+    } else {
+      EXPECT_NEAR(r, 0.02, 1e-6);  // piston rod: sqrt(2 * 0.0001 / 0.5)
+      ++upper;
+    }
+  }
+  EXPECT_EQ(lower, 6);
+  EXPECT_EQ(upper, 6);
+}
+
+TEST(MechanismView, ShoulderLinksJoinConsecutiveJoints) {
+  const Scene scene = test::scene(test::shoulder);
+  const MechanismView view(scene.mechanism);
+  const Snapshot s = home_snapshot(scene);
+  std::vector<DrawItem> items;
+  view.build(s, items);
+  int links = 0;
+  for (const DrawItem& it : items) {
+    if (it.shape != Shape::Cylinder || it.material != Material::Link) continue;
+    EXPECT_NEAR(length(it), 0.30, 1e-6);
+    const Eigen::Vector3d a = start(it), b = a + it.model.col(2).head<3>().cast<double>();
+    bool joined = false;  // from joint j to joint j + 1 of one chain
+    for (int r = 0; r < 3; ++r)
+      for (int j = 0; j < 2; ++j)
+        joined = joined || ((a - s.joints[3 * r + j].p).norm() < 1e-6 && (b - s.joints[3 * r + j + 1].p).norm() < 1e-6);
+    EXPECT_TRUE(joined) << a.transpose() << " -> " << b.transpose();
+    ++links;
+  }
+  EXPECT_EQ(links, 6);
+}
+
+TEST(MechanismView, JointKindsAreRecognised) {
+  auto count = [](const MechanismView& v, JointKind k, bool actuated) {
+    int n = 0;
+    for (const JointSymbol& s : v.joints()) n += (s.kind == k && s.actuated == actuated) ? 1 : 0;
+    return n;
+  };
+  const MechanismView stewart(test::scene(test::stewart).mechanism);
+  EXPECT_EQ(count(stewart, JointKind::Universal, false), 6);
+  EXPECT_EQ(count(stewart, JointKind::Prismatic, true), 6);
+  EXPECT_EQ(count(stewart, JointKind::Spherical, false), 6);
+  EXPECT_EQ(stewart.joints().size(), 18u);
+  const MechanismView shoulder(test::scene(test::shoulder).mechanism);
+  EXPECT_EQ(count(shoulder, JointKind::Revolute, true), 3);
+  EXPECT_EQ(count(shoulder, JointKind::Revolute, false), 6);
+  EXPECT_EQ(shoulder.joints().size(), 9u);
+}
+
+TEST(MechanismView, PlatformPlatePassesThroughTheChainEnds) {
+  for (const char* name : {test::stewart, test::shoulder}) {
+    const Scene scene = test::scene(name);
+    const MechanismView view(scene.mechanism);
+    const Snapshot s = home_snapshot(scene);
+    std::vector<DrawItem> items;
+    view.build(s, items);
+    ASSERT_EQ(items[0].shape, Shape::Platform);
+    const Eigen::Matrix4d M = items[0].model.cast<double>();
+    for (const Eigen::Vector3d& e : s.chain_ends) {
+      const Eigen::Vector3d local = M.topLeftCorner<3, 3>().inverse() * (e - M.topRightCorner<3, 1>());
+      EXPECT_NEAR(local.z(), 0.0, 1e-5) << name;  // in the plate's mid-plane
+    }
+  }
+}
+
+// [SECTION] frame writer -----------------------------------------------------------
+
+std::shared_ptr<Frame> solid_frame(FramePool& pool, long index, std::uint8_t value) {
+  auto f = pool.acquire(64, 48);
+  f->index = index;
+  std::fill(f->rgba.begin(), f->rgba.end(), value);
+  return f;
+}
+
+TEST(FrameWriter, WritesEveryFrameCompleteAndInOrder) {
+  const fs::path dir = fs::temp_directory_path() / "loopsim_frame_writer";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  FramePool pool;
+  {
+    FrameWriter w(dir.string(), nullptr, 3, 2);
+    for (long k = 0; k < 12; ++k) w.push(solid_frame(pool, k, static_cast<std::uint8_t>(10 * k)));
+    w.finish();
+    EXPECT_EQ(w.written(), 12);
+  }
+  for (long k = 0; k < 12; ++k) {
+    const Image im = read_png((dir / FrameWriter::file_name(k)).string());
+    ASSERT_EQ(im.width, 64);
+    EXPECT_EQ(im.rgb[0], 10 * k);
+  }
+  for (const auto& e : fs::directory_iterator(dir)) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+}
+
+TEST(FrameWriter, ReportsAFailedWrite) {
+  FramePool pool;
+  FrameWriter w("/nonexistent/loopsim", nullptr, 2, 2);
+  EXPECT_THROW(
+      {
+        for (long k = 0; k < 50; ++k) w.push(solid_frame(pool, k, 0));
+        w.finish();
+      },
+      std::runtime_error);
+}
+
+// [SECTION] loopsim render -----------------------------------------------------------
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Starts loopsim with `args`, stdout and stderr to files in `dir`.
+pid_t spawn(const std::vector<std::string>& args, const fs::path& dir, const char* path_env = nullptr) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int out = open((dir / "stdout.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err = open((dir / "stderr.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(out, 1);
+    dup2(err, 2);
+    if (path_env) setenv("PATH", path_env, 1);
+    std::vector<char*> argv{const_cast<char*>(LOOPSIM_BIN)};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(LOOPSIM_BIN, argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+Result wait_for(pid_t pid, const fs::path& dir) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = slurp(dir / "stdout.txt");
+  r.err = slurp(dir / "stderr.txt");
+  return r;
+}
+
+class RenderCli : public ::testing::Test {
+ protected:
+  fs::path dir;
+  void SetUp() override {
+    dir = fs::temp_directory_path() /
+          ("loopsim_render_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  Result run(std::vector<std::string> args, const char* path_env = nullptr) {
+    return wait_for(spawn(args, dir, path_env), dir);
+  }
+  std::vector<double> csv_times(const fs::path& csv) {
+    std::ifstream in(csv);
+    std::string line;
+    std::getline(in, line);
+    std::vector<double> t;
+    while (std::getline(in, line)) t.push_back(std::stod(line.substr(0, line.find(','))));
+    return t;
+  }
+  int frames_in(const fs::path& d) {
+    int n = 0;
+    while (fs::exists(d / FrameWriter::file_name(n))) ++n;
+    return n;
+  }
+};
+
+TEST_F(RenderCli, FramesEveryOneOverFpsOfSimulatedTimeWhateverTheStep) {
+  for (const char* dt : {"0.001", "0.0005"}) {
+    const fs::path out = dir / (std::string("dt") + dt);
+    const Result r = run({"render", test::scene_path(test::stewart), "--out", out.string(), "--size", "160x120",
+                          "--fps", "10", "--duration", "0.5", "--dt", dt});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err, "") << "no progress bar when stderr is not a terminal";
+    EXPECT_NE(r.out.find("6 frames 160x120"), std::string::npos) << r.out;
+    EXPECT_EQ(frames_in(out), 6);
+    EXPECT_FALSE(fs::exists(out / FrameWriter::file_name(6)));
+    const std::vector<double> t = csv_times(out / "trajectory.csv");
+    ASSERT_EQ(t.size(), 6u);
+    for (size_t k = 0; k < t.size(); ++k) EXPECT_NEAR(t[k], 0.1 * k, 1e-9);
+    const Image im = read_png((out / FrameWriter::file_name(5)).string());
+    EXPECT_EQ(im.width, 160);
+    EXPECT_EQ(im.height, 120);
+  }
+  // a frame rate the step does not divide: each frame at the step nearest to k / fps
+  const Result r = run({"render", test::scene_path(test::shoulder), "--out", (dir / "fps7").string(), "--size",
+                        "160x120", "--fps", "7", "--duration", "1", "--no-png"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::vector<double> t = csv_times(dir / "fps7" / "trajectory.csv");
+  ASSERT_EQ(t.size(), 8u);
+  for (size_t k = 0; k < t.size(); ++k) EXPECT_NEAR(t[k], k / 7.0, 0.5e-3 + 1e-12);
+  EXPECT_EQ(frames_in(dir / "fps7"), 0);
+}
+
+TEST_F(RenderCli, CtrlCLeavesEveryFinishedFrameValidAndInOrder) {
+  const fs::path out = dir / "frames";
+  const pid_t pid = spawn({"render", test::scene_path(test::stewart), "--out", out.string(), "--size", "320x240",
+                           "--duration", "5"},
+                          dir);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!fs::exists(out / FrameWriter::file_name(3)) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(fs::exists(out / FrameWriter::file_name(3)));
+  kill(pid, SIGINT);
+  const Result r = wait_for(pid, dir);
+  EXPECT_EQ(r.code, 130) << r.out << r.err;
+  EXPECT_NE(r.out.find("interrupted after"), std::string::npos) << r.out;
+  const int n = frames_in(out);
+  EXPECT_GE(n, 4);
+  EXPECT_LT(n, 301);
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(out)) {
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+    if (e.path().extension() == ".png") ++files;
+  }
+  EXPECT_EQ(files, n) << "no gaps";
+  for (int k = 0; k < n; ++k) EXPECT_EQ(read_png((out / FrameWriter::file_name(k)).string()).width, 320);
+  EXPECT_EQ(csv_times(out / "trajectory.csv").size(), static_cast<size_t>(n));
+}
+
+TEST_F(RenderCli, VideoIsH264InMp4) {
+  if (find_ffmpeg().empty()) GTEST_SKIP() << "ffmpeg is not on PATH";
+  const fs::path mp4 = dir / "v.mp4";
+  const Result r = run({"render", test::scene_path(test::shoulder), "--out", (dir / "f").string(), "--size", "161x121",
+                        "--fps", "10", "--duration", "0.3", "--video", mp4.string(), "--no-png"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_TRUE(fs::exists(mp4));
+  EXPECT_EQ(frames_in(dir / "f"), 0);
+  const std::string probe = "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+                            "stream=codec_name,pix_fmt,nb_read_frames,width -of csv=p=0 " + mp4.string() + " > " +
+                            (dir / "probe.txt").string();
+  ASSERT_EQ(std::system(probe.c_str()), 0);
+  EXPECT_EQ(slurp(dir / "probe.txt"), "h264,162,yuv420p,4\n");  // odd sizes padded to even
+}
+
+TEST_F(RenderCli, SaysSoWhenFfmpegIsMissing) {
+  const Result r = run({"render", test::scene_path(test::shoulder), "--out", (dir / "f").string(), "--size", "160x120",
+                        "--fps", "10", "--duration", "0.1", "--video", (dir / "v.mp4").string()},
+                       "/nonexistent");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("ffmpeg is not on PATH"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "v.mp4"));
+  EXPECT_EQ(frames_in(dir / "f"), 2) << "the PNG frames are still written";
+}
+
+TEST_F(RenderCli, BadInputIsExitCodeTwo) {
+  const std::string scene = test::scene_path(test::shoulder), out = (dir / "f").string();
+  for (const std::vector<std::string>& extra :
+       {std::vector<std::string>{"--size", "10x10"}, {"--size", "640"}, {"--camera", "10,20"}, {"--camera", "0,95,2"},
+        {"--fps", "0"}, {"--aa", "ssaa"}, {"--threads", "0"}}) {
+    std::vector<std::string> args{"render", scene, "--out", out};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const Result r = run(args);
+    EXPECT_EQ(r.code, 2) << extra[0] << " " << extra[1] << ": " << r.err;
+    EXPECT_NE(r.err.find(extra[0]), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(run({"render", scene}).code, 2) << "--out is required";
+}
+
+TEST_F(RenderCli, SceneRenderSectionIsReadStrictly) {
+  std::ifstream in(test::scene_path(test::shoulder));
+  nlohmann::json j = nlohmann::json::parse(in);
+  j["mechanism"] = std::string(LOOPSIM_ASSETS) + "/mechanisms/planar_shoulder.json";
+  j["render"]["camera"]["zoom"] = 2;
+  const fs::path f = dir / "bad.json";
+  std::ofstream(f) << j.dump(2);
+  const Result r = run({"render", f.string(), "--out", (dir / "f").string()});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("render.camera.zoom"), std::string::npos) << r.err;
+  j["render"]["camera"].erase("zoom");
+  j["render"]["plots"][0]["quantity"] = "torque";
+  std::ofstream(f) << j.dump(2);
+  const Result q = run({"render", f.string(), "--out", (dir / "f").string()});
+  EXPECT_EQ(q.code, 2);
+  EXPECT_NE(q.err.find("unknown plot quantity 'torque'"), std::string::npos) << q.err;
+}
+
+}  // namespace
+}  // namespace loopsim::render
