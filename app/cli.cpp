@@ -79,6 +79,7 @@ SolverFlags read_solver_flags(Args& a) {
   a.value("--dt", f.dt);
   a.value("--duration", f.duration);
   a.value("--projection", f.projection);
+  a.value("--independent", f.independent);
   return f;
 }
 
@@ -96,6 +97,11 @@ void apply_solver_flags(const SolverFlags& f, Scene& s) {
     if (!(s.duration > 0)) throw InputError("--duration: must be positive, got '" + f.duration + "'");
   }
   if (!f.projection.empty()) s.solver.projection = parse_on_off("--projection", f.projection);
+  if (!f.independent.empty()) {
+    if (f.independent != "adaptive" && f.independent != "actuated")
+      throw InputError("--independent: expected adaptive or actuated, got '" + f.independent + "'");
+    s.solver.adaptive_partition = f.independent == "adaptive";
+  }
 }
 
 }  // namespace loopsim::cli

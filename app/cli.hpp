@@ -30,7 +30,7 @@ bool parse_on_off(const std::string& flag, const std::string& v);
 // --method, --integrator, --dt, --duration, --projection: read before the
 // scene is loaded, applied after, so that flags override the scene.
 struct SolverFlags {
-  std::string method, integrator, dt, duration, projection;
+  std::string method, integrator, dt, duration, projection, independent;
 };
 SolverFlags read_solver_flags(Args& a);
 void apply_solver_flags(const SolverFlags& f, Scene& s);

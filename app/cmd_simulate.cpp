@@ -28,6 +28,8 @@ const char* kHelp =
     "  --duration SECONDS               simulated time (default: the scene's)\n"
     "  --projection on|off              put the dependent joints back on the loop-closure\n"
     "                                   manifold after each step (off: the paper's scheme)\n"
+    "  --independent adaptive|actuated  independent joints: leave the actuated joints near\n"
+    "                                   their singularities (default), or keep them (the paper)\n"
     "  --out FILE.csv                   trajectory output (default: <scene name>.csv)\n"
     "  --every N                        write every N-th step (default 1; t = 0 always)\n"
     "\n"

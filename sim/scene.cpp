@@ -102,6 +102,11 @@ SolverSettings read_solver(JsonObject o) {
     o.fail("integrator", "unknown integrator '" + o.string("integrator") + "' (euler, symplectic-euler, rk4)");
   if (o.has("dt")) s.dt = o.positive("dt");
   s.projection = o.boolean("projection", s.projection);
+  if (o.has("independent_joints")) {
+    const std::string v = o.string("independent_joints");
+    if (v != "adaptive" && v != "actuated") o.fail("independent_joints", "expected \"adaptive\" or \"actuated\", got '" + v + "'");
+    s.adaptive_partition = v == "adaptive";
+  }
   if (o.has("ictm_rcond_min")) s.ictm_rcond_min = o.positive("ictm_rcond_min");
   if (o.has("singular_rcond_min")) s.singular_rcond_min = o.positive("singular_rcond_min");
   o.finish();

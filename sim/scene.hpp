@@ -23,6 +23,7 @@ struct SolverSettings {
   Integrator integrator = Integrator::Rk4;
   double dt = 1e-3;
   bool projection = true;
+  bool adaptive_partition = true;  // independent joints may leave the actuated ones (partition.hpp)
   double ictm_rcond_min = 1e-6;
   double singular_rcond_min = 1e-10;
 };

@@ -202,6 +202,7 @@ void Simulator<N>::derivative(const PhiVector<N>& phi, const JointVector<N>& qd,
 
 template <int N>
 void Simulator<N>::update_partition() {
+  if (!scene_.solver.adaptive_partition) return;
   if (!independent_is_actuated()) {
     // back to the actuated joints as soon as they are well conditioned again
     const std::array<int, N> current = data_.indep;

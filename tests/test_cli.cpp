@@ -198,3 +198,38 @@ TEST_F(Cli, BadFlags) {
 
 }  // namespace
 }  // namespace loopsim
+
+namespace loopsim {
+namespace {
+
+// With the paper's fixed choice (independent = actuated joints) shoulder-coast
+// runs into the direct-kinematic singularity near t = 3.98 s: the run must
+// stop there with the time and the condition number, keeping the rows so far.
+TEST_F(Cli, SingularMechanismStopsWithTimeAndConditionAndKeepsOutput) {
+  auto j = read("scenes/shoulder-coast.json");
+  j["solver"]["singular_rcond_min"] = 1e-4;
+  const std::string f = write_json("scenes/singular.json", j);
+  const std::string out = (dir / "singular.csv").string();
+  const Result r = run("simulate " + f + " --method hocm --independent actuated --out " + out);
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("t = 3.9"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("condition number"), std::string::npos) << r.err;
+  std::ifstream in(out);
+  std::string header, line, last;
+  std::getline(in, header);
+  int rows = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    last = line;
+  }
+  EXPECT_GT(rows, 3900);
+  EXPECT_LT(rows, 4000);
+  EXPECT_EQ(std::count(last.begin(), last.end(), ','), std::count(header.begin(), header.end(), ',')) << "complete rows";
+  // the adaptive default passes the same configuration
+  const Result ok = run("simulate " + f + " --method hocm --out " + out);
+  EXPECT_EQ(ok.code, 0) << ok.err;
+}
+
+}  // namespace
+}  // namespace loopsim
