@@ -26,6 +26,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -280,12 +281,20 @@ TEST(OdeWorld, UpperLegTurnedAboutItsAxisViolatesOnlyTheSlidersOrientation) {
 
 // --- scene section and command line --------------------------------------------------
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("loopsim_ode_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+// A scratch folder, per process (test runs of several build trees may share
+// /tmp), removed afterwards.
+struct TempDir {
+  fs::path path;
+  explicit TempDir(const std::string& name)
+      : path(fs::temp_directory_path() / ("loopsim_ode_" + name + "_" + std::to_string(getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
 
 std::string scene_with_ode(const fs::path& dir, const std::string& ode_section) {
   std::ifstream in(test::scene_path("stewart-track"));
@@ -300,7 +309,8 @@ std::string scene_with_ode(const fs::path& dir, const std::string& ode_section) 
 }
 
 TEST(OdeSettings, SceneSectionSetsEverySetting) {
-  const fs::path dir = temp_dir("settings");
+  const TempDir tmp("settings");
+  const fs::path& dir = tmp.path;
   const Scene s = load_scene(scene_with_ode(
       dir, R"({"stepper": "quick", "iterations": 30, "erp": 0.5, "cfm": 1e-9, "dt": 5e-4, "drive": "replay"})"));
   EXPECT_EQ(s.ode.stepper, OdeStepper::Quick);
@@ -317,7 +327,8 @@ TEST(OdeSettings, SceneSectionSetsEverySetting) {
 }
 
 TEST(OdeSettings, BadSectionIsAnInputErrorNamingTheField) {
-  const fs::path dir = temp_dir("bad_settings");
+  const TempDir tmp("bad_settings");
+  const fs::path& dir = tmp.path;
   for (const char* bad : {R"({"steper": "quick"})", R"({"stepper": "fast"})", R"({"erp": 1.5})", R"({"cfm": -1})",
                           R"({"iterations": 2.5})", R"({"dt": 0})", R"({"drive": "open"})"}) {
     try {
@@ -360,7 +371,8 @@ std::vector<std::string> cells(const std::string& line) {
 }
 
 TEST(OdeCli, CompareOdeAddsColumnsAndLeavesTheMinimalModelsUntouched) {
-  const fs::path dir = temp_dir("cli");
+  const TempDir tmp("cli");
+  const fs::path& dir = tmp.path;
   const std::string scene = test::scene_path("stewart-track");
   // --every 5: with the ODE world both are observed at every step, rows or not
   const CliRun plain = run("simulate " + scene + " --duration 0.02 --every 5 --out " + (dir / "plain.csv").string());
@@ -390,8 +402,9 @@ TEST(OdeCli, CompareOdeAddsColumnsAndLeavesTheMinimalModelsUntouched) {
 }
 
 TEST(OdeCli, OdeOptionsAreChecked) {
-  const std::string scene = test::scene_path("stewart-track") + " --duration 0.01 --out " +
-                            (temp_dir("cli_bad") / "x.csv").string();
+  const TempDir tmp("cli_options");
+  const std::string scene =
+      test::scene_path("stewart-track") + " --duration 0.01 --out " + (tmp.path / "x.csv").string();
   EXPECT_EQ(run("simulate " + scene + " --ode-erp 0.5").code, 2);  // without --compare-ode
   EXPECT_EQ(run("simulate " + scene + " --compare-ode --ode-stepper fast").code, 2);
   EXPECT_EQ(run("simulate " + scene + " --compare-ode --ode-dt 3e-4").code, 2);
