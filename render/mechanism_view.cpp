@@ -234,10 +234,11 @@ void MechanismView::build(const Snapshot& s, std::vector<DrawItem>& out) const {
       const Eigen::Vector3d c(a.x(), a.y(), 0.5 * (back + front));
       out.push_back({Shape::Box, Material::Base,
                      box_frame(c, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), 3.4 * r, 3.4 * r,
-                               0.5 * (front - back))});
+                               0.5 * (front - back)),
+                     true});
     }
   } else {
-    out.push_back({Shape::Base, Material::Base, base_model_});
+    out.push_back({Shape::Base, Material::Base, base_model_, true});
     const double top = ground_d_ + 2 * base_h_;
     for (size_t r = 0; r < base_points_.size(); ++r) {
       const double rr = chain_radius_[r];
@@ -247,25 +248,26 @@ void MechanismView::build(const Snapshot& s, std::vector<DrawItem>& out) const {
       const Eigen::Vector3d radial(b.x() - centre_.x(), b.y() - centre_.y(), 0);
       out.push_back({Shape::Box, Material::Base,
                      box_frame(c, Eigen::Vector3d::UnitZ(), radial, 0.5 * (z1 - top), kMountHalfWidth * rr,
-                               kMountHalfWidth * rr)});
+                               kMountHalfWidth * rr),
+                     true});
     }
   }
 
   // frame triads: the platform's, and the world's at the base centre (spatial)
-  auto triad = [&out](const Eigen::Vector3d& o, const Eigen::Matrix3d& R, double len) {
+  auto triad = [&out](const Eigen::Vector3d& o, const Eigen::Matrix3d& R, double len, bool fixed) {
     const Material m[3] = {Material::AxisX, Material::AxisY, Material::AxisZ};
     for (int i = 0; i < 3; ++i) {
       const Eigen::Vector3d tip = o + R.col(i) * len;
       const Eigen::Vector3d neck = o + R.col(i) * 0.72 * len;
-      out.push_back({Shape::Cylinder, m[i], cylinder_between(o, neck, 0.045 * len)});
-      out.push_back({Shape::Cone, m[i], cylinder_between(neck, tip, 0.11 * len)});
+      out.push_back({Shape::Cylinder, m[i], cylinder_between(o, neck, 0.045 * len), fixed});
+      out.push_back({Shape::Cone, m[i], cylinder_between(neck, tip, 0.11 * len), fixed});
     }
   };
   double plate_r = 0;
   for (const auto& q : platform_outline_) plate_r = std::max(plate_r, q.norm());
-  triad(o_P + R_P.col(2) * plate_h_, R_P, 0.45 * plate_r);
+  triad(o_P + R_P.col(2) * plate_h_, R_P, 0.45 * plate_r, false);
   if (!planar_) triad(Eigen::Vector3d(centre_.x(), centre_.y(), ground_d_ + 2 * base_h_), Eigen::Matrix3d::Identity(),
-                      0.3 * extent_);
+                      0.3 * extent_, true);
 }
 
 }  // namespace loopsim::render

@@ -32,6 +32,7 @@ struct DrawItem {
   Shape shape;
   Material material;
   Eigen::Matrix4f model;  // unit primitive -> world
+  bool fixed = false;     // never moves (base, ground blocks, world frame): drawn once into the background
 };
 
 // A joint as drawn: `count` consecutive joints of one chain starting at `first`.

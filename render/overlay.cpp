@@ -120,15 +120,30 @@ void draw_plot(ImDrawList* dl, const Plot& p, ImVec2 a, ImVec2 b, float s, const
   }
   dl->AddRect(ImVec2(left, top), ImVec2(right, bottom), kAxis, 0.0f, 0, 1.0f);
 
-  // the series
+  // the series, at most the smallest and largest sample of every 3 px column
+  // (keeps spikes; llvmpipe pays per triangle), as texture-anti-aliased lines
+  // of a whole pixel width
   std::vector<ImVec2> pts;
+  const float bucket = 3.0f * s;
+  const float thickness = std::max(1.0f, std::round(2.0f * s));
   dl->PushClipRect(ImVec2(left, top), ImVec2(right + 1, bottom + 1), true);
   for (size_t k = 0; k < p.series.size(); ++k) {
     const PlotSeries& se = p.series[k];
     pts.clear();
-    for (size_t i = i0; i < se.y.size(); ++i) pts.emplace_back(X(p.t[i]), Y(tr(se.y[i])));
+    for (size_t i = i0; i < se.y.size();) {
+      const float x0 = X(p.t[i]);
+      size_t lo_i = i, hi_i = i, j = i;
+      for (; j < se.y.size() && X(p.t[j]) < x0 + bucket; ++j) {
+        if (se.y[j] < se.y[lo_i]) lo_i = j;
+        if (se.y[j] > se.y[hi_i]) hi_i = j;
+      }
+      const size_t a = std::min(lo_i, hi_i), b = std::max(lo_i, hi_i);
+      pts.emplace_back(X(p.t[a]), Y(tr(se.y[a])));
+      if (b != a) pts.emplace_back(X(p.t[b]), Y(tr(se.y[b])));
+      i = j;
+    }
     if (pts.size() == 1) pts.push_back(pts[0]);
-    dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), kSeries[k % 8], ImDrawFlags_None, 1.8f * s);
+    dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), kSeries[k % 8], ImDrawFlags_None, thickness);
   }
   dl->PopClipRect();
 

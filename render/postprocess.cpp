@@ -14,23 +14,22 @@ constexpr float kReduceMul = 1.0f / 8.0f, kReduceMin = 1.0f / 128.0f, kSpanMax =
 struct Src {
   const std::uint8_t* p;  // RGBA, bottom row first
   int w, h;
-  // RGB at integer pixel (x, y), y counted from the top, clamped to the image
-  const std::uint8_t* at(int x, int y) const {
-    x = std::clamp(x, 0, w - 1);
-    y = std::clamp(y, 0, h - 1);
-    return p + (static_cast<size_t>(h - 1 - y) * w + x) * 4;
+  const std::uint8_t* row(int y) const {  // y counted from the top, clamped
+    return p + static_cast<size_t>(h - 1 - std::clamp(y, 0, h - 1)) * w * 4;
   }
+  // RGB (0-255) at (x, y), bilinear between pixel centres, clamped to the image
   void bilinear(float x, float y, float out[3]) const {
     const float fx = std::floor(x), fy = std::floor(y);
     const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
+    const int x0 = std::clamp(ix, 0, w - 1) * 4, x1 = std::clamp(ix + 1, 0, w - 1) * 4;
+    const std::uint8_t *r0 = row(iy), *r1 = row(iy + 1);
     const float ax = x - fx, ay = y - fy;
-    const std::uint8_t *a = at(ix, iy), *b = at(ix + 1, iy), *c = at(ix, iy + 1), *d = at(ix + 1, iy + 1);
-    for (int k = 0; k < 3; ++k)
-      out[k] = ((1 - ay) * ((1 - ax) * a[k] + ax * b[k]) + ay * ((1 - ax) * c[k] + ax * d[k])) * (1.0f / 255.0f);
+    const float w00 = (1 - ax) * (1 - ay), w10 = ax * (1 - ay), w01 = (1 - ax) * ay, w11 = ax * ay;
+    for (int k = 0; k < 3; ++k) out[k] = w00 * r0[x0 + k] + w10 * r0[x1 + k] + w01 * r1[x0 + k] + w11 * r1[x1 + k];
   }
 };
 
-inline float luma_of(const float c[3]) { return 0.299f * c[0] + 0.587f * c[1] + 0.114f * c[2]; }
+inline float luma_of(const float c[3]) { return 0.299f * c[0] + 0.587f * c[1] + 0.114f * c[2]; }  // 0-255
 
 }  // namespace
 
@@ -115,9 +114,9 @@ void finish_frame(const std::uint8_t* rgba, int w, int h, bool fxaa, const std::
         B[k] = 0.5f * A[k] + 0.25f * (b1[k] + b2[k]);
       }
       const float lB = luma_of(B);
-      const float* out = (lB < lo / 255.0f || lB > hi / 255.0f) ? A : B;
+      const float* out = (lB < lo || lB > hi) ? A : B;
       std::uint8_t* d = rgb + (static_cast<size_t>(y) * w + x) * 3;
-      for (int k = 0; k < 3; ++k) d[k] = static_cast<std::uint8_t>(std::clamp(out[k], 0.0f, 1.0f) * 255.0f + 0.5f);
+      for (int k = 0; k < 3; ++k) d[k] = static_cast<std::uint8_t>(std::clamp(out[k], 0.0f, 255.0f) + 0.5f);
     }
   }
 }

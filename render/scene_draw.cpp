@@ -1,6 +1,7 @@
 #include "render/scene_draw.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace loopsim::render {
 namespace {
@@ -41,7 +42,8 @@ void main() {
   float ndv = max(dot(N, V), 0.0);
   float ndl = max(dot(N, u_light), 0.0);
   vec3 H = normalize(u_light + V);
-  float spec = u_specular * pow(max(dot(N, H), 0.0), u_shininess) * step(0.0, dot(N, u_light));
+  float nh = max(dot(N, H), 0.0);
+  float spec = u_specular * nh / (u_shininess - u_shininess * nh + nh) * step(0.0, dot(N, u_light));  // ~ nh^n (Schlick)
   vec3 ambient = mix(vec3(0.16, 0.15, 0.14), vec3(0.30, 0.33, 0.38), 0.5 + 0.5 * dot(N, u_up));
   vec3 c = u_albedo * (ambient + 0.95 * ndl + 0.22 * ndv) + vec3(spec);
   c *= 0.72 + 0.28 * sqrt(ndv);  // darker at grazing angles: crisp silhouettes
@@ -72,21 +74,23 @@ uniform vec3 u_sky_top;
 uniform vec3 u_sky_bottom;
 uniform float u_inv_height;
 out vec4 o_colour;
-float lines(vec2 c, float width) {
-  vec2 fw = max(fwidth(c), vec2(1e-6));
+// coverage of grid lines `width` px wide, spacing 1 in c; fw = fwidth(c)
+float lines(vec2 c, vec2 fw, float width) {
   vec2 g = abs(fract(c - 0.5) - 0.5) / fw;
   float d = min(g.x, g.y);
-  float fade = 1.0 - smoothstep(0.12, 0.3, max(fw.x, fw.y));  // cells under ~4 px: no lines
-  return (1.0 - clamp(d - 0.5 * width + 0.5, 0.0, 1.0)) * fade;
+  float fade = clamp(2.0 - 12.0 * max(fw.x, fw.y), 0.0, 1.0);  // lines fade out from 12 px cells to 6 px
+  return clamp(0.5 * width + 0.5 - d, 0.0, 1.0) * fade;
 }
 void main() {
   vec3 r = v_world - u_centre;
   vec2 c = vec2(dot(r, u_axis_u), dot(r, u_axis_v));
-  float minor = lines(c / u_minor, 1.0);
-  float major = lines(c / u_major, 1.6);
+  vec2 fw = max(fwidth(c), vec2(1e-6));
+  float minor = lines(c / u_minor, fw / u_minor, 1.0);
+  float major = lines(c / u_major, fw / u_major, 1.6);
   vec3 g = u_colour * (1.0 - 0.09 * minor) * (1.0 - 0.24 * major);
   vec3 sky = mix(u_sky_bottom, u_sky_top, gl_FragCoord.y * u_inv_height);
-  o_colour = vec4(mix(g, sky, smoothstep(u_fade0, u_fade1, length(c))), 0.0);  // alpha 0: smooth already
+  float fade = clamp((length(c) - u_fade0) / (u_fade1 - u_fade0), 0.0, 1.0);
+  o_colour = vec4(mix(g, sky, fade * fade * (3.0 - 2.0 * fade)), 0.0);  // alpha 0: smooth already
 }
 )";
 
@@ -160,10 +164,10 @@ SceneDraw::SceneDraw(const MechanismView& v) : view_(v) {
   shadow_ = std::make_unique<Program>("shadow", kSolidVs, kShadowFs);
   grid_ = std::make_unique<Program>("grid", kSolidVs, kGridFs);
   sky_ = std::make_unique<Program>("sky", kSkyVs, kSkyFs);
-  meshes_[static_cast<int>(Shape::Cylinder)] = std::make_unique<GpuMesh>(cylinder_mesh(28));
-  meshes_[static_cast<int>(Shape::Sphere)] = std::make_unique<GpuMesh>(sphere_mesh(28, 16));
+  meshes_[static_cast<int>(Shape::Cylinder)] = std::make_unique<GpuMesh>(cylinder_mesh(20));
+  meshes_[static_cast<int>(Shape::Sphere)] = std::make_unique<GpuMesh>(sphere_mesh(20, 12));
   meshes_[static_cast<int>(Shape::Box)] = std::make_unique<GpuMesh>(box_mesh());
-  meshes_[static_cast<int>(Shape::Cone)] = std::make_unique<GpuMesh>(cone_mesh(24));
+  meshes_[static_cast<int>(Shape::Cone)] = std::make_unique<GpuMesh>(cone_mesh(16));
   meshes_[static_cast<int>(Shape::Platform)] =
       std::make_unique<GpuMesh>(prism_mesh(v.platform_outline(), v.corner_round(), 8));
   meshes_[static_cast<int>(Shape::Base)] =
@@ -182,16 +186,24 @@ SceneDraw::SceneDraw(const MechanismView& v) : view_(v) {
   if (!v.planar()) receivers_.push_back({v.ground_normal(), v.ground_offset() + 2 * v.base_half_thickness(), 1});
 }
 
-SceneDraw::~SceneDraw() { glDeleteVertexArrays(1, &empty_vao_); }
+SceneDraw::~SceneDraw() {
+  glDeleteVertexArrays(1, &empty_vao_);
+  if (cache_fbo_) {
+    glDeleteFramebuffers(1, &cache_fbo_);
+    glDeleteRenderbuffers(2, cache_rb_);
+  }
+}
 
-void SceneDraw::draw_items(const Program& p, const std::vector<DrawItem>& items, bool shadow_pass, bool base_only) {
+void SceneDraw::draw_items(const Program& p, const std::vector<DrawItem>& items, Pass pass) {
   const GLint u_model = p.uniform("u_model"), u_nm = p.uniform("u_normal_matrix");
   const GLint u_albedo = p.uniform("u_albedo"), u_spec = p.uniform("u_specular"), u_shin = p.uniform("u_shininess");
+  const bool shadow = pass == Pass::FixedShadows || pass == Pass::MovingShadows;
+  const bool fixed = pass == Pass::FixedShadows || pass == Pass::FixedSolids;
   for (const DrawItem& it : items) {
-    if ((it.shape == Shape::Base) != base_only) continue;
-    if (shadow_pass && it.shape == Shape::Base) continue;
+    const bool base = it.shape == Shape::Base;
+    if (pass == Pass::BasePlate ? !base : (base || it.fixed != fixed)) continue;
     set_uniform(u_model, it.model);
-    if (shadow_pass) {
+    if (shadow) {
       shadow_mesh(it.shape).draw();
       continue;
     }
@@ -206,14 +218,60 @@ void SceneDraw::draw_items(const Program& p, const std::vector<DrawItem>& items,
 }
 
 void SceneDraw::draw(const std::vector<DrawItem>& items, const Camera& cam, int width, int height) {
+  GLint target = 0, samples = 0;
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
+  glGetIntegerv(GL_SAMPLES, &samples);
+  const Eigen::Matrix4f vp = cam.projection(double(width) / height) * cam.view();
+  const Eigen::Vector3f eye = cam.eye().cast<float>(), up = cam.up().cast<float>();
   glViewport(0, 0, width, height);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+
+  if (samples > 0) {  // a multisampled target cannot take a blit from the single-sampled cache
+    draw_background(items, vp, eye, up, height);
+  } else {
+    // the background (sky, ground, base and its shadows) is the same every frame
+    // while the camera stays: draw it once, then copy it in
+    if (!cache_fbo_ || cache_w_ != width || cache_h_ != height || !(cache_vp_ == vp)) {
+      make_cache(width, height);
+      glBindFramebuffer(GL_FRAMEBUFFER, cache_fbo_);
+      draw_background(items, vp, eye, up, height);
+      cache_vp_ = vp;
+    }
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, cache_fbo_);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target);
+    glBlitFramebuffer(0, 0, width, height, 0, 0, width, height,
+                      GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_FRAMEBUFFER, target);
+  }
+  draw_moving(items, vp, eye, up);
+  glBindVertexArray(0);
+}
+
+void SceneDraw::make_cache(int width, int height) {
+  if (cache_fbo_ && cache_w_ == width && cache_h_ == height) return;
+  if (!cache_fbo_) {
+    glGenFramebuffers(1, &cache_fbo_);
+    glGenRenderbuffers(2, cache_rb_);
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, cache_fbo_);
+  glBindRenderbuffer(GL_RENDERBUFFER, cache_rb_[0]);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, cache_rb_[0]);
+  glBindRenderbuffer(GL_RENDERBUFFER, cache_rb_[1]);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8, width, height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, cache_rb_[1]);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw std::runtime_error("the background framebuffer is incomplete");
+  cache_w_ = width;
+  cache_h_ = height;
+}
+
+void SceneDraw::draw_background(const std::vector<DrawItem>& items, const Eigen::Matrix4f& vp,
+                                const Eigen::Vector3f& eye, const Eigen::Vector3f& up, int height) {
   glClearDepth(1.0);
   glClearStencil(0);
   glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-  glDisable(GL_CULL_FACE);
-  glDisable(GL_BLEND);
-  const Eigen::Matrix4f vp = cam.projection(double(width) / height) * cam.view();
-  const Eigen::Vector3f eye = cam.eye().cast<float>(), up = cam.up().cast<float>();
 
   // 1. ground, marking its pixels in the stencil buffer as a shadow receiver
   glEnable(GL_DEPTH_TEST);
@@ -250,13 +308,47 @@ void SceneDraw::draw(const std::vector<DrawItem>& items, const Camera& cam, int 
   set_uniform(solid_->uniform("u_eye"), eye);
   set_uniform(solid_->uniform("u_up"), up);
   if (receivers_.size() > 1) glStencilFunc(GL_ALWAYS, receivers_[1].stencil, 0xff);
-  draw_items(*solid_, items, false, true);
+  draw_items(*solid_, items, Pass::BasePlate);
 
-  // 3. shadows: every part flattened onto each receiver along the light; each
-  //    receiver pixel darkened once (the stencil is incremented on the first hit).
-  //    Only the faces towards the light are needed: their projections cover the shadow.
+  // 3. shadows of the fixed parts, 4. the fixed parts
+  draw_shadows(items, vp, Pass::FixedShadows);
+  solid_->use();
+  draw_items(*solid_, items, Pass::FixedSolids);
+
+  // 5. sky, at the far plane: shaded only where nothing else was drawn
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_FALSE);
+  sky_->use();
+  set_uniform(sky_->uniform("u_top"), kSkyTop);
+  set_uniform(sky_->uniform("u_bottom"), kSkyBottom);
+  glBindVertexArray(empty_vao_);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glDepthMask(GL_TRUE);
+  glDepthFunc(GL_LESS);
+}
+
+void SceneDraw::draw_moving(const std::vector<DrawItem>& items, const Eigen::Matrix4f& vp, const Eigen::Vector3f& eye,
+                            const Eigen::Vector3f& up) {
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  draw_shadows(items, vp, Pass::MovingShadows);
+  solid_->use();
+  set_uniform(solid_->uniform("u_view_proj"), vp);
+  set_uniform(solid_->uniform("u_light"), light_);
+  set_uniform(solid_->uniform("u_eye"), eye);
+  set_uniform(solid_->uniform("u_up"), up);
+  draw_items(*solid_, items, Pass::MovingSolids);
+}
+
+// Every part flattened onto each receiver along the light; each receiver pixel
+// darkened once (the stencil is incremented on the first hit, so fixed and
+// moving shadows do not add up). Only the faces towards the light are needed:
+// their projections cover the shadow.
+void SceneDraw::draw_shadows(const std::vector<DrawItem>& items, const Eigen::Matrix4f& vp, Pass pass) {
   shadow_->use();
   set_uniform(shadow_->uniform("u_strength"), kShadowStrength);
+  glEnable(GL_STENCIL_TEST);
   glEnable(GL_BLEND);
   glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ZERO);  // alpha: the edge flag
   glDepthMask(GL_FALSE);
@@ -269,7 +361,7 @@ void SceneDraw::draw(const std::vector<DrawItem>& items, const Camera& cam, int 
   for (const Receiver& r : receivers_) {
     glStencilFunc(GL_EQUAL, r.stencil, 0xff);
     set_uniform(shadow_->uniform("u_view_proj"), Eigen::Matrix4f(vp * planar_shadow(light_.cast<double>(), r.n, r.d)));
-    draw_items(*shadow_, items, true, false);
+    draw_items(*shadow_, items, pass);
   }
   glDisable(GL_CULL_FACE);
   glDisable(GL_POLYGON_OFFSET_FILL);
@@ -277,22 +369,6 @@ void SceneDraw::draw(const std::vector<DrawItem>& items, const Camera& cam, int 
   glDisable(GL_STENCIL_TEST);
   glDepthMask(GL_TRUE);
   glDepthFunc(GL_LESS);
-
-  // 4. solids
-  solid_->use();
-  draw_items(*solid_, items, false, false);
-
-  // 5. sky, at the far plane: shaded only where nothing else was drawn
-  glDepthFunc(GL_LEQUAL);
-  glDepthMask(GL_FALSE);
-  sky_->use();
-  set_uniform(sky_->uniform("u_top"), kSkyTop);
-  set_uniform(sky_->uniform("u_bottom"), kSkyBottom);
-  glBindVertexArray(empty_vao_);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-  glDepthMask(GL_TRUE);
-  glDepthFunc(GL_LESS);
-  glBindVertexArray(0);
 }
 
 }  // namespace loopsim::render

@@ -2,7 +2,11 @@
 // shadows into the bound framebuffer: a sky gradient, a ground with a grid,
 // planar shadows of every part on the ground and on the base plate, and
 // Blinn-Phong shaded solids (key light, camera fill, sky/ground ambient).
-// Needs a current GL context with a depth and stencil buffer.
+// The background (sky, ground, base plate, the fixed parts and their shadows)
+// does not change while the camera stays: it is drawn once into a cached
+// framebuffer and copied in every frame (a blit), which saves about half of
+// llvmpipe's work per frame. Needs a current GL context with a depth and
+// stencil buffer.
 #pragma once
 
 #include <array>
@@ -27,7 +31,14 @@ class SceneDraw {
     double d;
     int stencil;        // pixels of this receiver carry this stencil value
   };
-  void draw_items(const Program& p, const std::vector<DrawItem>& items, bool shadow_pass, bool base_only);
+  enum class Pass { BasePlate, FixedShadows, FixedSolids, MovingShadows, MovingSolids };
+  void draw_items(const Program& p, const std::vector<DrawItem>& items, Pass pass);
+  void draw_background(const std::vector<DrawItem>& items, const Eigen::Matrix4f& vp, const Eigen::Vector3f& eye,
+                       const Eigen::Vector3f& up, int height);
+  void draw_moving(const std::vector<DrawItem>& items, const Eigen::Matrix4f& vp, const Eigen::Vector3f& eye,
+                   const Eigen::Vector3f& up);
+  void draw_shadows(const std::vector<DrawItem>& items, const Eigen::Matrix4f& vp, Pass pass);
+  void make_cache(int width, int height);
   const GpuMesh& mesh(Shape s) const { return *meshes_[static_cast<int>(s)]; }
   const GpuMesh& shadow_mesh(Shape s) const {
     const auto& m = shadow_meshes_[static_cast<int>(s)];
@@ -41,6 +52,10 @@ class SceneDraw {
   GLuint empty_vao_ = 0;
   Eigen::Vector3f light_;  // towards the key light, world
   std::vector<Receiver> receivers_;
+  // the background of the last camera (colour, depth, stencil)
+  GLuint cache_fbo_ = 0, cache_rb_[2] = {0, 0};
+  int cache_w_ = 0, cache_h_ = 0;
+  Eigen::Matrix4f cache_vp_ = Eigen::Matrix4f::Zero();
 };
 
 }  // namespace loopsim::render

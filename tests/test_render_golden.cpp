@@ -6,11 +6,11 @@
 // 0.02% of its pixels differ (15 of 320x240). llvmpipe is deterministic, so on
 // the machine that made the goldens nothing differs. Measured when the
 // goldens were made (Mesa 22.3.6): Mesa's other rasteriser, softpipe
-// (GALLIUM_DRIVER=softpipe), differs from them in 7 (Stewart) and 3
-// (shoulder) pixels, which the bound admits; an actuator moved by 1 cm or a
-// base joint turned by 2 degrees changes ~1250 pixels, a changed joint colour
-// ~240, and one missing spherical joint (the smallest part) ~55: all at least
-// 3x the bound (the ComparisonFailsOn* tests).
+// (GALLIUM_DRIVER=softpipe), differs from them in 4 (Stewart), 2 (shoulder)
+// and 25 of 518400 (overlay, 0.005%) pixels, which the bound admits; an
+// actuator moved by 1 cm or a base joint turned by 2 degrees changes ~1250
+// pixels, a changed joint colour ~240, and one missing spherical joint (the
+// smallest part) ~58: all at least 3x the bound (the ComparisonFailsOn* tests).
 //
 // On a mismatch the actual frame and a difference image (differing pixels red)
 // are written to render_failures/ in the test's working directory and named in
