@@ -67,12 +67,20 @@ target_link_libraries(loopsim_render PUBLIC loopsim_sim
 
 # --- app: the loopsim executable ----------------------------------------------
 add_library(loopsim_app STATIC
+  app/bench_opcount.cpp
+  app/bench_plot.cpp
+  app/bench_sweep.cpp
   app/cli.cpp
+  app/cmd_bench.cpp
   app/cmd_inspect.cpp
   app/cmd_render.cpp
   app/cmd_simulate.cpp
   app/trajectory_csv.cpp)
-target_link_libraries(loopsim_app PUBLIC loopsim_sim loopsim_ode loopsim_render)
+target_link_libraries(loopsim_app PUBLIC loopsim_sim loopsim_ode loopsim_render
+  PRIVATE PkgConfig::IMGUI PkgConfig::OSMESA)
+target_include_directories(loopsim_app PRIVATE /usr/include/imgui/backends)
+set_source_files_properties(app/cmd_bench.cpp PROPERTIES
+  COMPILE_DEFINITIONS "LOOPSIM_ASSETS_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/assets\"")
 
 add_executable(loopsim app/main.cpp)
 target_link_libraries(loopsim PRIVATE loopsim_app)

@@ -6,5 +6,6 @@ namespace loopsim {
 
 int cmd_simulate(int argc, char** argv);
 int cmd_inspect(int argc, char** argv);
+int cmd_bench(int argc, char** argv);
 
 }  // namespace loopsim

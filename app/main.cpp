@@ -22,6 +22,7 @@ const char* kUsage =
     "  simulate SCENE   integrate a scene and write its trajectory CSV\n"
     "  inspect SCENE    print the mechanism summary and its conditioning\n"
     "  render SCENE     simulate a scene and draw its frames (PNG, MP4) off-screen\n"
+    "  bench            speed against error of every method, integrator and step; op counts\n"
     "\n"
     "  loopsim <command> --help   options of a command\n"
     "  loopsim --version          version\n";
@@ -42,6 +43,7 @@ int main(int argc, char** argv) {
     if (cmd == "simulate") return loopsim::cmd_simulate(argc, argv);
     if (cmd == "inspect") return loopsim::cmd_inspect(argc, argv);
     if (cmd == "render") return loopsim::cmd_render(argc, argv);
+    if (cmd == "bench") return loopsim::cmd_bench(argc, argv);
     std::fprintf(stderr, "loopsim: unknown command '%s' (see loopsim --help)\n", cmd.c_str());
     return 2;
   } catch (const loopsim::InputError& e) {

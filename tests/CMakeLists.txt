@@ -24,6 +24,8 @@ loopsim_test(test_ode_world)
 loopsim_test(test_render_golden)
 target_compile_definitions(test_render_golden PRIVATE LOOPSIM_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden")
 loopsim_test(test_render_pipeline)
+loopsim_test(test_op_count)
+loopsim_test(test_bench)
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)

@@ -1,0 +1,409 @@
+// The work-precision sweep (bench_sweep.hpp).
+#include "app/bench_sweep.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <functional>
+#include <thread>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <sstream>
+#include <tuple>
+
+#include "app/bench_plot.hpp"
+#include "sim/error.hpp"
+#include "sim/ode_world.hpp"
+#include "sim/simulation.hpp"
+
+namespace loopsim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Positions = std::vector<Eigen::Vector3d>;
+
+const Method kMethods[] = {Method::Pcdm, Method::Hocm, Method::Ictm};
+const Integrator kIntegrators[] = {Integrator::Euler, Integrator::SymplecticEuler, Integrator::Rk4};
+
+bool actuated(const Scene& s) { return s.actuator.kp != 0.0 || s.actuator.kd != 0.0; }
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+// Observes a snapshot at a sample instant: error against the reference,
+// closure, energy balance; returns false when the run has to stop.
+struct Tracker {
+  const Positions* ref = nullptr;
+  Positions x;
+  double e0 = 0;
+  BenchRow* row = nullptr;
+  bool first = true;
+  bool sample(const Snapshot& s) {
+    const Eigen::Vector3d p = s.bodies[0].x;
+    if (!p.allFinite() || !std::isfinite(s.energy) || !std::isfinite(s.closure_pos)) {
+      row->status = "nan";
+      return false;
+    }
+    if (first) { e0 = s.energy; first = false; }
+    x.push_back(p);
+    row->closure_max = std::max(row->closure_max, s.closure_pos);
+    row->energy_err = std::max(row->energy_err, std::abs(s.energy - e0 - s.work));
+    if (ref && x.size() <= ref->size()) {
+      const double e = (p - (*ref)[x.size() - 1]).norm();
+      row->err_pos_max = std::max(row->err_pos_max, e);
+      row->err_pos_final = e;
+      if (e > 1.0) {  // a metre off on mechanisms of about half a metre
+        row->status = "diverged";
+        row->note = "platform more than 1 m from the reference";
+        return false;
+      }
+    }
+    if (s.closure_pos > 0.1) {
+      row->status = "diverged";
+      row->note = "loop closure gap above 0.1 m";
+      return false;
+    }
+    return true;
+  }
+};
+
+void stopped(BenchRow& row, const std::exception& e) {
+  const std::string what = e.what();
+  row.status = what.find("singular") != std::string::npos ? "singular" : "diverged";
+  if (what.find("NaN") != std::string::npos || what.find("nan") != std::string::npos) row.status = "nan";
+  row.note = what;
+}
+
+void finish(BenchRow& row, const Tracker& t, long expected_samples) {
+  if (row.status == "ok" && long(t.x.size()) < expected_samples) row.status = "diverged";
+  // A run that stopped keeps the largest error it had reached; it has no final error.
+  if (row.status != "ok") row.err_pos_final = std::numeric_limits<double>::infinity();
+}
+
+// One minimal-coordinate run; the positions at the sample instants in x.
+Positions run_minimal(const Scene& base, Method m, Integrator in, bool proj, double dt, const BenchConfig& c,
+                      const Positions* ref, int repeats, BenchRow& row) {
+  Scene s = base;
+  s.solver.method = m;
+  s.solver.integrator = in;
+  s.solver.projection = proj;
+  s.solver.dt = dt;
+  s.duration = c.duration;
+  row.scenario = base.name;
+  row.engine = "loopsim";
+  row.method = method_name(m);
+  row.integrator = integrator_name(in);
+  row.projection = proj ? "on" : "off";
+  row.dt = dt;
+  Tracker t;
+  t.ref = ref;
+  t.row = &row;
+  const long n = std::lround(c.duration / dt), every = std::max(1L, std::lround(c.sample_dt / dt));
+  std::vector<double> ns;
+  try {
+    std::unique_ptr<Simulation> sim = make_simulation(s);
+    Snapshot snap;
+    sim->observe(snap);
+    bool go = t.sample(snap);
+    double secs = 0;
+    long done = 0;
+    for (long i = 1; i <= n && go; ++i) {
+      const auto t0 = Clock::now();
+      sim->step();
+      secs += std::chrono::duration<double>(Clock::now() - t0).count();
+      ++done;
+      if (i % every == 0) {
+        sim->observe(snap);
+        go = t.sample(snap);
+      }
+    }
+    if (done > 0) ns.push_back(1e9 * secs / done);
+  } catch (const std::exception& e) {
+    stopped(row, e);
+  }
+  // timing repeats over the start of the run
+  const long nw = std::min(n, std::max(1L, std::lround(c.repeat_window / dt)));
+  for (int k = 1; k < repeats && row.status == "ok"; ++k) {
+    try {
+      std::unique_ptr<Simulation> sim = make_simulation(s);
+      const auto t0 = Clock::now();
+      for (long i = 0; i < nw; ++i) sim->step();
+      ns.push_back(1e9 * std::chrono::duration<double>(Clock::now() - t0).count() / nw);
+    } catch (const std::exception&) {
+      break;
+    }
+  }
+  row.ns_per_step = median(ns);
+  row.cost_per_sim_s = row.ns_per_step * 1e-9 / dt;
+  finish(row, t, n / every + 1);
+  return t.x;
+}
+
+void run_ode(const Scene& base, OdeStepper stepper, double dt, const BenchConfig& c, const Positions* ref,
+             int repeats, BenchRow& row) {
+  Scene s = base;
+  s.solver.dt = dt;
+  s.duration = c.duration;
+  s.ode.stepper = stepper;
+  s.ode.dt = dt;
+  row.scenario = base.name;
+  row.engine = "ode";
+  row.method = stepper == OdeStepper::World ? "dWorldStep" : "dWorldQuickStep";
+  row.integrator = stepper == OdeStepper::World ? "ode-world" : "ode-quick";
+  row.projection = "-";
+  row.dt = dt;
+  Tracker t;
+  t.ref = ref;
+  t.row = &row;
+  const long n = std::lround(c.duration / dt), every = std::max(1L, std::lround(c.sample_dt / dt));
+  std::vector<double> ns;
+  try {
+    std::unique_ptr<Simulation> sim = make_simulation(s);
+    Snapshot start, snap;
+    sim->observe(start);
+    const Scene assembled = sim->scene();
+    for (int k = 0; k < repeats && row.status == "ok"; ++k) {
+      OdeWorld w(assembled, start);
+      w.observe(snap);
+      const bool track = k == 0;
+      bool go = track ? t.sample(snap) : true;
+      const long steps = track ? n : std::min(n, std::max(1L, std::lround(c.repeat_window / dt)));
+      double secs = 0;
+      long done = 0;
+      for (long i = 1; i <= steps && go; ++i) {
+        const auto t0 = Clock::now();
+        w.step();
+        secs += std::chrono::duration<double>(Clock::now() - t0).count();
+        ++done;
+        if (track && i % every == 0) {
+          w.observe(snap);
+          go = t.sample(snap);
+        }
+      }
+      if (done > 0) ns.push_back(1e9 * secs / done);
+    }
+  } catch (const std::exception& e) {
+    stopped(row, e);
+  }
+  row.ns_per_step = median(ns);
+  row.cost_per_sim_s = row.ns_per_step * 1e-9 / dt;
+  finish(row, t, n / every + 1);
+}
+
+std::string g(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+std::string config_name(const BenchRow& r) {
+  if (r.engine == "ode") return "ODE " + r.method;
+  return r.method + " " + r.integrator + " proj " + r.projection;
+}
+
+}  // namespace
+
+BenchConfig bench_config(const Scene& s, bool quick) {
+  BenchConfig c;
+  const bool act = actuated(s);
+  if (quick) {
+    c.dts = act ? std::vector<double>{1e-3, 5e-4, 2.5e-4} : std::vector<double>{1e-2, 5e-3, 1e-3};
+    c.duration = std::min(s.duration, 0.2);
+    c.ref_dt = 2.5e-5;
+    c.repeats = 1;
+    c.repeat_window = 0;
+  } else {
+    c.dts = {1e-3, 5e-4, 2.5e-4, 2e-4, 1e-4, 5e-5, 2.5e-5};
+    if (!act) c.dts.insert(c.dts.begin(), {1e-2, 5e-3, 2e-3});
+    c.duration = s.duration;
+    c.ref_dt = 6.25e-6;
+    c.repeats = 3;
+    c.repeat_window = std::min(s.duration, 0.1);
+  }
+  c.sample_dt = *std::max_element(c.dts.begin(), c.dts.end());  // every dt divides it
+  return c;
+}
+
+namespace {
+
+// Runs tasks on `jobs` threads (each task single-threaded); `main_only` run on
+// the calling thread first (the ODE library is used from the main thread only).
+void run_tasks(std::vector<std::function<void()>>& tasks, std::vector<std::function<void()>>& main_only, int jobs) {
+  std::atomic<size_t> next{0};
+  auto worker = [&] {
+    for (size_t i; (i = next.fetch_add(1)) < tasks.size();) tasks[i]();
+  };
+  std::vector<std::thread> pool;
+  for (int k = 1; k < jobs; ++k) pool.emplace_back(worker);
+  for (auto& t : main_only) t();
+  worker();
+  for (auto& t : pool) t.join();
+}
+
+}  // namespace
+
+ScenarioResult run_scenario_bench(const Scene& s, const BenchConfig& c) {
+  ScenarioResult out;
+  ReferenceInfo& ref = out.ref;
+  ref.scenario = s.name;
+  ref.dt = c.ref_dt;
+  ref.dt_check = 2 * c.ref_dt;
+  ref.duration = c.duration;
+  ref.sample_dt = c.sample_dt;
+  const auto t0 = Clock::now();
+  BenchRow r1, r2;
+  Positions coarse, fine;
+  {
+    std::vector<std::function<void()>> tasks, none;
+    tasks.push_back([&] { coarse = run_minimal(s, Method::Ictm, Integrator::Rk4, true, ref.dt_check, c, nullptr, 1, r1); });
+    tasks.push_back([&] { fine = run_minimal(s, Method::Ictm, Integrator::Rk4, true, ref.dt, c, nullptr, 1, r2); });
+    run_tasks(tasks, none, c.jobs);
+  }
+  ref.halving_diff = 0;
+  for (size_t i = 0; i < coarse.size() && i < fine.size(); ++i)
+    ref.halving_diff = std::max(ref.halving_diff, (coarse[i] - fine[i]).norm());
+  if (r1.status != "ok" || r2.status != "ok" || coarse.size() != fine.size())
+    ref.halving_diff = std::numeric_limits<double>::infinity();
+  ref.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  std::fprintf(stderr, "bench %s: reference rk4 dt=%g (halving check from %g: %.2e m) in %.1f s\n", s.name.c_str(),
+               ref.dt, ref.dt_check, ref.halving_diff, ref.seconds);
+  const size_t n_min = 18 * c.dts.size();
+  out.rows.resize(n_min + 2 * c.dts.size());
+  std::vector<std::function<void()>> tasks, ode_tasks;
+  size_t k = 0;
+  // the most expensive (smallest dt, rk4, pcdm) first, so the threads finish together
+  for (auto dt_it = c.dts.rbegin(); dt_it != c.dts.rend(); ++dt_it)
+    for (Method m : kMethods)
+      for (Integrator in : kIntegrators)
+        for (bool proj : {true, false}) {
+          const double dt = *dt_it;
+          BenchRow* row = &out.rows[k++];
+          tasks.push_back([&, m, in, proj, dt, row] { run_minimal(s, m, in, proj, dt, c, &fine, c.repeats, *row); });
+        }
+  for (OdeStepper st : {OdeStepper::World, OdeStepper::Quick})
+    for (double dt : c.dts) {
+      BenchRow* row = &out.rows[k++];
+      ode_tasks.push_back([&, st, dt, row] { run_ode(s, st, dt, c, &fine, c.repeats, *row); });
+    }
+  run_tasks(tasks, ode_tasks, c.jobs);
+  // rows in a fixed order: method, integrator, projection, dt descending; then ODE
+  std::stable_sort(out.rows.begin(), out.rows.begin() + n_min, [](const BenchRow& a, const BenchRow& b) {
+    auto key = [](const BenchRow& r) {
+      const int m = r.method == "pcdm" ? 0 : r.method == "hocm" ? 1 : 2;
+      const int i = r.integrator == "euler" ? 0 : r.integrator == "symplectic-euler" ? 1 : 2;
+      return std::make_tuple(m, i, r.projection == "on" ? 0 : 1, -r.dt);
+    };
+    return key(a) < key(b);
+  });
+  std::fprintf(stderr, "bench %s: %zu runs in %.1f s\n", s.name.c_str(), out.rows.size(),
+               std::chrono::duration<double>(Clock::now() - t0).count());
+  return out;
+}
+
+std::string bench_csv_header() {
+  return "scenario,engine,method,integrator,projection,dt,ns_per_step,cost_per_sim_s,err_pos_max,err_pos_final,"
+         "closure_max,energy_err,status";
+}
+
+std::string bench_csv_row(const BenchRow& r) {
+  char b[512];
+  std::snprintf(b, sizeof b, "%s,%s,%s,%s,%s,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s", r.scenario.c_str(),
+                r.engine.c_str(), r.method.c_str(), r.integrator.c_str(), r.projection.c_str(), r.dt, r.ns_per_step,
+                r.cost_per_sim_s, r.err_pos_max, r.err_pos_final, r.closure_max, r.energy_err, r.status.c_str());
+  return b;
+}
+
+void write_work_precision_plot(const ScenarioResult& r, const std::string& path) {
+  LogLogPlot p;
+  p.title = "work-precision: " + r.ref.scenario + " (" + g(r.ref.duration) + " s simulated; reference rk4 dt " +
+            g(r.ref.dt) + " s)";
+  p.x_label = "computation time per simulated second (s/s), one thread";
+  p.y_label = "largest platform position error (m)";
+  p.y_lines = {1e-3, 1e-6};
+  std::vector<std::string> names;
+  for (const BenchRow& row : r.rows) {
+    const std::string n = config_name(row);
+    auto it = std::find(names.begin(), names.end(), n);
+    if (it == names.end()) {
+      names.push_back(n);
+      PlotSeries s;
+      s.label = n;
+      if (row.engine == "ode") {
+        s.color = row.method == "dWorldStep" ? 0xff000000u : 0xff7f7f7fu;
+        s.marker = row.method == "dWorldStep" ? Marker::Diamond : Marker::Cross;
+        s.thickness = 2.5f;
+      } else {
+        const int mi = row.method == "pcdm" ? 0 : row.method == "hocm" ? 1 : 2;
+        s.color = plot_color(mi * 2 + (row.projection == "on" ? 0 : 1));
+        s.marker = row.integrator == "euler" ? Marker::Circle
+                   : row.integrator == "rk4"  ? Marker::Triangle
+                                              : Marker::Square;
+        s.thickness = row.projection == "on" ? 2.0f : 1.0f;
+      }
+      p.series.push_back(s);
+      it = names.end() - 1;
+    }
+    if (row.status == "ok")
+      p.series[it - names.begin()].points.push_back({row.cost_per_sim_s, std::max(row.err_pos_max, 1e-16)});
+  }
+  write_loglog_png(p, path);
+}
+
+std::string scenario_report(const ScenarioResult& r) {
+  std::ostringstream os;
+  const ReferenceInfo& f = r.ref;
+  os << "## " << f.scenario << "\n\n";
+  os << "Reference: loopsim ictm, rk4, projection on, dt = " << g(f.dt) << " s over " << g(f.duration)
+     << " s; platform positions compared every " << g(f.sample_dt) << " s. Halving check: the run at dt = "
+     << g(f.dt_check) << " s differs from it by at most " << g(f.halving_diff) << " m ("
+     << (f.halving_diff < 1e-10 ? "below 1e-10 m: passed" : "NOT below 1e-10 m") << "). Both runs took "
+     << g(f.seconds) << " s.\n\n";
+  std::vector<const BenchRow*> ok;
+  int bad = 0;
+  for (const BenchRow& row : r.rows) {
+    if (row.status == "ok") ok.push_back(&row);
+    else ++bad;
+  }
+  os << r.rows.size() << " runs, " << bad << " not ok (diverged, nan or singular; listed in bench.csv).\n\n";
+  std::sort(ok.begin(), ok.end(), [](const BenchRow* a, const BenchRow* b) { return a->cost_per_sim_s < b->cost_per_sim_s; });
+  os << "Pareto front (no other run is both cheaper and more accurate):\n\n";
+  os << "| configuration | dt (s) | ns/step | cost (s per simulated s) | err_pos_max (m) | err_pos_final (m) | closure_max (m) | energy_err (J) |\n";
+  os << "|---|---|---|---|---|---|---|---|\n";
+  double best = std::numeric_limits<double>::infinity();
+  for (const BenchRow* row : ok) {
+    if (row->err_pos_max < best) {
+      best = row->err_pos_max;
+      os << "| " << config_name(*row) << " | " << g(row->dt) << " | " << g(row->ns_per_step) << " | "
+         << g(row->cost_per_sim_s) << " | " << g(row->err_pos_max) << " | " << g(row->err_pos_final) << " | "
+         << g(row->closure_max) << " | " << g(row->energy_err) << " |\n";
+    }
+  }
+  os << "\nCheapest run reaching each error target (largest platform position error over the run):\n\n";
+  os << "| target (m) | cheapest loopsim | cost | cheapest ODE | cost | ODE / loopsim |\n|---|---|---|---|---|---|\n";
+  for (double target : {1e-3, 1e-6}) {
+    const BenchRow *mine = nullptr, *ode = nullptr;
+    for (const BenchRow* row : ok) {
+      if (row->err_pos_max > target) continue;
+      if (row->engine == "ode") { if (!ode) ode = row; }
+      else if (!mine) mine = row;
+    }
+    os << "| " << g(target) << " | ";
+    if (mine) os << config_name(*mine) << ", dt " << g(mine->dt) << " | " << g(mine->cost_per_sim_s);
+    else os << "none | -";
+    os << " | ";
+    if (ode) os << config_name(*ode) << ", dt " << g(ode->dt) << " | " << g(ode->cost_per_sim_s);
+    else os << "cannot reach it at any dt tried | -";
+    os << " | ";
+    if (mine && ode) os << g(ode->cost_per_sim_s / mine->cost_per_sim_s) << "x";
+    else os << "-";
+    os << " |\n";
+  }
+  os << "\n![work-precision " << f.scenario << "](work_precision_" << f.scenario << ".png)\n\n";
+  return os.str();
+}
+
+}  // namespace loopsim

@@ -1,0 +1,61 @@
+// `loopsim bench`: the work-precision sweep of the reference scenarios
+// (shared/spec/scenarios.md) over method x integrator x projection x dt and
+// the ODE world, against a reference solution computed by loopsim itself.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sim/scene.hpp"
+
+namespace loopsim {
+
+struct BenchRow {
+  std::string scenario, engine, method, integrator, projection;
+  double dt = 0;
+  double ns_per_step = 0, cost_per_sim_s = 0;
+  double err_pos_max = 0, err_pos_final = 0, closure_max = 0, energy_err = 0;
+  std::string status = "ok";  // ok | diverged | nan | singular
+  std::string note;           // why a run stopped (not in the CSV)
+};
+
+struct ReferenceInfo {
+  std::string scenario;
+  double dt = 0, dt_check = 0;  // reference step and the doubled step of the halving check
+  double halving_diff = 0;      // largest platform position difference between the two, m
+  double duration = 0, sample_dt = 0;
+  double seconds = 0;           // wall time of both reference runs
+};
+
+struct BenchConfig {
+  std::vector<double> dts;
+  double duration = 0, sample_dt = 0;
+  double ref_dt = 0;
+  int repeats = 3;           // timing repeats (the median is reported)
+  double repeat_window = 0;  // simulated seconds of each extra timing repeat
+  int jobs = 1;              // runs at once (each on one thread)
+};
+
+// The sweep settings of one scenario (quick: fewer steps, shorter horizon).
+BenchConfig bench_config(const Scene& s, bool quick);
+
+struct ScenarioResult {
+  ReferenceInfo ref;
+  std::vector<BenchRow> rows;
+};
+
+// Runs everything for one scenario; progress lines go to stderr.
+ScenarioResult run_scenario_bench(const Scene& s, const BenchConfig& c);
+
+std::string bench_csv_header();
+std::string bench_csv_row(const BenchRow& r);
+
+// DIR/work_precision_<scenario>.png
+void write_work_precision_plot(const ScenarioResult& r, const std::string& path);
+
+// The per-scenario sections of report.md: reference, Pareto front, targets.
+std::string scenario_report(const ScenarioResult& r);
+
+}  // namespace loopsim

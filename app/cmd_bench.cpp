@@ -1,0 +1,118 @@
+// loopsim bench [--scenarios a,b,..] [--quick] [--out DIR] [--op-counts]:
+// speed against error of every method, integrator, projection and step on the
+// reference scenarios, beside the ODE world; and the paper's operation counts.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "app/bench_opcount.hpp"
+#include "app/bench_sweep.hpp"
+#include "app/cli.hpp"
+#include "app/commands.hpp"
+#include "sim/error.hpp"
+
+#ifndef LOOPSIM_ASSETS_DIR
+#define LOOPSIM_ASSETS_DIR "assets"
+#endif
+
+namespace loopsim {
+namespace {
+
+const char* kHelp =
+    "usage: loopsim bench [--scenarios a,b,..] [--quick] [--out DIR] [--assets DIR]\n"
+    "       loopsim bench --op-counts\n"
+    "\n"
+    "Runs every reference scenario (shared/spec/scenarios.md) with each method\n"
+    "(pcdm, hocm, ictm) x integrator (euler, symplectic-euler, rk4) x projection\n"
+    "(on, off) x dt, and the ODE world (dWorldStep, dWorldQuickStep) at the same\n"
+    "dt, against a reference solution (rk4, projection on, a small dt with a\n"
+    "halving check). Writes DIR/bench.csv, DIR/work_precision_<scenario>.png and\n"
+    "DIR/report.md (Pareto front, cheapest run per error target, op counts).\n"
+    "\n"
+    "options:\n"
+    "  --scenarios LIST  comma-separated scene names (assets/scenes/<name>.json) or\n"
+    "                    files; default: shoulder-track,stewart-track,shoulder-coast,stewart-sway\n"
+    "  --quick           3 steps per scenario, 0.2 s horizon (under a minute)\n"
+    "  --out DIR         output folder (default: bench-out)\n"
+    "  --assets DIR      where scenes/ is (default: the source tree's assets)\n"
+    "  --jobs N          runs at once, each on one thread (default 2, --quick 1)\n"
+    "  --op-counts       print the operation counts of the loop-constraint methods\n"
+    "                    beside the paper's Tables 1 and 2, and exit\n";
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+std::string scene_path(const std::string& assets, const std::string& name) {
+  if (name.size() > 5 && name.substr(name.size() - 5) == ".json") return name;
+  return assets + "/scenes/" + name + ".json";
+}
+
+}  // namespace
+
+int cmd_bench(int argc, char** argv) {
+  cli::Args args(argc, argv, 2);
+  if (args.help()) {
+    std::fputs(kHelp, stdout);
+    return 0;
+  }
+  std::string scen = "shoulder-track,stewart-track,shoulder-coast,stewart-sway", out = "bench-out",
+              assets = LOOPSIM_ASSETS_DIR;
+  args.value("--scenarios", scen);
+  args.value("--out", out);
+  args.value("--assets", assets);
+  std::string jobs_s;
+  const bool quick = args.flag("--quick");
+  int jobs = quick ? 1 : 2;
+  if (args.value("--jobs", jobs_s)) {
+    jobs = int(cli::parse_long("--jobs", jobs_s));
+    if (jobs < 1) throw InputError("--jobs: must be at least 1");
+  }
+  const bool op_counts = args.flag("--op-counts");
+  if (!args.positional().empty()) throw InputError("bench: unexpected argument (see loopsim bench --help)");
+  if (op_counts) {
+    std::fputs(op_count_report(count_operations(assets)).c_str(), stdout);
+    return 0;
+  }
+  const std::vector<std::string> names = split(scen);
+  if (names.empty()) throw InputError("--scenarios: no scenario given");
+  std::vector<Scene> scenes;
+  for (const std::string& n : names) scenes.push_back(load_scene(scene_path(assets, n)));
+  std::filesystem::create_directories(out);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::ofstream csv(out + "/bench.csv");
+  if (!csv) throw InputError("--out: cannot write " + out + "/bench.csv");
+  csv << bench_csv_header() << "\n";
+  std::ostringstream report;
+  report << "# loopsim bench" << (quick ? " --quick" : "") << "\n\n"
+         << "Cost is the median wall time per step (one thread) of " << (quick ? "one run" : "three timings (the whole run and two repeats of its first 0.1 s)")
+         << "; " << jobs << " run(s) at once, each on one thread"
+         << ", times steps per simulated second. Error is the largest distance between the platform's centre of mass "
+            "and the reference's, sampled at common instants. closure_max: largest loop-closure gap (m); energy_err: "
+            "largest |E(t) - E(0) - actuator work| (J, scenarios.md).\n\n";
+  for (const Scene& s : scenes) {
+    BenchConfig c = bench_config(s, quick);
+    c.jobs = jobs;
+    const ScenarioResult r = run_scenario_bench(s, c);
+    for (const BenchRow& row : r.rows) csv << bench_csv_row(row) << "\n";
+    csv.flush();
+    write_work_precision_plot(r, out + "/work_precision_" + s.name + ".png");
+    report << scenario_report(r);
+  }
+  report << "## Operation counts (paper Tables 1 and 2)\n\n" << op_count_report(count_operations(assets));
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  report << "\nWhole bench: " << secs << " s wall.\n";
+  std::ofstream(out + "/report.md") << report.str();
+  std::printf("bench: %zu scenarios in %.1f s -> %s/bench.csv, %s/report.md, %s/work_precision_*.png\n", scenes.size(),
+              secs, out.c_str(), out.c_str(), out.c_str());
+  return 0;
+}
+
+}  // namespace loopsim
