@@ -15,7 +15,7 @@ namespace {
 
 // [SECTION] style ---------------------------------------------------------------
 
-const ImU32 kPanel = IM_COL32(255, 255, 255, 222);
+const ImU32 kPanel = IM_COL32(255, 255, 255, 255);  // opaque: cheaper to compress than the scene through it
 const ImU32 kBorder = IM_COL32(165, 172, 184, 255);
 const ImU32 kText = IM_COL32(28, 32, 40, 255);
 const ImU32 kDim = IM_COL32(96, 102, 114, 255);

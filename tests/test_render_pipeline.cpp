@@ -257,10 +257,12 @@ TEST_F(RenderCli, FramesEveryOneOverFpsOfSimulatedTimeWhateverTheStep) {
 }
 
 TEST_F(RenderCli, CtrlCLeavesEveryFinishedFrameValidAndInOrder) {
-  const fs::path out = dir / "frames";
-  const pid_t pid = spawn({"render", test::scene_path(test::stewart), "--out", out.string(), "--size", "320x240",
-                           "--duration", "5"},
-                          dir);
+  const fs::path out = dir / "frames", mp4 = dir / "v.mp4";
+  const bool video = !find_ffmpeg().empty();
+  std::vector<std::string> args{"render", test::scene_path(test::stewart), "--out", out.string(), "--size", "320x240",
+                                "--duration", "5"};
+  if (video) args.insert(args.end(), {"--video", mp4.string()});
+  const pid_t pid = spawn(args, dir);
   const auto t0 = std::chrono::steady_clock::now();
   while (!fs::exists(out / FrameWriter::file_name(3)) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -275,11 +277,18 @@ TEST_F(RenderCli, CtrlCLeavesEveryFinishedFrameValidAndInOrder) {
   int files = 0;
   for (const auto& e : fs::directory_iterator(out)) {
     EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+    EXPECT_TRUE(e.path().extension() == ".png" || e.path().extension() == ".csv" || e.path().extension() == ".log")
+        << e.path();
     if (e.path().extension() == ".png") ++files;
   }
   EXPECT_EQ(files, n) << "no gaps";
   for (int k = 0; k < n; ++k) EXPECT_EQ(read_png((out / FrameWriter::file_name(k)).string()).width, 320);
   EXPECT_EQ(csv_times(out / "trajectory.csv").size(), static_cast<size_t>(n));
+  if (!video) return;
+  const std::string probe = "ffprobe -v error -count_frames -show_entries stream=nb_read_frames -of csv=p=0 " +
+                            mp4.string() + " > " + (dir / "probe.txt").string();
+  ASSERT_EQ(std::system(probe.c_str()), 0) << "the video is closed cleanly";
+  EXPECT_EQ(slurp(dir / "probe.txt"), std::to_string(n) + "\n");
 }
 
 TEST_F(RenderCli, VideoIsH264InMp4) {
