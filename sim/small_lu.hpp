@@ -90,7 +90,10 @@ class SmallLU {
   // compile-time length (vectorizes well at these sizes). Returns the exact
   // reciprocal 1-norm condition number, 0 when singular.
   static double invert(const Mat& A, Mat& inv) {
-    Eigen::Matrix<S, n, n, Eigen::RowMajor> a = A, x = Eigen::Matrix<S, n, n, Eigen::RowMajor>::Identity();
+    // In place on row-major storage: row interchanges are recorded and undone
+    // as column interchanges at the end.
+    Eigen::Matrix<S, n, n, Eigen::RowMajor> a = A;
+    std::array<int, n> piv;
     double norm1 = 0.0;
     for (int j = 0; j < n; ++j) {
       double c = 0.0;
@@ -105,21 +108,21 @@ class SmallLU {
         if (v > best) { best = v; p = i; }
       }
       if (!(best > 0.0)) return 0.0;
-      if (p != k) {
-        a.row(k).swap(a.row(p));
-        x.row(k).swap(x.row(p));
-      }
+      piv[k] = p;
+      if (p != k) a.row(k).swap(a.row(p));
       const S inv_pivot = S(1.0) / a(k, k);
+      a(k, k) = S(1.0);
       a.row(k) *= inv_pivot;
-      x.row(k) *= inv_pivot;
       for (int i = 0; i < n; ++i) {
         if (i == k) continue;
         const S f = a(i, k);
+        a(i, k) = S(0.0);
         a.row(i) -= f * a.row(k);
-        x.row(i) -= f * x.row(k);
       }
     }
-    inv = x;
+    for (int k = n - 1; k >= 0; --k)
+      if (piv[k] != k) a.col(k).swap(a.col(piv[k]));
+    inv = a;
     double ni = 0.0;
     for (int j = 0; j < n; ++j) {
       double c = 0.0;
