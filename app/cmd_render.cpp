@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <ctime>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -97,6 +98,12 @@ void parse_camera(const std::string& v, CameraSettings& c) {
   c.azimuth_deg = az;
   c.elevation_deg = el;
   c.distance = d;
+}
+
+double cpu_seconds(clockid_t clock) {
+  timespec t;
+  clock_gettime(clock, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -223,6 +230,7 @@ int cmd_render(int argc, char** argv) {
   double t_sim = 0, t_step = 0, t_draw = 0, t_read = 0, t_wait = 0;
   long frames = 0;
   const auto wall0 = std::chrono::steady_clock::now();
+  const double cpu0 = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID), main0 = cpu_seconds(CLOCK_THREAD_CPUTIME_ID);
   Snapshot snap;
   render::OverlayFrame ov;
   ov.title = sc.name + "  -  " + sc.mechanism.name;
@@ -277,6 +285,7 @@ int cmd_render(int argc, char** argv) {
   if (vid) vid->finish();
   const double t_finish = seconds_since(t_fin);
   const double wall = seconds_since(wall0);
+  const double cpu_all = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID) - cpu0, cpu_main = cpu_seconds(CLOCK_THREAD_CPUTIME_ID) - main0;
   progress.clear();
 
   const double per = 1e3 / std::max(1L, frames);
@@ -285,14 +294,17 @@ int cmd_render(int argc, char** argv) {
   if (!no_png && frames > 0)
     where = out + "/frame_00000.png .. " + render::FrameWriter::file_name(frames - 1) + ", " + where;
   if (vid) where += ", " + video;
+  // main-thread stages are wall time (the critical path); writer stages CPU
+  // time; llvmpipe's rasteriser threads get what the process used besides
   std::printf(
-      "render %s: %s%ld frames %dx%d (%s%s) in %.2f s = %.1f fps; main thread per frame: sim %.1f ms, draw %.1f ms, "
-      "read-back %.1f ms, queue wait %.1f ms; %d worker threads per frame: finish %.1f ms, PNG %.1f ms, write %.1f "
-      "ms -> %s\n",
+      "render %s: %s%ld frames %dx%d (%s%s) in %.2f s = %.1f fps; per frame: main thread sim %.1f ms, draw %.1f ms, "
+      "read-back %.1f ms, writer wait %.1f ms; CPU %.1f ms in all: main %.1f, llvmpipe %.1f, FXAA %.1f, PNG %.1f, "
+      "files %.1f (%d writer threads) -> %s\n",
       sc.name.c_str(), g_stop ? "interrupted after " : "", frames, opt.width, opt.height,
       render::antialias_name(opt.antialias), opt.overlay ? ", overlay" : "", wall, frames / std::max(wall, 1e-9),
-      t_sim * per, t_draw * per, t_read * per, (t_wait + t_finish) * per, threads, wt.finish * per, wt.encode * per,
-      wt.write * per, where.c_str());
+      t_sim * per, t_draw * per, t_read * per, (t_wait + t_finish) * per, cpu_all * per, cpu_main * per,
+      (cpu_all - cpu_main - wt.finish - wt.encode - wt.write) * per, wt.finish * per, wt.encode * per, wt.write * per,
+      threads, where.c_str());
   return g_stop ? 130 : 0;
 }
 

@@ -1,7 +1,7 @@
 #include "render/frame_writer.hpp"
 
 #include <cerrno>
-#include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
@@ -10,8 +10,11 @@
 
 namespace loopsim::render {
 namespace {
-double since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+// CPU time of the calling thread, s: what a stage costs, whatever else runs on the cores
+double thread_cpu() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 }  // namespace
 
@@ -82,23 +85,23 @@ void FrameWriter::work() {
     const std::string path = dir_.empty() ? "" : dir_ + "/" + file_name(f->index);
     const std::string tmp = path + ".tmp";
     try {
-      auto t0 = std::chrono::steady_clock::now();
+      double t0 = thread_cpu();
       finish_frame(f->rgba.data(), f->width, f->height, f->fxaa, f->keep, f->rgb.data());
-      const double t_finish = since(t0);
+      const double t_finish = thread_cpu() - t0;
       double t_encode = 0, t_write = 0;
       std::vector<std::uint8_t> png;
       if (!path.empty()) {
-        t0 = std::chrono::steady_clock::now();
+        t0 = thread_cpu();
         png = encode_png(f->rgb.data(), f->width, f->height);
-        t_encode = since(t0);
-        t0 = std::chrono::steady_clock::now();
+        t_encode = thread_cpu() - t0;
+        t0 = thread_cpu();
         std::FILE* out = std::fopen(tmp.c_str(), "wb");
         if (!out) throw std::runtime_error(tmp + ": cannot write: " + std::strerror(errno));
         const bool ok = std::fwrite(png.data(), 1, png.size(), out) == png.size();
         const int err = errno;
         if (std::fclose(out) != 0 || !ok)
           throw std::runtime_error(tmp + ": write failed: " + std::strerror(ok ? errno : err));
-        t_write = since(t0);
+        t_write = thread_cpu() - t0;
       }
       // put into place in frame order
       std::unique_lock<std::mutex> lock(mutex_);
@@ -110,11 +113,11 @@ void FrameWriter::work() {
         return;
       }
       lock.unlock();  // this worker holds the turn until next_commit_ moves on
-      t0 = std::chrono::steady_clock::now();
+      t0 = thread_cpu();
       if (!path.empty() && std::rename(tmp.c_str(), path.c_str()) != 0)
         throw std::runtime_error(path + ": cannot rename into place: " + std::strerror(errno));
       if (video_) video_->write(f->rgb.data(), f->rgb.size());
-      t_write += since(t0);
+      t_write += thread_cpu() - t0;
       lock.lock();
       times_.write += t_write;
       ++next_commit_;

@@ -38,7 +38,8 @@ class FrameWriter {
   void push(std::shared_ptr<Frame> frame);  // frame indices must be consecutive
   void finish();
   long written() const { return written_.load(); }
-  // Worker time summed over the threads, s: finishing (flip, FXAA), PNG encoding, writing and piping.
+  // Worker CPU time summed over the threads, s: finishing (flip, FXAA), PNG
+  // encoding, writing and piping (the time ffmpeg itself takes is not in it).
   struct Times {
     double finish = 0, encode = 0, write = 0;
   };

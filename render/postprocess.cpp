@@ -18,9 +18,13 @@ struct Src {
     return p + static_cast<size_t>(h - 1 - std::clamp(y, 0, h - 1)) * w * 4;
   }
   // RGB (0-255) at (x, y), bilinear between pixel centres, clamped to the image
+  static int floor_int(float v) {  // std::floor is a library call on baseline x86-64
+    const int i = static_cast<int>(v);
+    return v < static_cast<float>(i) ? i - 1 : i;
+  }
   void bilinear(float x, float y, float out[3]) const {
-    const float fx = std::floor(x), fy = std::floor(y);
-    const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
+    const int ix = floor_int(x), iy = floor_int(y);
+    const float fx = static_cast<float>(ix), fy = static_cast<float>(iy);
     const int x0 = std::clamp(ix, 0, w - 1) * 4, x1 = std::clamp(ix + 1, 0, w - 1) * 4;
     const std::uint8_t *r0 = row(iy), *r1 = row(iy + 1);
     const float ax = x - fx, ay = y - fy;

@@ -131,7 +131,7 @@ std::shared_ptr<Frame> solid_frame(FramePool& pool, long index, std::uint8_t val
 }
 
 TEST(FrameWriter, WritesEveryFrameCompleteAndInOrder) {
-  const fs::path dir = fs::temp_directory_path() / "loopsim_frame_writer";
+  const fs::path dir = fs::temp_directory_path() / ("loopsim_frame_writer_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   FramePool pool;
@@ -147,6 +147,7 @@ TEST(FrameWriter, WritesEveryFrameCompleteAndInOrder) {
     EXPECT_EQ(im.rgb[0], 10 * k);
   }
   for (const auto& e : fs::directory_iterator(dir)) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+  fs::remove_all(dir);
 }
 
 TEST(FrameWriter, ReportsAFailedWrite) {
@@ -207,9 +208,13 @@ class RenderCli : public ::testing::Test {
   fs::path dir;
   void SetUp() override {
     dir = fs::temp_directory_path() /
-          ("loopsim_render_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+          ("loopsim_render_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+           std::to_string(getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir);
   }
   Result run(std::vector<std::string> args, const char* path_env = nullptr) {
     return wait_for(spawn(args, dir, path_env), dir);
