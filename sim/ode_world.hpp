@@ -36,6 +36,9 @@
 // carried by either body; universal: departure of the two axes from 90 deg;
 // slider: change of the relative orientation); closure_vel the largest
 // velocity gap of the anchors. Energy and work as for the minimal model.
+//
+// Threads: ODE is initialised once per process (dInitODE2(0)) for the thread
+// that builds the first OdeWorld; build and step every OdeWorld on that thread.
 #pragma once
 
 #include <memory>
