@@ -72,13 +72,14 @@ const std::uint8_t* FrameRenderer::render_items(const std::vector<DrawItem>& ite
     glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  if (overlay_ && overlay) overlay_->draw(*overlay);
+  overlay_drawn_ = overlay_ && overlay;
+  if (overlay_drawn_) overlay_->draw(*overlay);
   glFinish();
   return ctx_.pixels();
 }
 
 const std::vector<PixelRect>& FrameRenderer::overlay_panels() const {
-  return overlay_ ? overlay_->panels() : no_panels_;
+  return overlay_drawn_ ? overlay_->panels() : no_panels_;
 }
 
 Image FrameRenderer::image() const {
@@ -88,12 +89,6 @@ Image FrameRenderer::image() const {
   im.rgb.resize(static_cast<size_t>(im.width) * im.height * 3);
   finish_frame(ctx_.pixels(), im.width, im.height, post_fxaa(), overlay_panels(), im.rgb.data());
   return im;
-}
-
-std::string FrameRenderer::describe() const {
-  std::string d = ctx_.renderer() + ", anti-aliasing " + antialias_name(options_.antialias);
-  if (overlay_) d += ", overlay font " + overlay_->font_name();
-  return d;
 }
 
 }  // namespace loopsim::render

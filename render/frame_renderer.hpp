@@ -61,7 +61,6 @@ class FrameRenderer {
   int height() const { return options_.height; }
   const MechanismView& view() const { return view_; }
   Camera& camera() { return camera_; }
-  std::string describe() const;  // renderer, anti-aliasing, font
 
  private:
   void make_targets();
@@ -72,6 +71,7 @@ class FrameRenderer {
   std::unique_ptr<SceneDraw> scene_;
   std::unique_ptr<Overlay> overlay_;
   GLuint fbo_ = 0, colour_rb_ = 0, depth_rb_ = 0;
+  bool overlay_drawn_ = false;
   std::vector<PixelRect> no_panels_;
   std::vector<DrawItem> items_;
 };
