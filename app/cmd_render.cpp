@@ -43,7 +43,7 @@ const char* kHelp =
     "  --fps N                   frames per second of simulated time (default 60)\n"
     "  --duration SECONDS        simulated time (default: the scene's)\n"
     "  --method ictm|hocm|pcdm   --integrator euler|symplectic-euler|rk4   --dt SECONDS\n"
-    "  --projection on|off       as for simulate\n"
+    "  --projection on|off   --independent adaptive|actuated   as for simulate\n"
     "  --camera AZ,EL,DIST       orbit camera: azimuth and elevation in degrees, distance in m\n"
     "  --aa fxaa|msaa4|none      anti-aliasing (default fxaa; msaa4 is ~3x slower here)\n"
     "  --video FILE.mp4          also pipe the frames into ffmpeg (H.264, yuv420p)\n"

@@ -296,6 +296,26 @@ TEST_F(RenderCli, CtrlCLeavesEveryFinishedFrameValidAndInOrder) {
   EXPECT_EQ(slurp(dir / "probe.txt"), std::to_string(n) + "\n");
 }
 
+// shoulder-coast with the actuated joints kept independent runs into the
+// direct-kinematic singularity near t = 3.98 s (test_cli): the frames up to
+// there stay on disk, complete and in order.
+TEST_F(RenderCli, SimulationFailureKeepsTheFramesSoFar) {
+  std::ifstream in(test::scene_path("shoulder-coast"));
+  nlohmann::json j = nlohmann::json::parse(in);
+  j["mechanism"] = std::string(LOOPSIM_ASSETS) + "/mechanisms/planar_shoulder.json";
+  j["solver"]["singular_rcond_min"] = 1e-4;
+  const fs::path f = dir / "singular.json", out = dir / "frames";
+  std::ofstream(f) << j.dump(2);
+  const Result r = run({"render", f.string(), "--out", out.string(), "--size", "160x120", "--fps", "10", "--method",
+                        "hocm", "--independent", "actuated"});
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("condition number"), std::string::npos) << r.err;
+  const int n = frames_in(out);
+  EXPECT_EQ(n, 40) << "t = 0.0 .. 3.9 s";
+  for (int k = 0; k < n; ++k) EXPECT_EQ(read_png((out / FrameWriter::file_name(k)).string()).width, 160);
+  EXPECT_EQ(csv_times(out / "trajectory.csv").size(), static_cast<size_t>(n));
+}
+
 TEST_F(RenderCli, VideoIsH264InMp4) {
   if (find_ffmpeg().empty()) GTEST_SKIP() << "ffmpeg is not on PATH";
   const fs::path mp4 = dir / "v.mp4";
