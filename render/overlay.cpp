@@ -60,7 +60,8 @@ void draw_plot(ImDrawList* dl, const Plot& p, ImVec2 a, ImVec2 b, float s, const
   text(dl, F.bold, F.bold_px, ImVec2(a.x + pad, a.y + 0.6f * pad), kText, buf);
 
   const float legend_w = 138 * s;
-  const float left = a.x + pad + 50 * s, right = b.x - pad - legend_w - 8 * s;
+  float left = a.x + pad + 50 * s;
+  const float right = b.x - pad - legend_w - 8 * s;
   const float top = a.y + 0.6f * pad + F.bold_px + 6 * s, bottom = b.y - pad - F.small_px - 2 * s;
   if (!p.note.empty() || p.t.empty()) {
     const char* msg = p.note.empty() ? "no samples yet" : p.note.c_str();
@@ -98,17 +99,25 @@ void draw_plot(ImDrawList* dl, const Plot& p, ImVec2 a, ImVec2 b, float s, const
     hi = step * std::ceil(hi / step);
   }
   const int dec = decimals_for(step);
+  // tick labels first: the plot starts right of the widest
+  std::vector<std::pair<double, std::string>> ticks;
+  float label_w = 0;
+  for (double v = lo; v <= hi + 0.5 * step; v += step) {
+    if (p.log_axis) std::snprintf(buf, sizeof buf, "1e%d", static_cast<int>(std::lround(v)));
+    else std::snprintf(buf, sizeof buf, "%.*f", dec, std::abs(v) < 0.5 * step ? 0.0 : v);
+    ticks.emplace_back(v, buf);
+    label_w = std::max(label_w, text_size(F.small, F.small_px, buf).x);
+  }
+  left = std::max(left, a.x + pad + label_w + 6 * s);
   auto X = [&](double t) { return float(left + (right - left) * (t - t0) / window); };
   auto Y = [&](double v) { return float(bottom - (bottom - top) * (v - lo) / (hi - lo)); };
 
   // grid, ticks and their labels
-  for (double v = lo; v <= hi + 0.5 * step; v += step) {
+  for (const auto& [v, label] : ticks) {
     const float y = Y(v);
     dl->AddLine(ImVec2(left, y), ImVec2(right, y), kGridLine, 1.0f);
-    if (p.log_axis) std::snprintf(buf, sizeof buf, "1e%d", static_cast<int>(std::lround(v)));
-    else std::snprintf(buf, sizeof buf, "%.*f", dec, std::abs(v) < 0.5 * step ? 0.0 : v);
-    const ImVec2 sz = text_size(F.small, F.small_px, buf);
-    text(dl, F.small, F.small_px, ImVec2(left - 5 * s - sz.x, y - 0.5f * sz.y), kDim, buf);
+    const ImVec2 sz = text_size(F.small, F.small_px, label.c_str());
+    text(dl, F.small, F.small_px, ImVec2(left - 5 * s - sz.x, y - 0.5f * sz.y), kDim, label.c_str());
   }
   const double tstep = nice_step(window, 5);
   for (double t = tstep * std::ceil(t0 / tstep - 1e-9); t <= t1 + 1e-9; t += tstep) {
@@ -143,7 +152,8 @@ void draw_plot(ImDrawList* dl, const Plot& p, ImVec2 a, ImVec2 b, float s, const
       i = j;
     }
     if (pts.size() == 1) pts.push_back(pts[0]);
-    dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), kSeries[k % 8], ImDrawFlags_None, thickness);
+    dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), kSeries[k % 8], ImDrawFlags_None,
+                    std::round(thickness * se.width));
   }
   dl->PopClipRect();
 

@@ -38,7 +38,7 @@ PlotHistory::PlotHistory(const Scene& scene, const std::vector<PlotSettings>& se
       case PlotQuantity::Energy:
         p.title = "Energy";
         p.unit = "J";
-        p.series.push_back({"E", {}});
+        p.series.push_back({"E", {}, 2.2f});
         p.series.push_back({"E0 + W", {}});
         break;
     }

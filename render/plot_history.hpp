@@ -13,6 +13,7 @@ namespace loopsim::render {
 struct PlotSeries {
   std::string label;
   std::vector<float> y;  // in the plot's display unit, one per sample
+  float width = 1.0f;    // line width factor (a wider line shows under one that coincides with it)
 };
 
 struct Plot {
