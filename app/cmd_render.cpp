@@ -53,7 +53,8 @@ const char* kHelp =
     "\n"
     "A progress bar is shown on stderr when it is a terminal. Ctrl-C stops cleanly:\n"
     "every frame written so far is complete, in order, and the video is closed.\n"
-    "Exit codes: 0 done, 2 bad input, 3 simulation failed, 130 interrupted.\n";
+    "Exit codes: 0 done, 1 writing failed (disk full, ffmpeg stopped), 2 bad input,\n"
+    "3 simulation failed, 130 interrupted.\n";
 
 volatile std::sig_atomic_t g_stop = 0;
 
@@ -201,6 +202,7 @@ int cmd_render(int argc, char** argv) {
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
   if (!std::filesystem::is_directory(out)) throw InputError("--out: cannot create directory '" + out + "'");
+  if (::access(out.c_str(), W_OK) != 0) throw InputError("--out: cannot write into '" + out + "'");
 
   std::unique_ptr<Simulation> sim = make_simulation(scene);
   const Scene& sc = sim->scene();  // actuator offsets filled at assembly
@@ -275,14 +277,28 @@ int cmd_render(int argc, char** argv) {
   } catch (const SimulationError&) {
     progress.clear();
     csv.flush();
-    writer.finish();
-    if (vid) vid->finish();
+    try {
+      writer.finish();
+      if (vid) vid->finish();
+    } catch (const std::runtime_error&) {
+    }
     throw;
+  } catch (const std::runtime_error& e) {  // a frame could not be written (disk full, ffmpeg gone)
+    progress.clear();
+    csv.flush();
+    std::fprintf(stderr, "loopsim: render stopped: %s; the frames before it are complete on disk\n", e.what());
+    return 1;
   }
   csv.flush();
   const auto t_fin = std::chrono::steady_clock::now();
-  writer.finish();
-  if (vid) vid->finish();
+  try {
+    writer.finish();
+    if (vid) vid->finish();
+  } catch (const std::runtime_error& e) {
+    progress.clear();
+    std::fprintf(stderr, "loopsim: render stopped: %s; the frames before it are complete on disk\n", e.what());
+    return 1;
+  }
   const double t_finish = seconds_since(t_fin);
   const double wall = seconds_since(wall0);
   const double cpu_all = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID) - cpu0, cpu_main = cpu_seconds(CLOCK_THREAD_CPUTIME_ID) - main0;
