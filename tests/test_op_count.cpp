@@ -44,8 +44,8 @@ TEST(OpCount, CountsEigenProductsExactly) {
 }
 
 TEST(OpCount, GaussJordanInversionCount) {
-  // SmallLU::invert on full rows: per pivot 1 division, 2n scalings and
-  // 2n multiply-subtracts on each of the other n - 1 rows (both halves).
+  // SmallLU::invert, in place: per pivot 1 division, n scalings of the pivot
+  // row and n multiply-subtracts on each of the other n - 1 rows: n^3 mults.
   constexpr int n = 3;
   Eigen::Matrix<Counted, n, n> A, inv;
   A << 4, 1, 0, 1, 3, 1, 0, 1, 2;
@@ -54,8 +54,8 @@ TEST(OpCount, GaussJordanInversionCount) {
   const OpCounts k = s.counts();
   EXPECT_GT(rc, 0.0);
   EXPECT_EQ(k.div, n);
-  EXPECT_EQ(k.mul, 2 * n * n + 2 * n * n * (n - 1));
-  EXPECT_EQ(k.add, 2 * n * n * (n - 1));
+  EXPECT_EQ(k.mul, n * n * n);
+  EXPECT_EQ(k.add, n * n * (n - 1));
   EXPECT_NEAR(static_cast<double>((A * inv)(0, 0)), 1.0, 1e-14);
 }
 
