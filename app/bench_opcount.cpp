@@ -55,15 +55,7 @@ void velocities(Counter<N>& c, const JointVector<N>& qd_a) {
 template <int N>
 void hocm_steps(Counter<N>& c) {
   auto& d = c.d;
-  for (int r = 1; r < N; ++r) {
-    const int row = (r - 1) * N;
-    for (int j = 0; j < N; ++j) {
-      if (j == d.indep[0]) d.B.col(0).template segment<N>(row) = -d.J[0].col(j);
-      else d.A.col(d.passive_index(0, j)).template segment<N>(row) = d.J[0].col(j);
-      if (j == d.indep[r]) d.B.col(r).template segment<N>(row) = d.J[r].col(j);
-      else d.A.col(d.passive_index(r, j)).template segment<N>(row) = -d.J[r].col(j);
-    }
-  }
+  hocm_assemble(d);
   c.mark("assemble [A], [B] (eq 27)", false);
   d.luA.compute(d.A);
   c.mark("[A]^-1: LU factorization of [A]", true);

@@ -13,9 +13,10 @@
 
 namespace loopsim {
 
+// [A] and [B] of eq 27 from the chain Jacobians. Their zero pattern never
+// changes: only the blocks are written.
 template <int N, class S>
-void hocm_first_order(const Model<N>& model, Data<N, S>& d) {
-  // The zero pattern of [A] and [B] never changes: only the blocks are written.
+void hocm_assemble(Data<N, S>& d) {
   for (int r = 1; r < N; ++r) {
     const int row = (r - 1) * N;
     for (int j = 0; j < N; ++j) {
@@ -25,6 +26,11 @@ void hocm_first_order(const Model<N>& model, Data<N, S>& d) {
       else d.A.col(d.passive_index(r, j)).template segment<N>(row) = -d.J[r].col(j);
     }
   }
+}
+
+template <int N, class S>
+void hocm_first_order(const Model<N>& model, Data<N, S>& d) {
+  hocm_assemble(d);
   d.luA.compute(d.A);
   d.rcond_mech = d.luA.rcond();
   d.G_ap = d.B;
