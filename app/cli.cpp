@@ -104,4 +104,34 @@ void apply_solver_flags(const SolverFlags& f, Scene& s) {
   }
 }
 
+OdeCliFlags read_ode_flags(Args& a) {
+  OdeCliFlags f;
+  f.compare = a.flag("--compare-ode");
+  a.value("--ode-stepper", f.values.stepper);
+  a.value("--ode-iterations", f.values.iterations);
+  a.value("--ode-erp", f.values.erp);
+  a.value("--ode-cfm", f.values.cfm);
+  a.value("--ode-dt", f.values.dt);
+  a.value("--ode-drive", f.values.drive);
+  return f;
+}
+
+void apply_ode_flags(const OdeCliFlags& f, Scene& s) {
+  const OdeFlags& v = f.values;
+  const bool any = !(v.stepper + v.iterations + v.erp + v.cfm + v.dt + v.drive).empty();
+  if (any && !f.compare) throw InputError("--ode-*: the ODE options need --compare-ode");
+  loopsim::apply_ode_flags(v, s.ode);
+}
+
+const char* kOdeHelp =
+    "ODE comparison (defaults from the scene's \"ode\" section):\n"
+    "  --compare-ode                    run the same mechanism in the Open Dynamics Engine\n"
+    "                                   alongside\n"
+    "  --ode-drive law|replay           the actuator law on the ODE world's own state, or\n"
+    "                                   the minimal model's efforts (open loop)\n"
+    "  --ode-stepper world|quick        dWorldStep or dWorldQuickStep\n"
+    "  --ode-iterations N               dWorldQuickStep iterations (default 20)\n"
+    "  --ode-erp X --ode-cfm X          error reduction / constraint force mixing\n"
+    "  --ode-dt SECONDS                 ODE step (default: --dt)\n";
+
 }  // namespace loopsim::cli

@@ -35,6 +35,19 @@ struct SolverFlags {
 SolverFlags read_solver_flags(Args& a);
 void apply_solver_flags(const SolverFlags& f, Scene& s);
 
+// --compare-ode and the --ode-* flags (sim/ode_settings.hpp), shared by
+// simulate and render: read before the scene is loaded, applied after.
+struct OdeCliFlags {
+  bool compare = false;
+  OdeFlags values;
+};
+OdeCliFlags read_ode_flags(Args& a);
+// Errors for an --ode-* flag without --compare-ode; otherwise the flags over
+// the scene's "ode" section.
+void apply_ode_flags(const OdeCliFlags& f, Scene& s);
+// The help lines of these flags.
+extern const char* kOdeHelp;
+
 extern const char* kVersion;
 
 }  // namespace loopsim::cli

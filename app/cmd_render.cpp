@@ -24,6 +24,7 @@
 #include "render/frame_writer.hpp"
 #include "render/video.hpp"
 #include "sim/error.hpp"
+#include "sim/ode_compare.hpp"
 #include "sim/simulation.hpp"
 
 namespace loopsim {
@@ -51,10 +52,17 @@ const char* kHelp =
     "  --no-overlay              no plots, status line or joint key\n"
     "  --threads N               PNG encoding threads (default: the number of cores)\n"
     "\n"
+    "With --compare-ode the ODE world is drawn as a violet translucent ghost over the\n"
+    "mechanism, the closure and energy plots show both worlds, a deviation plot is\n"
+    "added (bottom right) unless the scene has one, and trajectory.csv gets the\n"
+    "ode.* columns of simulate --compare-ode. The ODE step must divide the time of\n"
+    "every frame (an ODE step that divides --dt always does).\n"
+    "\n"
     "A progress bar is shown on stderr when it is a terminal. Ctrl-C stops cleanly:\n"
     "every frame written so far is complete, in order, and the video is closed.\n"
     "Exit codes: 0 done, 1 writing failed (disk full, ffmpeg stopped), 2 bad input,\n"
-    "3 simulation failed, 130 interrupted.\n";
+    "3 simulation failed, 130 interrupted.\n"
+    "\n";
 
 volatile std::sig_atomic_t g_stop = 0;
 
@@ -145,12 +153,48 @@ class Progress {
   double last_ = -1.0;
 };
 
+// Frame k shows the minimal model's step nearest to k / fps; with the ODE
+// world that instant must be an ODE step too.
+long frame_step(long k, double fps, double dt) { return std::lround(static_cast<double>(k) / fps / dt); }
+
+void check_frame_instants(const Scene& s, double fps, const std::string& what) {
+  const double dt = s.solver.dt, dt_ode = ode_step(s, what);
+  const long n_frames = static_cast<long>(std::floor(s.duration * fps + 1e-9)) + 1;
+  for (long k = 0; k < n_frames; ++k) {
+    const double n = static_cast<double>(frame_step(k, fps, dt)) * dt / dt_ode;
+    if (std::abs(n - std::round(n)) > 1e-9 * std::max(1.0, n)) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    ": the ODE time step %g s does not divide the time of frame %ld (t = %g s); use an ODE step "
+                    "that divides dt = %g s",
+                    dt_ode, k, static_cast<double>(frame_step(k, fps, dt)) * dt, dt);
+      throw InputError(what + buf);
+    }
+  }
+}
+
+// With the ODE world the deviation is worth seeing: a plot of it in the free
+// bottom-right corner when the scene has none.
+RenderSettings settings_for(const Scene& s, bool compare_ode) {
+  RenderSettings r = s.render;
+  if (!compare_ode) return r;
+  for (const PlotSettings& p : r.plots)
+    if (p.quantity == PlotQuantity::Deviation) return r;
+  PlotSettings dev;
+  dev.quantity = PlotQuantity::Deviation;
+  dev.corner = PlotCorner::BottomRight;
+  dev.window = r.plots.empty() ? 5.0 : r.plots[0].window;
+  r.plots.push_back(dev);
+  return r;
+}
+
 }  // namespace
 
 int cmd_render(int argc, char** argv) {
   cli::Args args(argc, argv, 2);
   if (args.help()) {
     std::fputs(kHelp, stdout);
+    std::fputs(cli::kOdeHelp, stdout);
     return 0;
   }
   std::string out, v, video;
@@ -179,11 +223,15 @@ int cmd_render(int argc, char** argv) {
     if (threads < 1 || threads > 64) throw InputError("--threads: must lie in 1..64, got '" + v + "'");
   }
   const cli::SolverFlags flags = cli::read_solver_flags(args);
+  const cli::OdeCliFlags ode_flags = cli::read_ode_flags(args);
   const std::vector<std::string> pos = args.positional();
   if (pos.size() != 1) throw InputError("render: expected one SCENE file (see loopsim render --help)");
   if (out.empty()) throw InputError("render: --out DIR is required");
   Scene scene = load_scene(pos[0]);
   cli::apply_solver_flags(flags, scene);
+  cli::apply_ode_flags(ode_flags, scene);
+  if (ode_flags.compare)
+    check_frame_instants(scene, fps, ode_flags.values.dt.empty() ? scene.file + ": field 'ode.dt'" : "--ode-dt");
   // llvmpipe allocates and frees large scene buffers every frame: keep them in
   // the heap instead of returning them to the kernel (halves the draw time here)
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
@@ -213,9 +261,12 @@ int cmd_render(int argc, char** argv) {
     cs.elevation_deg = camera_flag.elevation_deg;
     cs.distance = camera_flag.distance;
   }
-  render::FrameRenderer renderer(sc.mechanism, sc.render, render::make_camera(probe, cs), opt);
-  render::PlotHistory history(sc, sc.render.plots);
-  TrajectoryCsv csv(out + "/trajectory.csv", sim->dof(), sim->body_names());
+  std::unique_ptr<OdeComparison> ode;
+  if (ode_flags.compare) ode = std::make_unique<OdeComparison>(*sim);
+  const RenderSettings rs = settings_for(sc, ode != nullptr);
+  render::FrameRenderer renderer(sc.mechanism, rs, render::make_camera(probe, cs), opt);
+  render::PlotHistory history(sc, rs.plots, ode != nullptr);
+  TrajectoryCsv csv(out + "/trajectory.csv", sim->dof(), sim->body_names(), ode != nullptr);
   render::FramePool pool;
   std::unique_ptr<render::VideoPipe> vid;
   if (!video.empty()) {
@@ -233,30 +284,49 @@ int cmd_render(int argc, char** argv) {
   long frames = 0;
   const auto wall0 = std::chrono::steady_clock::now();
   const double cpu0 = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID), main0 = cpu_seconds(CLOCK_THREAD_CPUTIME_ID);
-  Snapshot snap;
+  Snapshot snap, ode_snap;
+  Deviation dev, dev_max;
+  double closure_max = 0.0, ode_closure_max = 0.0;
   render::OverlayFrame ov;
   ov.title = sc.name + "  -  " + sc.mechanism.name;
   ov.plots = &history;
+  if (ode) ov.ghost = "ODE world (ghost)";
   try {
     for (long k = 0; k < n_frames && !g_stop; ++k) {
       // simulate up to the step nearest to t_k = k / fps
-      const long target = std::lround(static_cast<double>(k) / fps / dt);
+      const long target = frame_step(k, fps, dt);
       auto t0 = std::chrono::steady_clock::now();
-      while (sim->steps() < target && !g_stop) sim->step();
-      t_step += seconds_since(t0);
+      while (sim->steps() < target && !g_stop) {
+        const auto ts = std::chrono::steady_clock::now();
+        sim->step();
+        t_step += seconds_since(ts);
+        if (ode) ode->follow();
+      }
       if (g_stop) break;
       sim->observe(snap);
-      csv.write(snap);
-      history.record(snap);
+      closure_max = std::max(closure_max, snap.closure_pos);
+      if (ode) {
+        ode->world().observe(ode_snap);
+        ode_closure_max = std::max(ode_closure_max, ode_snap.closure_pos);
+        dev = platform_deviation(snap, ode_snap);
+        dev_max.pos = std::max(dev_max.pos, dev.pos);
+        dev_max.rot = std::max(dev_max.rot, dev.rot);
+      }
+      csv.write(snap, ode ? &ode_snap : nullptr);
+      history.record(snap, ode ? &ode_snap : nullptr);
       t_sim += seconds_since(t0);
 
       t0 = std::chrono::steady_clock::now();
-      char status[160];
-      std::snprintf(status, sizeof status, "t = %.3f s   %s / %s   dt = %s   %.0f ns/step   frame %ld/%ld", snap.t,
-                    method_name(sc.solver.method), integrator_name(sc.solver.integrator), format_dt(dt).c_str(),
-                    sim->steps() > 0 ? 1e9 * t_step / sim->steps() : 0.0, k, n_frames - 1);
+      char status[200];
+      int len = std::snprintf(status, sizeof status, "t = %.3f s   %s / %s   dt = %s   %.0f ns/step   frame %ld/%ld",
+                              snap.t, method_name(sc.solver.method), integrator_name(sc.solver.integrator),
+                              format_dt(dt).c_str(), sim->steps() > 0 ? 1e9 * t_step / sim->steps() : 0.0, k,
+                              n_frames - 1);
+      if (ode && len > 0 && len < int(sizeof status))
+        std::snprintf(status + len, sizeof status - len, "   ODE: %.0f ns/step, deviation %.2e m",
+                      1e9 * ode->ode_seconds() / std::max(1L, ode->ode_steps()), dev.pos);
       ov.status = status;
-      const std::uint8_t* px = renderer.render(snap, opt.overlay ? &ov : nullptr);
+      const std::uint8_t* px = renderer.render(snap, opt.overlay ? &ov : nullptr, ode ? &ode_snap : nullptr);
       t_draw += seconds_since(t0);
 
       if (!no_png || vid) {
@@ -310,17 +380,27 @@ int cmd_render(int argc, char** argv) {
   if (!no_png && frames > 0)
     where = out + "/frame_00000.png .. " + render::FrameWriter::file_name(frames - 1) + ", " + where;
   if (vid) where += ", " + video;
+  std::string compare;
+  if (ode) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "; ODE world: %.0f ns/step (minimal %.0f ns/step), deviation final %.2e m %.2e rad, largest %.2e m "
+                  "%.2e rad, largest closure minimal %.2e m ode %.2e m",
+                  1e9 * ode->ode_seconds() / std::max(1L, ode->ode_steps()), 1e9 * t_step / std::max(1L, sim->steps()),
+                  dev.pos, dev.rot, dev_max.pos, dev_max.rot, closure_max, ode_closure_max);
+    compare = buf;
+  }
   // main-thread stages are wall time (the critical path); writer stages CPU
   // time; llvmpipe's rasteriser threads get what the process used besides
   std::printf(
       "render %s: %s%ld frames %dx%d (%s%s) in %.2f s = %.1f fps; per frame: main thread sim %.1f ms, draw %.1f ms, "
       "read-back %.1f ms, writer wait %.1f ms; CPU %.1f ms in all: main %.1f, llvmpipe %.1f, FXAA %.1f, PNG %.1f, "
-      "files %.1f (%d writer threads) -> %s\n",
+      "files %.1f (%d writer threads)%s -> %s\n",
       sc.name.c_str(), g_stop ? "interrupted after " : "", frames, opt.width, opt.height,
       render::antialias_name(opt.antialias), opt.overlay ? ", overlay" : "", wall, frames / std::max(wall, 1e-9),
       t_sim * per, t_draw * per, t_read * per, (t_wait + t_finish) * per, cpu_all * per, cpu_main * per,
       (cpu_all - cpu_main - wt.finish - wt.encode - wt.write) * per, wt.finish * per, wt.encode * per, wt.write * per,
-      threads, where.c_str());
+      threads, compare.c_str(), where.c_str());
   return g_stop ? 130 : 0;
 }
 

@@ -33,15 +33,8 @@ const char* kHelp =
     "  --out FILE.csv                   trajectory output (default: <scene name>.csv)\n"
     "  --every N                        write every N-th step (default 1; t = 0 always)\n"
     "\n"
-    "ODE comparison (defaults from the scene's \"ode\" section):\n"
-    "  --compare-ode                    run the same mechanism in the Open Dynamics Engine\n"
-    "                                   alongside; adds ode.* columns, dev_pos, dev_rot\n"
-    "  --ode-drive law|replay           the actuator law on the ODE world's own state, or\n"
-    "                                   the minimal model's efforts (open loop)\n"
-    "  --ode-stepper world|quick        dWorldStep or dWorldQuickStep\n"
-    "  --ode-iterations N               dWorldQuickStep iterations (default 20)\n"
-    "  --ode-erp X --ode-cfm X          error reduction / constraint force mixing\n"
-    "  --ode-dt SECONDS                 ODE step (default: --dt)\n";
+    "With --compare-ode the CSV adds ode.* columns, dev_pos and dev_rot.\n"
+    "\n";
 
 }  // namespace
 
@@ -49,6 +42,7 @@ int cmd_simulate(int argc, char** argv) {
   cli::Args args(argc, argv, 2);
   if (args.help()) {
     std::fputs(kHelp, stdout);
+    std::fputs(cli::kOdeHelp, stdout);
     return 0;
   }
   std::string out, v;
@@ -59,23 +53,14 @@ int cmd_simulate(int argc, char** argv) {
     if (every < 1) throw InputError("--every: must be at least 1, got '" + v + "'");
   }
   const cli::SolverFlags flags = cli::read_solver_flags(args);
-  const bool compare_ode = args.flag("--compare-ode");
-  OdeFlags ode_flags;
-  args.value("--ode-stepper", ode_flags.stepper);
-  args.value("--ode-iterations", ode_flags.iterations);
-  args.value("--ode-erp", ode_flags.erp);
-  args.value("--ode-cfm", ode_flags.cfm);
-  args.value("--ode-dt", ode_flags.dt);
-  args.value("--ode-drive", ode_flags.drive);
+  const cli::OdeCliFlags ode_flags = cli::read_ode_flags(args);
+  const bool compare_ode = ode_flags.compare;
   const std::vector<std::string> pos = args.positional();
   if (pos.size() != 1) throw InputError("simulate: expected one SCENE file (see loopsim simulate --help)");
   Scene scene = load_scene(pos[0]);
   cli::apply_solver_flags(flags, scene);
-  const bool any_ode_flag = !(ode_flags.stepper + ode_flags.iterations + ode_flags.erp + ode_flags.cfm + ode_flags.dt +
-                               ode_flags.drive).empty();
-  if (any_ode_flag && !compare_ode) throw InputError("--ode-*: the ODE options need --compare-ode");
-  apply_ode_flags(ode_flags, scene.ode);
-  if (compare_ode) check_ode_rows(scene, every, ode_flags.dt.empty() ? scene.file + ": field 'ode.dt'" : "--ode-dt");
+  cli::apply_ode_flags(ode_flags, scene);
+  if (compare_ode) check_ode_rows(scene, every, ode_flags.values.dt.empty() ? scene.file + ": field 'ode.dt'" : "--ode-dt");
   if (out.empty()) out = scene.name + ".csv";
 
   std::unique_ptr<Simulation> sim = make_simulation(scene);

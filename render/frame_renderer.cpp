@@ -56,8 +56,9 @@ void FrameRenderer::make_targets() {
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
-const std::uint8_t* FrameRenderer::render(const Snapshot& s, const OverlayFrame* overlay) {
+const std::uint8_t* FrameRenderer::render(const Snapshot& s, const OverlayFrame* overlay, const Snapshot* ghost) {
   view_.build(s, items_);
+  if (ghost) view_.build_ghost(*ghost, items_, ghost_scratch_);
   return render_items(items_, overlay);
 }
 

@@ -48,7 +48,9 @@ class FrameRenderer {
 
   // Draws and waits for the rasteriser; the pixels (RGBA, bottom row first, not
   // yet anti-aliased with fxaa) stay valid until the next call.
-  const std::uint8_t* render(const Snapshot& s, const OverlayFrame* overlay = nullptr);
+  // With `ghost` (render --compare-ode: the ODE world), that snapshot is drawn
+  // over the mechanism as a translucent ghost (MechanismView::build_ghost).
+  const std::uint8_t* render(const Snapshot& s, const OverlayFrame* overlay = nullptr, const Snapshot* ghost = nullptr);
   // The same for a list of items made by view().build() (and possibly edited).
   const std::uint8_t* render_items(const std::vector<DrawItem>& items, const OverlayFrame* overlay = nullptr);
   const std::uint8_t* pixels() const { return ctx_.pixels(); }
@@ -73,7 +75,7 @@ class FrameRenderer {
   GLuint fbo_ = 0, colour_rb_ = 0, depth_rb_ = 0;
   bool overlay_drawn_ = false;
   std::vector<PixelRect> no_panels_;
-  std::vector<DrawItem> items_;
+  std::vector<DrawItem> items_, ghost_scratch_;
 };
 
 }  // namespace loopsim::render

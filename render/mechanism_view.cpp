@@ -49,6 +49,22 @@ Eigen::Matrix4f affine(const Eigen::Matrix3d& L, const Eigen::Vector3d& t) {
 
 }  // namespace
 
+void MechanismView::build_ghost(const Snapshot& s, std::vector<DrawItem>& out, std::vector<DrawItem>& scratch) const {
+  build(s, scratch);
+  const float g = static_cast<float>(kGhostGrowth);
+  for (DrawItem it : scratch) {
+    if (it.fixed || it.shape == Shape::Base) continue;  // the same in both worlds
+    it.material = Material::Ghost;
+    it.ghost = true;
+    // unit primitives (meshes.hpp): cylinders and cones run along +z from z = 0,
+    // the others are centred on their origin
+    it.model.col(0).head<3>() *= g;
+    it.model.col(1).head<3>() *= g;
+    if (it.shape != Shape::Cylinder && it.shape != Shape::Cone) it.model.col(2).head<3>() *= g;
+    out.push_back(it);
+  }
+}
+
 Eigen::Matrix4f cylinder_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius) {
   const Eigen::Vector3d d = b - a;
   const double len = d.norm();

@@ -25,7 +25,7 @@
 namespace loopsim::render {
 
 enum class Shape { Cylinder, Sphere, Box, Cone, Platform, Base };
-enum class Material { Link, Rod, Joint, Actuated, Platform, Base, AxisX, AxisY, AxisZ, Count };
+enum class Material { Link, Rod, Joint, Actuated, Platform, Base, AxisX, AxisY, AxisZ, Ghost, Count };
 enum class JointKind { Revolute, Prismatic, Universal, Spherical };
 
 struct DrawItem {
@@ -33,6 +33,7 @@ struct DrawItem {
   Material material;
   Eigen::Matrix4f model;  // unit primitive -> world
   bool fixed = false;     // never moves (base, ground blocks, world frame): drawn once into the background
+  bool ghost = false;     // translucent, no shadow: the comparison world (scene_draw.hpp)
 };
 
 // A joint as drawn: `count` consecutive joints of one chain starting at `first`.
@@ -48,6 +49,13 @@ class MechanismView {
 
   // The items of one instant, appended to `out` (which is cleared first).
   void build(const Snapshot& s, std::vector<DrawItem>& out) const;
+  // The moving items of `s` as a ghost (render --compare-ode: the ODE world),
+  // appended to `out` without clearing it: Material::Ghost, grown by
+  // kGhostGrowth across (cylinders keep their length, so that their ends stay
+  // at the joints) so that a ghost that coincides with the solid mechanism
+  // still shows as a sheath around it. `scratch` is a work list.
+  void build_ghost(const Snapshot& s, std::vector<DrawItem>& out, std::vector<DrawItem>& scratch) const;
+  static constexpr double kGhostGrowth = 1.12;
 
   bool planar() const { return planar_; }
   const Eigen::Vector3d& up() const { return up_; }              // world up (planar: +y)

@@ -25,9 +25,11 @@ const ImU32 kAxis = IM_COL32(130, 136, 148, 255);
 const ImU32 kSeries[] = {IM_COL32(78, 121, 167, 255), IM_COL32(242, 142, 43, 255), IM_COL32(225, 87, 89, 255),
                          IM_COL32(118, 183, 178, 255), IM_COL32(89, 161, 79, 255), IM_COL32(176, 122, 161, 255),
                          IM_COL32(237, 201, 72, 255), IM_COL32(156, 117, 95, 255)};
+ImU32 series_colour(const PlotSeries& se, size_t k) { return kSeries[(se.colour >= 0 ? size_t(se.colour) : k) % 8]; }
 // joint key: the scene's material colours (scene_draw.cpp)
 const ImU32 kJointPassive = IM_COL32(46, 87, 158, 255);
 const ImU32 kJointActuated = IM_COL32(247, 117, 13, 255);
+const ImU32 kGhost = IM_COL32(163, 92, 230, 255), kGhostFill = IM_COL32(163, 92, 230, 115);
 
 
 const char* kDejaVu = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
@@ -59,7 +61,10 @@ void draw_plot(ImDrawList* dl, const Plot& p, ImVec2 a, ImVec2 b, float s, const
   std::snprintf(buf, sizeof buf, "%s  [%s]", p.title.c_str(), p.unit.c_str());
   text(dl, F.bold, F.bold_px, ImVec2(a.x + pad, a.y + 0.6f * pad), kText, buf);
 
-  const float legend_w = 138 * s;
+  // the legend: swatch, label, current value (room for about 9 characters)
+  float label_max = 0;
+  for (const PlotSeries& se : p.series) label_max = std::max(label_max, text_size(F.body, F.body_px, se.label.c_str()).x);
+  const float legend_w = std::max(138 * s, 31 * s + label_max + text_size(F.body, F.body_px, "-0.000000").x);
   float left = a.x + pad + 50 * s;
   const float right = b.x - pad - legend_w - 8 * s;
   const float top = a.y + 0.6f * pad + F.bold_px + 6 * s, bottom = b.y - pad - F.small_px - 2 * s;
@@ -77,6 +82,7 @@ void draw_plot(ImDrawList* dl, const Plot& p, ImVec2 a, ImVec2 b, float s, const
   double lo = DBL_MAX, hi = -DBL_MAX;
   for (const PlotSeries& se : p.series)
     for (size_t i = i0; i < se.y.size(); ++i) {
+      if (p.log_axis && !(se.y[i] > 1.5e-18f)) continue;  // exact zeros (clamped to 1e-18) do not stretch the axis
       lo = std::min(lo, tr(se.y[i]));
       hi = std::max(hi, tr(se.y[i]));
     }
@@ -152,7 +158,7 @@ void draw_plot(ImDrawList* dl, const Plot& p, ImVec2 a, ImVec2 b, float s, const
       i = j;
     }
     if (pts.size() == 1) pts.push_back(pts[0]);
-    dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), kSeries[k % 8], ImDrawFlags_None,
+    dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), series_colour(se, k), ImDrawFlags_None,
                     std::round(thickness * se.width));
   }
   dl->PopClipRect();
@@ -162,7 +168,8 @@ void draw_plot(ImDrawList* dl, const Plot& p, ImVec2 a, ImVec2 b, float s, const
   const float ly = top + std::max(0.0f, 0.5f * ((bottom - top) - row * p.series.size()));
   for (size_t k = 0; k < p.series.size(); ++k) {
     const float y = ly + row * k;
-    dl->AddLine(ImVec2(lx, y + 0.55f * F.body_px), ImVec2(lx + 16 * s, y + 0.55f * F.body_px), kSeries[k % 8], 3.0f * s);
+    dl->AddLine(ImVec2(lx, y + 0.55f * F.body_px), ImVec2(lx + 16 * s, y + 0.55f * F.body_px),
+                series_colour(p.series[k], k), 3.0f * s);
     text(dl, F.body, F.body_px, ImVec2(lx + 21 * s, y), kText, p.series[k].label.c_str());
     const float v = p.series[k].y.back();
     if (p.log_axis) std::snprintf(buf, sizeof buf, "%.2e", v);
@@ -276,6 +283,7 @@ void Overlay::draw(const OverlayFrame& fr) {
       for (const JointSymbol& js : view_.joints())
         if (js.kind == r.k) (js.actuated ? r.actuated : r.passive) = true;
     for (const Row& r : rows) n += (r.passive || r.actuated) ? 1 : 0;
+    if (!fr.ghost.empty()) ++n;
     const float pad = 8 * s, row = F.body_px + 5 * s, icon = 0.42f * F.body_px;
     const float w = 232 * s, h = 2 * pad + row * (n + 1);
     const ImVec2 a(margin, stack[2] - h);
@@ -297,12 +305,29 @@ void Overlay::draw(const OverlayFrame& fr) {
       text(dl, F.body, F.body_px, ImVec2(a.x + pad + 6.5f * icon, y), kText, buf);
       y += row;
     }
+    if (!fr.ghost.empty()) {  // a translucent bar in the ghost's colour
+      const ImVec2 g0(a.x + pad, y + 0.5f * F.body_px - 0.6f * icon), g1(a.x + pad + 5.0f * icon, y + 0.5f * F.body_px + 0.6f * icon);
+      dl->AddRectFilled(g0, g1, kGhostFill, 0.3f * icon);
+      dl->AddRect(g0, g1, kGhost, 0.3f * icon, 0, 1.5f * s);
+      text(dl, F.body, F.body_px, ImVec2(a.x + pad + 6.5f * icon, y), kText, fr.ghost.c_str());
+    }
     stack[2] -= h + gap;
   }
 
   if (fr.plots) {
-    const float w = 440 * s, h = 160 * s;
+    // plots are 160 px high (at 720 lines) unless a side's stacks would not
+    // fit between the panels above and below them: then all of that side's shrink
+    const float w = 440 * s;
+    float h_side[2];
+    for (int side = 0; side < 2; ++side) {
+      int n = 0;
+      for (const Plot& p : fr.plots->plots()) n += (static_cast<int>(p.settings.corner) % 2 == side) ? 1 : 0;
+      const float room = stack[2 + side] - stack[side] - gap;  // between the top and bottom stacks so far
+      h_side[side] = n > 0 ? std::min(160 * s, (room - (n - 1) * gap) / n) : 160 * s;
+      h_side[side] = std::max(h_side[side], 90 * s);
+    }
     for (const Plot& p : fr.plots->plots()) {
+      const float h = h_side[static_cast<int>(p.settings.corner) % 2];
       const int c = static_cast<int>(p.settings.corner);
       const bool right = c == 1 || c == 3, bottom = c >= 2;
       const float x = right ? float(width_) - margin - w : margin;

@@ -21,6 +21,7 @@ struct OverlayFrame {
   std::string title;                 // first line of the status box (scene name)
   std::string status;                // second line: time, method, integrator, dt, ns/step
   const PlotHistory* plots = nullptr;
+  std::string ghost;                 // joint key entry of the ghost (render --compare-ode); empty: none
 };
 
 enum class OverlayFont { Auto, Embedded };  // Auto: DejaVu Sans if installed, else ImGui's own font

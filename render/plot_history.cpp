@@ -2,13 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace loopsim::render {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+constexpr int kOdeColour = 5, kOdeColour2 = 6;  // purple and yellow of the palette: the ODE world's series
 }
 
-PlotHistory::PlotHistory(const Scene& scene, const std::vector<PlotSettings>& settings) : scene_(scene) {
+PlotHistory::PlotHistory(const Scene& scene, const std::vector<PlotSettings>& settings, bool with_ode)
+    : scene_(scene), with_ode_(with_ode) {
   const MechanismDesc& m = scene.mechanism;
   const ChainDesc& c0 = m.chains[0];
   const bool prismatic = c0.joints[c0.actuated_index()].type == JointType::Prismatic;
@@ -33,13 +36,25 @@ PlotHistory::PlotHistory(const Scene& scene, const std::vector<PlotSettings>& se
         p.title = "Loop-closure residual";
         p.unit = "m";
         p.log_axis = true;
-        p.series.push_back({"gap", {}});
+        p.series.push_back({with_ode ? "minimal" : "gap", {}});
+        if (with_ode) p.series.push_back({"ODE", {}, 1.0f, kOdeColour});
         break;
       case PlotQuantity::Energy:
         p.title = "Energy";
         p.unit = "J";
         p.series.push_back({"E", {}, 2.2f});
         p.series.push_back({"E0 + W", {}});
+        if (with_ode) {
+          p.series.push_back({"ODE E", {}, 2.2f, kOdeColour});
+          p.series.push_back({"ODE E0 + W", {}, 1.0f, kOdeColour2});
+        }
+        break;
+      case PlotQuantity::Deviation:
+        p.title = "Platform deviation, ODE - minimal";
+        p.unit = "m";
+        p.log_axis = true;
+        if (with_ode) p.series.push_back({"position", {}, 1.0f, kOdeColour});
+        else p.note = "no ODE world: render with --compare-ode";
         break;
     }
     plots_.push_back(std::move(p));
@@ -54,9 +69,11 @@ void PlotHistory::clear() {
   have_e0_ = false;
 }
 
-void PlotHistory::record(const Snapshot& s) {
+void PlotHistory::record(const Snapshot& s, const Snapshot* ode) {
+  if (with_ode_ && !ode) throw std::logic_error("PlotHistory::record: the ODE world's snapshot is missing");
   if (!have_e0_) {
     e0_ = s.energy - s.work;
+    if (ode) ode_e0_ = ode->energy - ode->work;
     have_e0_ = true;
   }
   const MechanismDesc& m = scene_.mechanism;
@@ -83,10 +100,18 @@ void PlotHistory::record(const Snapshot& s) {
       }
       case PlotQuantity::Closure:
         p.series[0].y.push_back(static_cast<float>(std::max(s.closure_pos, 1e-18)));
+        if (ode) p.series[1].y.push_back(static_cast<float>(std::max(ode->closure_pos, 1e-18)));
         break;
       case PlotQuantity::Energy:
         p.series[0].y.push_back(static_cast<float>(s.energy));
         p.series[1].y.push_back(static_cast<float>(e0_ + s.work));
+        if (ode) {
+          p.series[2].y.push_back(static_cast<float>(ode->energy));
+          p.series[3].y.push_back(static_cast<float>(ode_e0_ + ode->work));
+        }
+        break;
+      case PlotQuantity::Deviation:
+        p.series[0].y.push_back(static_cast<float>(std::max((s.bodies[0].x - ode->bodies[0].x).norm(), 1e-18)));
         break;
     }
   }

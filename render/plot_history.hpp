@@ -14,6 +14,7 @@ struct PlotSeries {
   std::string label;
   std::vector<float> y;  // in the plot's display unit, one per sample
   float width = 1.0f;    // line width factor (a wider line shows under one that coincides with it)
+  int colour = -1;       // index into the overlay's palette; -1: the series' own index
 };
 
 struct Plot {
@@ -29,17 +30,20 @@ struct Plot {
 class PlotHistory {
  public:
   // `scene` supplies the actuator law (references for the tracking error) and
-  // the actuator names; keep it alive as long as the history.
-  PlotHistory(const Scene& scene, const std::vector<PlotSettings>& plots);
-  void record(const Snapshot& s);
+  // the actuator names; keep it alive as long as the history. With `with_ode`
+  // (render --compare-ode) the closure and energy plots get the ODE world's
+  // series too and the deviation plot has data; record() then needs `ode`.
+  PlotHistory(const Scene& scene, const std::vector<PlotSettings>& plots, bool with_ode = false);
+  void record(const Snapshot& s, const Snapshot* ode = nullptr);
   void clear();
   const std::vector<Plot>& plots() const { return plots_; }
 
  private:
   const Scene& scene_;
   std::vector<Plot> plots_;
+  bool with_ode_ = false;
   bool have_e0_ = false;
-  double e0_ = 0.0;
+  double e0_ = 0.0, ode_e0_ = 0.0;
 };
 
 }  // namespace loopsim::render

@@ -1,5 +1,6 @@
 #include "render/scene_draw.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -127,6 +128,7 @@ constexpr MaterialDef kMaterials[] = {
     {0.86f, 0.14f, 0.12f, 0.30f, 30.f},  // AxisX
     {0.16f, 0.66f, 0.20f, 0.30f, 30.f},  // AxisY
     {0.14f, 0.32f, 0.90f, 0.30f, 30.f},  // AxisZ
+    {0.64f, 0.36f, 0.90f, 0.60f, 60.f},  // Ghost: violet glass (the ODE world)
 };
 static_assert(sizeof(kMaterials) / sizeof(kMaterials[0]) == static_cast<size_t>(Material::Count));
 
@@ -135,6 +137,7 @@ Eigen::Vector3f linear(float r, float g, float b) { return Eigen::Vector3f(r * r
 const Eigen::Vector3f kSkyTop(0.72f, 0.78f, 0.86f), kSkyBottom(0.95f, 0.96f, 0.97f);
 const Eigen::Vector3f kGround(0.90f, 0.90f, 0.88f);  // display space
 constexpr float kShadowStrength = 0.30f;
+constexpr float kGhostOpacity = 0.38f;
 
 // Projects along the light direction L (towards the light) onto the plane n . x = d.
 Eigen::Matrix4f planar_shadow(const Eigen::Vector3d& L, const Eigen::Vector3d& n, double d) {
@@ -201,7 +204,8 @@ void SceneDraw::draw_items(const Program& p, const std::vector<DrawItem>& items,
   const bool fixed = pass == Pass::FixedShadows || pass == Pass::FixedSolids;
   for (const DrawItem& it : items) {
     const bool base = it.shape == Shape::Base;
-    if (pass == Pass::BasePlate ? !base : (base || it.fixed != fixed)) continue;
+    if (it.ghost != (pass == Pass::Ghost)) continue;
+    if (pass != Pass::Ghost && (pass == Pass::BasePlate ? !base : (base || it.fixed != fixed))) continue;
     set_uniform(u_model, it.model);
     if (shadow) {
       shadow_mesh(it.shape).draw();
@@ -339,6 +343,29 @@ void SceneDraw::draw_moving(const std::vector<DrawItem>& items, const Eigen::Mat
   set_uniform(solid_->uniform("u_eye"), eye);
   set_uniform(solid_->uniform("u_up"), up);
   draw_items(*solid_, items, Pass::MovingSolids);
+  if (std::any_of(items.begin(), items.end(), [](const DrawItem& it) { return it.ghost; })) draw_ghost(items);
+}
+
+// One translucent layer: the ghost's depth first (no colour), then its colour
+// where its nearest surface is, blended over what is behind it. Overlapping
+// ghost parts do not darken each other, and the solid mechanism inside the
+// ghost shows through it. The alpha channel keeps 1 (the FXAA edge flag).
+void SceneDraw::draw_ghost(const std::vector<DrawItem>& items) {
+  glEnable(GL_DEPTH_TEST);
+  glDepthMask(GL_TRUE);
+  glDepthFunc(GL_LESS);
+  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  draw_items(*solid_, items, Pass::Ghost);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glDepthMask(GL_FALSE);
+  glDepthFunc(GL_LEQUAL);
+  glEnable(GL_BLEND);
+  glBlendColor(0.0f, 0.0f, 0.0f, kGhostOpacity);
+  glBlendFuncSeparate(GL_CONSTANT_ALPHA, GL_ONE_MINUS_CONSTANT_ALPHA, GL_ONE, GL_ZERO);
+  draw_items(*solid_, items, Pass::Ghost);
+  glDisable(GL_BLEND);
+  glDepthMask(GL_TRUE);
+  glDepthFunc(GL_LESS);
 }
 
 // Every part flattened onto each receiver along the light; each receiver pixel

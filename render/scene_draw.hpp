@@ -1,7 +1,8 @@
 // Draws a mechanism's items (mechanism_view.hpp) with depth, lighting and
 // shadows into the bound framebuffer: a sky gradient, a ground with a grid,
 // planar shadows of every part on the ground and on the base plate, and
-// Blinn-Phong shaded solids (key light, camera fill, sky/ground ambient).
+// Blinn-Phong shaded solids (key light, camera fill, sky/ground ambient), and
+// last the ghost items (DrawItem::ghost) as one translucent layer without shadows.
 // The background (sky, ground, base plate, the fixed parts and their shadows)
 // does not change while the camera stays: it is drawn once into a cached
 // framebuffer and copied in every frame (a blit), which saves about half of
@@ -31,12 +32,13 @@ class SceneDraw {
     double d;
     int stencil;        // pixels of this receiver carry this stencil value
   };
-  enum class Pass { BasePlate, FixedShadows, FixedSolids, MovingShadows, MovingSolids };
+  enum class Pass { BasePlate, FixedShadows, FixedSolids, MovingShadows, MovingSolids, Ghost };
   void draw_items(const Program& p, const std::vector<DrawItem>& items, Pass pass);
   void draw_background(const std::vector<DrawItem>& items, const Eigen::Matrix4f& vp, const Eigen::Vector3f& eye,
                        const Eigen::Vector3f& up, int height);
   void draw_moving(const std::vector<DrawItem>& items, const Eigen::Matrix4f& vp, const Eigen::Vector3f& eye,
                    const Eigen::Vector3f& up);
+  void draw_ghost(const std::vector<DrawItem>& items);
   void draw_shadows(const std::vector<DrawItem>& items, const Eigen::Matrix4f& vp, Pass pass);
   void make_cache(int width, int height);
   const GpuMesh& mesh(Shape s) const { return *meshes_[static_cast<int>(s)]; }

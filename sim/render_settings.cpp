@@ -12,6 +12,7 @@ const char* plot_quantity_name(PlotQuantity q) {
     case PlotQuantity::TrackingError: return "tracking_error";
     case PlotQuantity::Closure: return "closure";
     case PlotQuantity::Energy: return "energy";
+    case PlotQuantity::Deviation: return "deviation";
   }
   return "?";
 }
@@ -42,7 +43,8 @@ PlotSettings read_plot(JsonObject o) {
   else if (q == "tracking_error") p.quantity = PlotQuantity::TrackingError;
   else if (q == "closure") p.quantity = PlotQuantity::Closure;
   else if (q == "energy") p.quantity = PlotQuantity::Energy;
-  else o.fail("quantity", "unknown plot quantity '" + q + "' (effort, tracking_error, closure, energy)");
+  else if (q == "deviation") p.quantity = PlotQuantity::Deviation;
+  else o.fail("quantity", "unknown plot quantity '" + q + "' (effort, tracking_error, closure, energy, deviation)");
   const std::string c = o.string("corner", "top-right");
   if (c == "top-left") p.corner = PlotCorner::TopLeft;
   else if (c == "top-right") p.corner = PlotCorner::TopRight;

@@ -13,7 +13,9 @@
 // (render/camera.hpp). Angles are in degrees (the field names say so): the
 // azimuth turns about the world "up" axis, the elevation lifts the eye above
 // the horizontal plane (planar mechanisms: above the mechanism's plane normal).
-// No "plots" means no plots are drawn.
+// No "plots" means no plots are drawn. With `render --compare-ode` the closure
+// and energy plots show both worlds, and a deviation plot is added at the
+// bottom right when the scene has none.
 #pragma once
 
 #include <optional>
@@ -38,6 +40,7 @@ enum class PlotQuantity {
   TrackingError,  // q_a - reference per actuator, mm or deg (pd law only)
   Closure,        // loop-closure residual at the cut joints, m (log axis)
   Energy,         // total energy E and E(0) + actuator work, J
+  Deviation,      // platform position, ODE world - minimal model, m (log axis; --compare-ode)
 };
 enum class PlotCorner { TopLeft, TopRight, BottomLeft, BottomRight };
 

@@ -18,6 +18,7 @@
 // (LOOPSIM_REGEN_GOLDENS=1); nothing else ever does.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -170,6 +171,68 @@ TEST(RenderGolden, OverlayPlotsMatchGolden) {
   ov.plots = &history;
   r->render(st->snap, &ov);
   EXPECT_TRUE(matches_golden("stewart_overlay", r->image()));
+}
+
+// render --compare-ode: a second state of the mechanism (standing in for the
+// ODE world, so that the golden does not depend on ODE) as the ghost.
+const std::vector<double> kGhostPose = {0.10, 0.02, -0.06, 0.08, 0.00, -0.05};  // m
+
+TEST(RenderGolden, OdeGhostMatchesGolden) {
+  auto st = state(test::stewart, kStewartPose);
+  auto ghost = state(test::stewart, kGhostPose);
+  auto r = renderer(*st, kWidth, kHeight, false);
+  r->render(st->snap, nullptr, &ghost->snap);
+  EXPECT_TRUE(matches_golden("stewart_ghost", r->image()));
+}
+
+// Pixels where the scene without its moving parts shows (the background) but a
+// frame with the ghost differs from the frame without it: the ghost outside the
+// solid mechanism. Violet there: blue above green by how much, on average.
+struct GhostPixels {
+  long outside = 0;
+  double blue_over_green = 0.0;
+};
+GhostPixels ghost_outside(const Image& background, const Image& solid, const Image& with_ghost) {
+  GhostPixels g;
+  for (size_t i = 0; i + 2 < solid.rgb.size(); i += 3) {
+    bool is_background = true, changed = false;
+    for (int c = 0; c < 3; ++c) {
+      is_background &= std::abs(int(background.rgb[i + c]) - int(solid.rgb[i + c])) <= 4;
+      changed |= std::abs(int(with_ghost.rgb[i + c]) - int(solid.rgb[i + c])) > 24;
+    }
+    if (!is_background || !changed) continue;
+    ++g.outside;
+    g.blue_over_green += int(with_ghost.rgb[i + 2]) - int(with_ghost.rgb[i + 1]);
+  }
+  if (g.outside > 0) g.blue_over_green /= g.outside;
+  return g;
+}
+
+// A ghost that coincides with the mechanism is only a thin translucent sheath
+// around it; a displaced one shows, violet, where the other world is. The
+// real ODE world at the start coincides to 1e-12 m (test_ode_world), so this
+// is what --compare-ode shows at t = 0.
+TEST(RenderGolden, GhostShowsWhereTheOtherWorldIs) {
+  auto st = state(test::stewart, kStewartPose);
+  auto other = state(test::stewart, kGhostPose);
+  auto r = renderer(*st, kWidth, kHeight, false);
+  const Image background = frame(*r, st->snap, [](std::vector<DrawItem>& items) {
+    items.erase(std::remove_if(items.begin(), items.end(), [](const DrawItem& it) { return !it.fixed && it.shape != Shape::Base; }),
+                items.end());
+  });
+  const Image solid = frame(*r, st->snap);
+  r->render(st->snap, nullptr, &st->snap);
+  const Image same = r->image();
+  r->render(st->snap, nullptr, &other->snap);
+  const Image moved = r->image();
+  const GhostPixels g_same = ghost_outside(background, solid, same), g_moved = ghost_outside(background, solid, moved);
+  std::printf("ghost pixels outside the mechanism: coincident %ld, displaced %ld (blue - green %.0f)\n", g_same.outside,
+              g_moved.outside, g_moved.blue_over_green);
+  EXPECT_GT(g_same.outside, 0) << "the sheath of a coincident ghost is visible";
+  EXPECT_GT(g_moved.outside, 3 * g_same.outside);
+  EXPECT_GT(g_moved.blue_over_green, 20.0) << "the ghost is violet";
+  const ImageDiff inside = compare_images(solid, same, 24);
+  EXPECT_LT(inside.fraction, 0.5) << "the ghost tints the mechanism, it does not replace the frame";
 }
 
 TEST(RenderGolden, SameStateGivesIdenticalPixels) {

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -22,6 +23,7 @@
 #include "render/frame_writer.hpp"
 #include "render/image.hpp"
 #include "render/mechanism_view.hpp"
+#include "render/plot_history.hpp"
 #include "render/video.hpp"
 #include "sim/simulation.hpp"
 
@@ -128,6 +130,43 @@ std::shared_ptr<Frame> solid_frame(FramePool& pool, long index, std::uint8_t val
   f->index = index;
   std::fill(f->rgba.begin(), f->rgba.end(), value);
   return f;
+}
+
+// [SECTION] plots with the ODE world -------------------------------------------------
+
+TEST(PlotHistory, ComparisonAddsTheOdeWorldsSeriesAndTheDeviation) {
+  const Scene scene = test::scene(test::stewart);
+  auto sim = make_simulation(scene);
+  Snapshot a, b;
+  sim->observe(a);
+  b = a;
+  b.bodies[0].x += Eigen::Vector3d(3e-4, 0.0, -4e-4);  // 5e-4 m apart
+  b.closure_pos = 2e-6;
+  b.energy = a.energy + 0.5;
+  b.work = 0.25;
+  const std::vector<PlotSettings> ps = {{PlotQuantity::Closure, PlotCorner::TopRight, 5.0},
+                                        {PlotQuantity::Energy, PlotCorner::TopRight, 5.0},
+                                        {PlotQuantity::Deviation, PlotCorner::BottomRight, 5.0}};
+  PlotHistory with(sim->scene(), ps, true);
+  with.record(a, &a);
+  with.record(a, &b);
+  const std::vector<Plot>& p = with.plots();
+  ASSERT_EQ(p[0].series.size(), 2u);
+  EXPECT_NEAR(p[0].series[1].y.back(), 2e-6, 1e-12);
+  ASSERT_EQ(p[1].series.size(), 4u);
+  EXPECT_NEAR(p[1].series[2].y.back(), a.energy + 0.5, 1e-4);                // ODE E
+  EXPECT_NEAR(p[1].series[3].y.back(), a.energy - a.work + 0.25, 1e-4);      // ODE E0 + W
+  ASSERT_EQ(p[2].series.size(), 1u);
+  EXPECT_NEAR(p[2].series[0].y.back(), 5e-4, 1e-9);
+  EXPECT_LT(p[2].series[0].y.front(), 1e-15) << "the same state: no deviation";
+  EXPECT_THROW(with.record(a), std::logic_error) << "the ODE snapshot is required";
+
+  PlotHistory without(sim->scene(), ps, false);
+  without.record(a);
+  EXPECT_EQ(without.plots()[0].series.size(), 1u);
+  EXPECT_EQ(without.plots()[1].series.size(), 2u);
+  EXPECT_TRUE(without.plots()[2].series.empty());
+  EXPECT_NE(without.plots()[2].note.find("--compare-ode"), std::string::npos);
 }
 
 TEST(FrameWriter, WritesEveryFrameCompleteAndInOrder) {
@@ -317,7 +356,7 @@ TEST_F(RenderCli, SimulationFailureKeepsTheFramesSoFar) {
 }
 
 TEST_F(RenderCli, VideoIsH264InMp4) {
-  if (find_ffmpeg().empty()) GTEST_SKIP() << "ffmpeg is not on PATH";
+  ASSERT_FALSE(find_ffmpeg().empty()) << "ffmpeg is not on PATH (scripts/deps.sh installs it)";
   const fs::path mp4 = dir / "v.mp4";
   const Result r = run({"render", test::scene_path(test::shoulder), "--out", (dir / "f").string(), "--size", "161x121",
                         "--fps", "10", "--duration", "0.3", "--video", mp4.string(), "--no-png"});
@@ -371,6 +410,64 @@ TEST_F(RenderCli, SceneRenderSectionIsReadStrictly) {
   const Result q = run({"render", f.string(), "--out", (dir / "f").string()});
   EXPECT_EQ(q.code, 2);
   EXPECT_NE(q.err.find("unknown plot quantity 'torque'"), std::string::npos) << q.err;
+}
+
+// render --compare-ode: both worlds in the CSV, the ghost in the frames, the
+// comparison in the summary line.
+TEST_F(RenderCli, CompareOdeWritesBothWorldsAndDrawsTheGhost) {
+  const std::string scene = test::scene_path(test::stewart);
+  const std::vector<std::string> common = {"--size", "320x180", "--fps", "10", "--duration", "0.3"};
+  std::vector<std::string> a = {"render", scene, "--out", (dir / "cmp").string(), "--compare-ode"};
+  a.insert(a.end(), common.begin(), common.end());
+  const Result r = run(a);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("; ODE world: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("largest closure minimal"), std::string::npos) << r.out;
+  EXPECT_EQ(frames_in(dir / "cmp"), 4);
+
+  std::ifstream in(dir / "cmp" / "trajectory.csv");
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> cols;
+  for (std::stringstream ss(line); std::getline(ss, line, ',');) cols.push_back(line);
+  auto col = [&](const std::string& name) { return std::find(cols.begin(), cols.end(), name) - cols.begin(); };
+  for (const char* name : {"ode.platform.x", "ode.closure_pos", "ode.energy", "dev_pos", "dev_rot"})
+    ASSERT_LT(col(name), static_cast<long>(cols.size())) << name << " missing from the CSV header";
+  std::vector<double> dev;
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    for (std::stringstream ss(line); std::getline(ss, line, ',');) v.push_back(std::stod(line));
+    ASSERT_EQ(v.size(), cols.size());
+    dev.push_back(v[col("dev_pos")]);
+  }
+  ASSERT_EQ(dev.size(), 4u);
+  EXPECT_LT(dev[0], 1e-12) << "both worlds start at the same pose";
+  for (double d : dev) EXPECT_LT(d, 1e-3) << "the two worlds track the same motion";
+
+  // the same frames without the ODE world: the ghost is what differs
+  std::vector<std::string> b = {"render", scene, "--out", (dir / "plain").string()};
+  b.insert(b.end(), common.begin(), common.end());
+  ASSERT_EQ(run(b).code, 0);
+  const ImageDiff d = compare_images(read_png((dir / "plain" / FrameWriter::file_name(3)).string()),
+                                     read_png((dir / "cmp" / FrameWriter::file_name(3)).string()), 24);
+  EXPECT_GT(d.fraction, 0.02) << "the ghost over the mechanism and the deviation plot";
+}
+
+TEST_F(RenderCli, CompareOdeFlagsAreChecked) {
+  const std::string scene = test::scene_path(test::stewart), out = (dir / "f").string();
+  const Result no_compare = run({"render", scene, "--out", out, "--ode-stepper", "quick"});
+  EXPECT_EQ(no_compare.code, 2);
+  EXPECT_NE(no_compare.err.find("need --compare-ode"), std::string::npos) << no_compare.err;
+  const Result stepper = run({"render", scene, "--out", out, "--compare-ode", "--ode-stepper", "fast"});
+  EXPECT_EQ(stepper.code, 2);
+  EXPECT_NE(stepper.err.find("--ode-stepper"), std::string::npos) << stepper.err;
+  // 0.5 ms divides the control period but not the frame at 1/7 s (571 steps of 0.25 ms)
+  const Result frames = run({"render", scene, "--out", out, "--compare-ode", "--dt", "0.00025", "--ode-dt", "0.0005",
+                             "--fps", "7", "--duration", "0.5"});
+  EXPECT_EQ(frames.code, 2);
+  EXPECT_NE(frames.err.find("--ode-dt"), std::string::npos) << frames.err;
+  EXPECT_NE(frames.err.find("frame 1"), std::string::npos) << frames.err;
+  EXPECT_FALSE(fs::exists(dir / "f" / FrameWriter::file_name(0))) << "bad input is caught before any frame";
 }
 
 }  // namespace
