@@ -114,47 +114,11 @@ void ictm_steps2(Counter<N>& c) {
   c.mark("H_a = -[G_a^u] V_a (eq 41)", false);
 }
 
-template <int N>
-Eigen::Matrix<D1, 3, 1> lift(const Vec3<C>& v) {
-  Eigen::Matrix<D1, 3, 1> o;
-  for (int i = 0; i < 3; ++i) o[i] = D1(v[i], C(0.0));
-  return o;
-}
-template <int N>
-Eigen::Matrix<D1, 3, 3> lift(const Mat3<C>& m) {
-  Eigen::Matrix<D1, 3, 3> o;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) o(i, j) = D1(m(i, j), C(0.0));
-  return o;
-}
-
-// PCDM as pcdm.hpp does it, with Dual<Counted> / Dual<Dual<Counted>> in
-// place of Dual<double> / Dual<Dual<double>> (pcdm.hpp is written for double).
+// PCDM: the production functions of pcdm.hpp, step by step.
 template <int N>
 void pcdm_steps(Counter<N>& c, const PhiVector<N>& phi) {
   auto& d = c.d;
-  ChainFrames<D1, N> fd;
-  for (int r = 0; r < N; ++r) {
-    for (int j = 0; j < N; ++j) {
-      Eigen::Matrix<D1, N, 1> q;
-      for (int i = 0; i < N; ++i) q[i] = D1(C(phi[Model<N>::phi_index(r, i)]), C(i == j ? 1.0 : 0.0));
-      chain_frames<D1, N>(c.model.chains[r], q, fd);
-      const bool actuated = j == d.indep[r];
-      for (int s = 1; s < N; ++s) {
-        if (r != 0 && s != r) continue;
-        const auto& fs = d.frames[s];
-        const auto& f0 = d.frames[0];
-        Eigen::Matrix<D1, N, 1> e =
-            r == 0 ? pcdm_detail::residual<D1, N>(lift<N>(fs.R_P), lift<N>(fs.o_P), fd.R_P, fd.o_P)
-                   : pcdm_detail::residual<D1, N>(fd.R_P, fd.o_P, lift<N>(f0.R_P), lift<N>(f0.o_P));
-        const int row = (s - 1) * N;
-        for (int i = 0; i < N; ++i) {
-          if (actuated) d.B(row + i, r) = -e[i].d;
-          else d.A(row + i, d.passive_index(r, j)) = e[i].d;
-        }
-      }
-    }
-  }
+  pcdm_constraint_jacobian(c.model, d, phi);
   c.mark("[df/dphi]: N_phi dual-number FK passes + residuals (eq 16)", false);
   d.luA.compute(d.A);
   c.mark("[df/dp]^-1: LU factorization", true);
@@ -168,22 +132,9 @@ void pcdm_steps(Counter<N>& c, const PhiVector<N>& phi) {
 template <int N>
 void pcdm_steps2(Counter<N>& c, const PhiVector<N>& phi) {
   auto& d = c.d;
-  std::array<ChainFrames<D2, N>, N> f;
-  for (int r = 0; r < N; ++r) {
-    Eigen::Matrix<D2, N, 1> q;
-    for (int i = 0; i < N; ++i) {
-      const int k = Model<N>::phi_index(r, i);
-      q[i] = D2(D1(C(phi[k]), d.phid[k]), D1(d.phid[k], C(0.0)));
-    }
-    chain_frames<D2, N>(c.model.chains[r], q, f[r]);
-  }
-  Eigen::Matrix<C, Dims<N>::NP, 1> f2;
-  for (int r = 1; r < N; ++r) {
-    const Eigen::Matrix<D2, N, 1> e = pcdm_detail::residual<D2, N>(f[r].R_P, f[r].o_P, f[0].R_P, f[0].o_P);
-    for (int i = 0; i < N; ++i) f2[(r - 1) * N + i] = e[i].d.d;
-  }
+  pcdm_constraint_curvature(c.model, d, phi);
   c.mark("phi_dot^T [d2f/dphi2] phi_dot: N_L nested-dual FK passes (eq 20)", false);
-  d.Gd_p = -f2;
+  d.Gd_p = -d.Gd_p;
   d.luA.solve_in_place(d.Gd_p);
   c.mark("[df/dp]^-1 (...) (eq 20)", true);
   external_second_order(c.model, d);
@@ -224,19 +175,21 @@ MethodOps count_one(const Model<N>& model, const PhiVector<N>& phi, const JointV
       o.paper_parallel += one;
     }
   }
-  // The production functions themselves, for HOCM and ICTM, on a fresh workspace.
-  if (m != Method::Pcdm) {
+  // The production functions themselves, on a fresh workspace.
+  {
     Counter<N> p(model);
     positions(p, phi);
     OpScope s;
     if (m == Method::Hocm) hocm_first_order(model, p.d);
-    else ictm_first_order(model, p.d, 1e-6);
+    else if (m == Method::Ictm) ictm_first_order(model, p.d, 1e-6);
+    else pcdm_first_order(model, p.d, phi);
     p.scope.reset();
     velocities(p, qd_a);
     const OpCounts kin = p.out.steps.back().ops + p.out.steps[p.out.steps.size() - 2].ops;
     OpScope s2;
     if (m == Method::Hocm) hocm_second_order(model, p.d);
-    else ictm_second_order(model, p.d);
+    else if (m == Method::Ictm) ictm_second_order(model, p.d);
+    else pcdm_second_order(model, p.d, phi);
     o.checked_total = s.counts() - kin;
     (void)s2;
   }
@@ -367,11 +320,11 @@ Why the figures differ from the paper's:
   [G_a^u] for free (it is the inverse it needs anyway); HOCM pays one N x N
   product for it.
 - PCDM (not in Table 1) differentiates the forward kinematics with dual
-  numbers: N_phi first-order passes and N_L second-order passes, each pass a
-  full FK whose every multiplication costs 3 (nested: 9) multiplications.
-  Its counts come from the same chain_frames/closure_residual code run with
-  Dual<Counted> (the production pcdm.hpp is written for double; the counted
-  copy mirrors it line for line).
+  numbers: N_phi first-order passes, each from its seeded joint to the chain
+  end (the links before it do not depend on that joint), and N_L
+  second-order passes over whole chains; a dual multiplication costs 3
+  multiplications, a nested one 9. Its counts come from the production
+  pcdm.hpp run with Dual<Counted> and Dual<Dual<Counted>>.
 - The conditioning estimates (SmallLU::rcond, the 1-norm condition of
   Gauss-Jordan) run on plain doubles and are not counted; neither are
   comparisons, pivot searches or row swaps.

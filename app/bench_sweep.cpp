@@ -217,10 +217,15 @@ BenchConfig bench_config(const Scene& s, bool quick) {
     c.repeats = 1;
     c.repeat_window = 0;
   } else {
-    c.dts = {1e-3, 5e-4, 2.5e-4, 2e-4, 1e-4, 5e-5, 2.5e-5};
+    // divisors of the 1 ms control period, about a factor 2 apart; with the
+    // reference this is ~7 min on two idle cores (the smallest steps of pcdm
+    // and rk4 are most of it)
+    c.dts = {1e-3, 5e-4, 2.5e-4, 1e-4, 5e-5, 2.5e-5};
     if (!act) c.dts.insert(c.dts.begin(), {1e-2, 5e-3, 2e-3});
     c.duration = s.duration;
-    c.ref_dt = 6.25e-6;
+    // rk4 at 1.25e-5 s differs from 2.5e-5 s by ~1e-13 m (the halving check in
+    // report.md), three orders below the 1e-10 m asked for
+    c.ref_dt = 1.25e-5;
     c.repeats = 3;
     c.repeat_window = std::min(s.duration, 0.1);
   }

@@ -37,11 +37,12 @@ void rotate_about_local_axis(Mat3<S>& R, int axis, const S& q) {
   R.col(b) = c * cb - s * ca;
 }
 
+// Joints first..N-1 only, from the pose (R, p) of link first-1 (the base for
+// first = 0); f.R, f.p, f.axis before `first` are left as they are. PCDM's
+// dual pass seeded at joint j starts here: nothing before joint j depends on q_j.
 template <class S, int N, class QVec>
-void chain_frames(const ChainModel<N>& c, const QVec& q, ChainFrames<S, N>& f) {
-  Mat3<S> R = Mat3<S>::Identity();
-  Vec3<S> p = Vec3<S>::Zero();
-  for (int j = 0; j < N; ++j) {
+void chain_frames_from(const ChainModel<N>& c, const QVec& q, int first, Mat3<S> R, Vec3<S> p, ChainFrames<S, N>& f) {
+  for (int j = first; j < N; ++j) {
     const JointModel& jm = c.joints[j];
     if (!jm.t0_zero) p += R * jm.t0.template cast<S>();  // joint frame origin
     if (!jm.R0_identity) R = (R * jm.R0.template cast<S>()).eval();  // joint frame orientation
@@ -59,6 +60,11 @@ void chain_frames(const ChainModel<N>& c, const QVec& q, ChainFrames<S, N>& f) {
   }
   f.R_P = R * c.R_end.template cast<S>();
   f.o_P = p + R * c.t_end.template cast<S>();
+}
+
+template <class S, int N, class QVec>
+void chain_frames(const ChainModel<N>& c, const QVec& q, ChainFrames<S, N>& f) {
+  chain_frames_from<S, N>(c, q, 0, Mat3<S>::Identity(), Vec3<S>::Zero(), f);
 }
 
 // Spatial motion subspace of joint j, (w; v_O) in the world frame.

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <type_traits>
 
 namespace loopsim {
 
@@ -18,7 +19,10 @@ struct Dual {
   T d{};  // derivative along the seeded direction
 
   Dual() = default;
-  Dual(double value) : v(value), d(0.0) {}  // NOLINT: implicit from constants
+  // A constant (derivative 0) from anything the value type takes: double,
+  // the inner dual of a nested one, or the counting scalar (op_count.hpp).
+  template <class U, std::enable_if_t<std::is_convertible_v<const U&, T> && !std::is_same_v<U, Dual>, int> = 0>
+  Dual(const U& value) : v(value), d(0.0) {}  // NOLINT: implicit from constants
   Dual(const T& value, const T& deriv) : v(value), d(deriv) {}
 
   Dual& operator+=(const Dual& o) { v += o.v; d += o.d; return *this; }

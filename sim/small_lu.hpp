@@ -86,9 +86,12 @@ class SmallLU {
 
   bool singular() const { return singular_; }
 
-  // Inverse by Gauss-Jordan elimination with partial pivoting on full rows of
-  // compile-time length (vectorizes well at these sizes). Returns the exact
-  // reciprocal 1-norm condition number, 0 when singular.
+  // Inverse by in-place Gauss-Jordan elimination with partial pivoting. Per
+  // pivot: the pivot row scaled (n - 1 mults), every other row updated off
+  // the pivot column (n - 1 mults and adds) and its pivot-column entry
+  // replaced (1 mult): n^3 - n mults, n (n - 1)^2 adds and n divisions in all,
+  // no operation on a known 0 or 1. Returns the exact reciprocal 1-norm
+  // condition number, 0 when singular.
   static double invert(const Mat& A, Mat& inv) {
     // In place on row-major storage: row interchanges are recorded and undone
     // as column interchanges at the end.
@@ -111,13 +114,15 @@ class SmallLU {
       piv[k] = p;
       if (p != k) a.row(k).swap(a.row(p));
       const S inv_pivot = S(1.0) / a(k, k);
-      a(k, k) = S(1.0);
-      a.row(k) *= inv_pivot;
+      for (int j = 0; j < n; ++j)
+        if (j != k) a(k, j) *= inv_pivot;
+      a(k, k) = inv_pivot;
       for (int i = 0; i < n; ++i) {
         if (i == k) continue;
         const S f = a(i, k);
-        a(i, k) = S(0.0);
-        a.row(i) -= f * a.row(k);
+        for (int j = 0; j < n; ++j)
+          if (j != k) a(i, j) -= f * a(k, j);
+        a(i, k) = -(f * inv_pivot);
       }
     }
     for (int k = n - 1; k >= 0; --k)

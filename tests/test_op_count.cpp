@@ -44,8 +44,9 @@ TEST(OpCount, CountsEigenProductsExactly) {
 }
 
 TEST(OpCount, GaussJordanInversionCount) {
-  // SmallLU::invert, in place: per pivot 1 division, n scalings of the pivot
-  // row and n multiply-subtracts on each of the other n - 1 rows: n^3 mults.
+  // SmallLU::invert, in place: per pivot 1 division, n - 1 scalings of the
+  // pivot row, n - 1 multiply-subtracts and one multiplication on each of the
+  // other n - 1 rows: n^3 - n mults, n (n - 1)^2 adds.
   constexpr int n = 3;
   Eigen::Matrix<Counted, n, n> A, inv;
   A << 4, 1, 0, 1, 3, 1, 0, 1, 2;
@@ -54,9 +55,17 @@ TEST(OpCount, GaussJordanInversionCount) {
   const OpCounts k = s.counts();
   EXPECT_GT(rc, 0.0);
   EXPECT_EQ(k.div, n);
-  EXPECT_EQ(k.mul, n * n * n);
-  EXPECT_EQ(k.add, n * n * (n - 1));
-  EXPECT_NEAR(static_cast<double>((A * inv)(0, 0)), 1.0, 1e-14);
+  EXPECT_EQ(k.mul, n * n * n - n);
+  EXPECT_EQ(k.add, n * (n - 1) * (n - 1));
+  // the inverse itself; and one of a matrix whose pivots need row swaps
+  const Eigen::Matrix<Counted, n, n> I = A * inv;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) EXPECT_NEAR(static_cast<double>(I(i, j)), i == j ? 1.0 : 0.0, 1e-14);
+  Eigen::Matrix<double, 4, 4> P;
+  P << 0, 2, 1, 0, 1, 0, 0, 3, 0, 0, 4, 1, 2, 1, 0, 0;
+  Eigen::Matrix<double, 4, 4> Pinv;
+  EXPECT_GT((SmallLU<double, 4>::invert(P, Pinv)), 0.0);
+  EXPECT_LT((P * Pinv - Eigen::Matrix4d::Identity()).cwiseAbs().maxCoeff(), 1e-14);
 }
 
 const std::vector<MethodOps>& ops() {
@@ -72,7 +81,7 @@ const MethodOps& find(const std::string& mech, const std::string& method) {
 
 TEST(OpCount, StepsAddUpToTheProductionFunctions) {
   for (const char* mech : {"shoulder", "stewart"})
-    for (const char* method : {"hocm", "ictm"}) {
+    for (const char* method : {"hocm", "ictm", "pcdm"}) {
       const MethodOps& m = find(mech, method);
       EXPECT_EQ(m.checked_total, m.loop_only) << mech << " " << method;
       EXPECT_GT(m.paper_steps.mul, 0);
