@@ -294,17 +294,16 @@ Why the figures differ from the paper's:
   of mults and adds) and [A]^-1 Q as one. That is why our HOCM paper-step
   counts are well below 360 / 33300 mults although the method is the same.
   ICTM needs explicit inverses (their rows are regrouped into [G_u^a] and
-  [G_u^p]). SmallLU::invert is a Gauss-Jordan elimination on full rows of
-  the matrix and of the growing inverse, chosen because rows of compile-time
-  length vectorize well at n <= 6: it costs 2 n^3 mults and 2 n^2 (n - 1)
-  adds (54 / 36 for 3x3, 432 / 360 for 6x6) because it also multiplies the
-  zeros of the eliminated columns and of the identity. An in-place inversion
-  that skips them costs n^3 mults and n^2 (n - 1) adds, the paper's mults;
-  with it our ICTM paper steps would be exactly 180 mults (shoulder) and
-  2772 (Stewart): every other ICTM step ([G_u^p][G_u^a]^-1: N_p N_j^2 /
-  N_p N_j (N_j - 1); eq 46: N_p N_a / N_p N_a) matches the paper term for
-  term. The paper's n^3/2 adds for an inversion is below what any explicit
-  inverse takes (n^2 (n - 1)).
+  [G_u^p]). SmallLU::invert is an in-place Gauss-Jordan elimination that
+  never operates on a known 0 or 1: per pivot n - 1 scalings of the pivot
+  row, and on each other row n - 1 multiply-subtracts and one product for
+  the pivot column, n^3 - n mults and n (n - 1)^2 adds in all (24 / 12 for
+  3x3, 210 / 150 for 6x6). Every other ICTM step ([G_u^p][G_u^a]^-1:
+  N_p N_j^2 / N_p N_j (N_j - 1); eq 46: N_p N_a / N_p N_a) matches the paper
+  term for term, so our ICTM is at or below the paper's multiplications; its
+  additions exceed the paper's only by the inversions', since the paper's
+  n^3/2 adds per inversion is below what an explicit Gauss-Jordan inverse
+  takes (n (n - 1)^2).
 - Zeros and symmetry. No step exploits the block sparsity of [A] (for the
   Stewart platform 30x30 with only 5 nonzero 6x6 blocks per block column
   pair): the dense LU fills it in, as the paper assumes. Eigen's products
