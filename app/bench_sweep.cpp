@@ -84,6 +84,33 @@ void finish(BenchRow& row, const Tracker& t, long expected_samples) {
   if (row.status != "ok") row.err_pos_final = std::numeric_limits<double>::infinity();
 }
 
+void label(BenchRow& row, const Scene& base, const char* engine, const char* method, const char* integrator,
+           const char* projection, double dt) {
+  row.scenario = base.name;
+  row.engine = engine;
+  row.method = method;
+  row.integrator = integrator;
+  row.projection = projection;
+  row.dt = dt;
+}
+
+// Up to n timed calls of step(), sample() after every `every`-th (0: never)
+// until it returns false; ns per step, 0 when none ran.
+template <class Step, class Sample>
+double timed_steps(long n, long every, Step&& step, Sample&& sample) {
+  double secs = 0;
+  long done = 0;
+  bool go = true;
+  for (long i = 1; i <= n && go; ++i) {
+    const auto t0 = Clock::now();
+    step();
+    secs += std::chrono::duration<double>(Clock::now() - t0).count();
+    ++done;
+    if (every > 0 && i % every == 0) go = sample();
+  }
+  return done > 0 ? 1e9 * secs / done : 0.0;
+}
+
 // One minimal-coordinate run; the positions at the sample instants in x.
 Positions run_minimal(const Scene& base, Method m, Integrator in, bool proj, double dt, const BenchConfig& c,
                       const Positions* ref, int repeats, BenchRow& row) {
@@ -93,47 +120,30 @@ Positions run_minimal(const Scene& base, Method m, Integrator in, bool proj, dou
   s.solver.projection = proj;
   s.solver.dt = dt;
   s.duration = c.duration;
-  row.scenario = base.name;
-  row.engine = "loopsim";
-  row.method = method_name(m);
-  row.integrator = integrator_name(in);
-  row.projection = proj ? "on" : "off";
-  row.dt = dt;
+  label(row, base, "loopsim", method_name(m), integrator_name(in), proj ? "on" : "off", dt);
   Tracker t;
   t.ref = ref;
   t.row = &row;
   const long n = std::lround(c.duration / dt), every = std::max(1L, std::lround(c.sample_dt / dt));
-  std::vector<double> ns;
-  try {
-    std::unique_ptr<Simulation> sim = make_simulation(s);
-    Snapshot snap;
-    sim->observe(snap);
-    bool go = t.sample(snap);
-    double secs = 0;
-    long done = 0;
-    for (long i = 1; i <= n && go; ++i) {
-      const auto t0 = Clock::now();
-      sim->step();
-      secs += std::chrono::duration<double>(Clock::now() - t0).count();
-      ++done;
-      if (i % every == 0) {
-        sim->observe(snap);
-        go = t.sample(snap);
-      }
-    }
-    if (done > 0) ns.push_back(1e9 * secs / done);
-  } catch (const std::exception& e) {
-    stopped(row, e);
-  }
-  // timing repeats over the start of the run
   const long nw = std::min(n, std::max(1L, std::lround(c.repeat_window / dt)));
-  for (int k = 1; k < repeats && row.status == "ok"; ++k) {
+  std::vector<double> ns;
+  // the tracked run, then timing repeats over the start of the run
+  for (int k = 0; k < std::max(1, repeats) && row.status == "ok"; ++k) {
     try {
       std::unique_ptr<Simulation> sim = make_simulation(s);
-      const auto t0 = Clock::now();
-      for (long i = 0; i < nw; ++i) sim->step();
-      ns.push_back(1e9 * std::chrono::duration<double>(Clock::now() - t0).count() / nw);
-    } catch (const std::exception&) {
+      Snapshot snap;
+      const bool track = k == 0;
+      if (track) {
+        sim->observe(snap);
+        if (!t.sample(snap)) break;
+      }
+      const double v = timed_steps(track ? n : nw, track ? every : 0, [&] { sim->step(); }, [&] {
+        sim->observe(snap);
+        return t.sample(snap);
+      });
+      if (v > 0) ns.push_back(v);
+    } catch (const std::exception& e) {
+      if (k == 0) stopped(row, e);
       break;
     }
   }
@@ -150,41 +160,31 @@ void run_ode(const Scene& base, OdeStepper stepper, double dt, const BenchConfig
   s.duration = c.duration;
   s.ode.stepper = stepper;
   s.ode.dt = dt;
-  row.scenario = base.name;
-  row.engine = "ode";
-  row.method = stepper == OdeStepper::World ? "dWorldStep" : "dWorldQuickStep";
-  row.integrator = stepper == OdeStepper::World ? "ode-world" : "ode-quick";
-  row.projection = "-";
-  row.dt = dt;
+  const bool world = stepper == OdeStepper::World;
+  label(row, base, "ode", world ? "dWorldStep" : "dWorldQuickStep", world ? "ode-world" : "ode-quick", "-", dt);
   Tracker t;
   t.ref = ref;
   t.row = &row;
   const long n = std::lround(c.duration / dt), every = std::max(1L, std::lround(c.sample_dt / dt));
+  const long nw = std::min(n, std::max(1L, std::lround(c.repeat_window / dt)));
   std::vector<double> ns;
   try {
     std::unique_ptr<Simulation> sim = make_simulation(s);
     Snapshot start, snap;
     sim->observe(start);
     const Scene assembled = sim->scene();
-    for (int k = 0; k < repeats && row.status == "ok"; ++k) {
+    for (int k = 0; k < std::max(1, repeats) && row.status == "ok"; ++k) {
       OdeWorld w(assembled, start);
-      w.observe(snap);
       const bool track = k == 0;
-      bool go = track ? t.sample(snap) : true;
-      const long steps = track ? n : std::min(n, std::max(1L, std::lround(c.repeat_window / dt)));
-      double secs = 0;
-      long done = 0;
-      for (long i = 1; i <= steps && go; ++i) {
-        const auto t0 = Clock::now();
-        w.step();
-        secs += std::chrono::duration<double>(Clock::now() - t0).count();
-        ++done;
-        if (track && i % every == 0) {
-          w.observe(snap);
-          go = t.sample(snap);
-        }
+      if (track) {
+        w.observe(snap);
+        if (!t.sample(snap)) break;
       }
-      if (done > 0) ns.push_back(1e9 * secs / done);
+      const double v = timed_steps(track ? n : nw, track ? every : 0, [&] { w.step(); }, [&] {
+        w.observe(snap);
+        return t.sample(snap);
+      });
+      if (v > 0) ns.push_back(v);
     }
   } catch (const std::exception& e) {
     stopped(row, e);

@@ -1,5 +1,6 @@
 // The loopsim commands. Each returns the process exit code:
-// 0 success, 2 bad input (scene, mechanism, flags), 3 the simulation failed.
+// 0 success, 2 bad input (scene, mechanism, flags), 3 the simulation failed
+// (render also: 1 writing failed, 130 interrupted).
 #pragma once
 
 namespace loopsim {
@@ -7,5 +8,6 @@ namespace loopsim {
 int cmd_simulate(int argc, char** argv);
 int cmd_inspect(int argc, char** argv);
 int cmd_bench(int argc, char** argv);
+int cmd_render(int argc, char** argv);
 
 }  // namespace loopsim

@@ -9,10 +9,6 @@
 #include "app/commands.hpp"
 #include "sim/error.hpp"
 
-namespace loopsim {
-int cmd_render(int argc, char** argv);  // app/cmd_render.cpp
-}
-
 namespace {
 
 const char* kUsage =

@@ -4,8 +4,8 @@
 //   actuated joints held, until every chain carries the platform to the same
 //   pose as chain 1 (the residual of eq 15). Started from the current phi it
 //   follows the assembly branch by continuity, also through a chain's full
-//   extension. The Newton matrix is [df/dp], assembled from the chain
-//   Jacobians as in HOCM's [A].
+//   extension. The Newton matrix is [df/dp] = -[A], HOCM's [A] of eq 27
+//   (hocm_assemble) from the chain Jacobians.
 // solve_chain_ik: each chain's inverse kinematics from a platform pose (Newton
 //   on the chain's N joints from the mechanism file's seed).
 // assemble: a closed configuration from the home pose or from actuated values.
@@ -51,19 +51,14 @@ ClosureResult project_to_closure(const Model<N>& model, Data<N>& d, PhiVector<N>
       return res;
     }
     previous = res.residual;
-    for (int r = 1; r < N; ++r) {  // [df/dp] = -[A] at closure
-      const int row = (r - 1) * N;
-      for (int j = 0; j < N; ++j) {
-        if (j != d.indep[0]) d.A.col(d.passive_index(0, j)).template segment<N>(row) = -d.J[0].col(j);
-        if (j != d.indep[r]) d.A.col(d.passive_index(r, j)).template segment<N>(row) = d.J[r].col(j);
-      }
-    }
+    // Newton: [df/dp] dp = -f with [df/dp] = -[A] (HOCM's eq 27 matrix), so [A] dp = f
+    hocm_assemble(d);
     d.luA.compute(d.A);
     VecP dp = f;
     d.luA.solve_in_place(dp);
     for (int r = 0; r < N; ++r)
       for (int j = 0; j < N; ++j)
-        if (j != d.indep[r]) phi[model.phi_index(r, j)] -= dp[d.passive_index(r, j)];
+        if (j != d.indep[r]) phi[model.phi_index(r, j)] += dp[d.passive_index(r, j)];
   }
   return res;
 }
