@@ -114,14 +114,15 @@ class SmallLU {
       piv[k] = p;
       if (p != k) a.row(k).swap(a.row(p));
       const S inv_pivot = S(1.0) / a(k, k);
-      for (int j = 0; j < n; ++j)
-        if (j != k) a(k, j) *= inv_pivot;
+      // columns before and after k in two loops: no branch in the inner loop
+      for (int j = 0; j < k; ++j) a(k, j) *= inv_pivot;
+      for (int j = k + 1; j < n; ++j) a(k, j) *= inv_pivot;
       a(k, k) = inv_pivot;
       for (int i = 0; i < n; ++i) {
         if (i == k) continue;
         const S f = a(i, k);
-        for (int j = 0; j < n; ++j)
-          if (j != k) a(i, j) -= f * a(k, j);
+        for (int j = 0; j < k; ++j) a(i, j) -= f * a(k, j);
+        for (int j = k + 1; j < n; ++j) a(i, j) -= f * a(k, j);
         a(i, k) = -(f * inv_pivot);
       }
     }
