@@ -4,8 +4,9 @@
 //   actuated joints held, until every chain carries the platform to the same
 //   pose as chain 1 (the residual of eq 15). Started from the current phi it
 //   follows the assembly branch by continuity, also through a chain's full
-//   extension. The Newton matrix is [df/dp] = -[A], HOCM's [A] of eq 27
-//   (hocm_assemble) from the chain Jacobians.
+//   extension. The Newton matrix is [df/dp] = -[A], HOCM's [A] of eq 27;
+//   each correction is solved chain by chain (closure_step_by_chains), or
+//   with the dense LU of [A] (hocm_assemble) near a chain singularity.
 // solve_chain_ik: each chain's inverse kinematics from a platform pose (Newton
 //   on the chain's N joints from the mechanism file's seed).
 // assemble: a closed configuration from the home pose or from actuated values.
@@ -33,6 +34,38 @@ double closure_residual_norm(const Model<N>& model, const Data<N>& d, Eigen::Mat
   return worst;
 }
 
+// One Newton correction of the dependent joints, [A] dp = f, by intermediate
+// coordinates (ICTM's structure, eqs 34-45): chain r must move its end by
+// dx_r = c - f_r (f_0 = 0) for a common c, so dp_r = [rG_phi^u]^-1 (c - f_r)
+// with the independent joint's component zero: G c = b with G's row r that
+// joint's row of [rG_phi^u]^-1 and b_r = that row . f_r. N_L + 1 small
+// inversions instead of the N_p x N_p LU; false (dp untouched) when a chain
+// Jacobian or G is ill-conditioned (then the dense LU is used).
+template <int N>
+bool closure_step_by_chains(const Model<N>& model, const Data<N>& d,
+                            const Eigen::Matrix<double, Dims<N>::NP, 1>& f, Eigen::Matrix<double, Dims<N>::NP, 1>& dp,
+                            double rcond_min = 1e-6) {
+  (void)model;
+  using MatN = Eigen::Matrix<double, N, N>;
+  using VecN = Eigen::Matrix<double, N, 1>;
+  std::array<MatN, N> Jinv;
+  MatN G, G_inv;
+  VecN b;
+  for (int r = 0; r < N; ++r) {
+    if (!(SmallLU<double, N>::invert(d.J[r], Jinv[r]) >= rcond_min)) return false;
+    G.row(r) = Jinv[r].row(d.indep[r]);
+    b[r] = r == 0 ? 0.0 : G.row(r).dot(f.template segment<N>((r - 1) * N));
+  }
+  if (!(SmallLU<double, N>::invert(G, G_inv) >= rcond_min)) return false;
+  const VecN c = G_inv * b;
+  for (int r = 0; r < N; ++r) {
+    const VecN dq = Jinv[r] * (r == 0 ? c : VecN(c - f.template segment<N>((r - 1) * N)));
+    for (int j = 0; j < N; ++j)
+      if (j != d.indep[r]) dp[d.passive_index(r, j)] = dq[j];
+  }
+  return true;
+}
+
 template <int N>
 ClosureResult project_to_closure(const Model<N>& model, Data<N>& d, PhiVector<N>& phi, double tol = 1e-14,
                                  int max_iterations = 30) {
@@ -52,10 +85,17 @@ ClosureResult project_to_closure(const Model<N>& model, Data<N>& d, PhiVector<N>
     }
     previous = res.residual;
     // Newton: [df/dp] dp = -f with [df/dp] = -[A] (HOCM's eq 27 matrix), so [A] dp = f
-    hocm_assemble(d);
-    d.luA.compute(d.A);
-    VecP dp = f;
-    d.luA.solve_in_place(dp);
+    // chain by chain where that is cheaper: N_L + 1 inversions of N x N
+    // (n^3 each) against one LU of N_p x N_p (N_p^3 / 3): the Stewart platform
+    // (1512 against 9000 mults), not the shoulder (108 against 72)
+    constexpr bool by_chains = (N + 1) * N * N * N < Dims<N>::NP * Dims<N>::NP * Dims<N>::NP / 3;
+    VecP dp;
+    if (!by_chains || !closure_step_by_chains(model, d, f, dp)) {
+      hocm_assemble(d);
+      d.luA.compute(d.A);
+      dp = f;
+      d.luA.solve_in_place(dp);
+    }
     for (int r = 0; r < N; ++r)
       for (int j = 0; j < N; ++j)
         if (j != d.indep[r]) phi[model.phi_index(r, j)] += dp[d.passive_index(r, j)];

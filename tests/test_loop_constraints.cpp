@@ -119,5 +119,56 @@ TEST(LoopConstraints, IctmFallsBackAtAChainExtension) {
   EXPECT_LT((i.Gd_p - h.Gd_p).cwiseAbs().maxCoeff(), 1e-12);
 }
 
+// The loop-closure Newton correction solved chain by chain (intermediate
+// coordinates) equals the dense solve of [A] dp = f, and refuses at a chain
+// singularity instead of dividing by it.
+template <int N>
+void check_closure_step(const std::string& scene_name) {
+  Simulator<N> sim(test::scene(scene_name));
+  const Model<N>& m = sim.model();
+  Data<N>& d = sim.data();
+  std::mt19937 rng(9);
+  using VecP = Eigen::Matrix<double, Dims<N>::NP, 1>;
+  for (int trial = 0; trial < 5; ++trial) {
+    PhiVector<N> phi = test::random_closed_state(sim, rng, N == 3 ? 0.3 : 0.08);
+    std::uniform_real_distribution<double> u(-1e-3, 1e-3);
+    for (int k = 0; k < Dims<N>::NPHI; ++k) phi[k] += u(rng);  // open the loops a little
+    open_chain_positions(m, d, phi);
+    VecP f, dp_chains;
+    closure_residual_norm(m, d, &f);
+    ASSERT_TRUE(closure_step_by_chains(m, d, f, dp_chains));
+    hocm_assemble(d);
+    d.luA.compute(d.A);
+    VecP dp_dense = f;
+    d.luA.solve_in_place(dp_dense);
+    EXPECT_LT((dp_chains - dp_dense).cwiseAbs().maxCoeff(), 1e-10 * std::max(1e-3, dp_dense.norm())) << trial;
+  }
+}
+
+TEST(LoopClosure, ChainByChainNewtonStepEqualsTheDenseSolveOnPlanarShoulder) { check_closure_step<3>(test::shoulder); }
+TEST(LoopClosure, ChainByChainNewtonStepEqualsTheDenseSolveOnStewartPlatform) { check_closure_step<6>(test::stewart); }
+
+TEST(LoopClosure, ChainByChainNewtonStepRefusesAtAChainExtension) {
+  Simulator<3> sim(test::scene("shoulder-coast"));
+  const Model<3>& m = sim.model();
+  Data<3>& d = sim.data();
+  PhiVector<3> phi = sim.phi();
+  d.indep = {1, 1, 1};
+  const double elbow0 = phi[1];
+  for (int s = 1; s <= 100; ++s) {
+    phi[1] = elbow0 * (1.0 - s / 100.0);
+    ASSERT_TRUE(project_to_closure(m, d, phi).converged) << "step " << s;
+  }
+  d.indep = {0, 0, 0};
+  open_chain_positions(m, d, phi);
+  Eigen::Matrix<double, Dims<3>::NP, 1> f = Eigen::Matrix<double, Dims<3>::NP, 1>::Constant(1e-4), dp;
+  dp.setConstant(7.0);
+  EXPECT_FALSE(closure_step_by_chains(m, d, f, dp));
+  EXPECT_EQ(dp[0], 7.0) << "left untouched";
+  PhiVector<3> opened = phi;
+  opened[4] += 1e-4;
+  EXPECT_TRUE(project_to_closure(m, d, opened).converged) << "the projection still closes the loops there";
+}
+
 }  // namespace
 }  // namespace loopsim
