@@ -52,18 +52,25 @@ void velocities(Counter<N>& c, const JointVector<N>& qd_a) {
   c.mark("velocity products H (eq 3)", false);
 }
 
+// [G_a^p] = [A]^-1 [B] by one LU of [A] and N_a solves, then [G_a^u] (eq 53):
+// the same for HOCM (eq 29) and PCDM (eq 18, [A] = [df/dp], [B] = -[df/da]).
 template <int N>
-void hocm_steps(Counter<N>& c) {
+void lu_first_order_steps(Counter<N>& c, const char* factorize, const char* solve, const char* external) {
   auto& d = c.d;
-  hocm_assemble(d);
-  c.mark("assemble [A], [B] (eq 27)", false);
   d.luA.compute(d.A);
-  c.mark("[A]^-1: LU factorization of [A]", true);
+  c.mark(factorize, true);
   d.G_ap = d.B;
   d.luA.solve_in_place(d.G_ap);
-  c.mark("[A]^-1 [B] (eq 29)", true);
+  c.mark(solve, true);
   external_first_order(c.model, d);
-  c.mark("[G_a^u] = [1G_phi^u][1G_a] (eq 53)", false);
+  c.mark(external, false);
+}
+
+template <int N>
+void hocm_steps(Counter<N>& c) {
+  hocm_assemble(c.d);
+  c.mark("assemble [A], [B] (eq 27)", false);
+  lu_first_order_steps(c, "[A]^-1: LU factorization of [A]", "[A]^-1 [B] (eq 29)", "[G_a^u] = [1G_phi^u][1G_a] (eq 53)");
 }
 
 template <int N>
@@ -117,16 +124,9 @@ void ictm_steps2(Counter<N>& c) {
 // PCDM: the production functions of pcdm.hpp, step by step.
 template <int N>
 void pcdm_steps(Counter<N>& c, const PhiVector<N>& phi) {
-  auto& d = c.d;
-  pcdm_constraint_jacobian(c.model, d, phi);
+  pcdm_constraint_jacobian(c.model, c.d, phi);
   c.mark("[df/dphi]: N_phi dual-number FK passes + residuals (eq 16)", false);
-  d.luA.compute(d.A);
-  c.mark("[df/dp]^-1: LU factorization", true);
-  d.G_ap = d.B;
-  d.luA.solve_in_place(d.G_ap);
-  c.mark("-[df/dp]^-1 [df/da] (eq 18)", true);
-  external_first_order(c.model, d);
-  c.mark("[G_a^u] (eq 53)", false);
+  lu_first_order_steps(c, "[df/dp]^-1: LU factorization", "-[df/dp]^-1 [df/da] (eq 18)", "[G_a^u] (eq 53)");
 }
 
 template <int N>

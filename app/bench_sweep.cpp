@@ -111,34 +111,29 @@ double timed_steps(long n, long every, Step&& step, Sample&& sample) {
   return done > 0 ? 1e9 * secs / done : 0.0;
 }
 
-// One minimal-coordinate run; the positions at the sample instants in x.
-Positions run_minimal(const Scene& base, Method m, Integrator in, bool proj, double dt, const BenchConfig& c,
-                      const Positions* ref, int repeats, BenchRow& row) {
-  Scene s = base;
-  s.solver.method = m;
-  s.solver.integrator = in;
-  s.solver.projection = proj;
-  s.solver.dt = dt;
-  s.duration = c.duration;
-  label(row, base, "loopsim", method_name(m), integrator_name(in), proj ? "on" : "off", dt);
+// The tracked run (sampled against the reference) and `repeats - 1` timing
+// repeats over the first repeat_window, each on a fresh stepper from make()
+// (anything with step() and observe(Snapshot&)); fills row's cost, errors and
+// status and returns the positions at the sample instants.
+template <class Make>
+Positions measure(const BenchConfig& c, double dt, const Positions* ref, int repeats, BenchRow& row, Make&& make) {
   Tracker t;
   t.ref = ref;
   t.row = &row;
   const long n = std::lround(c.duration / dt), every = std::max(1L, std::lround(c.sample_dt / dt));
   const long nw = std::min(n, std::max(1L, std::lround(c.repeat_window / dt)));
   std::vector<double> ns;
-  // the tracked run, then timing repeats over the start of the run
   for (int k = 0; k < std::max(1, repeats) && row.status == "ok"; ++k) {
     try {
-      std::unique_ptr<Simulation> sim = make_simulation(s);
+      auto w = make();
       Snapshot snap;
       const bool track = k == 0;
       if (track) {
-        sim->observe(snap);
+        w->observe(snap);
         if (!t.sample(snap)) break;
       }
-      const double v = timed_steps(track ? n : nw, track ? every : 0, [&] { sim->step(); }, [&] {
-        sim->observe(snap);
+      const double v = timed_steps(track ? n : nw, track ? every : 0, [&] { w->step(); }, [&] {
+        w->observe(snap);
         return t.sample(snap);
       });
       if (v > 0) ns.push_back(v);
@@ -153,6 +148,19 @@ Positions run_minimal(const Scene& base, Method m, Integrator in, bool proj, dou
   return t.x;
 }
 
+// One minimal-coordinate run; the positions at the sample instants.
+Positions run_minimal(const Scene& base, Method m, Integrator in, bool proj, double dt, const BenchConfig& c,
+                      const Positions* ref, int repeats, BenchRow& row) {
+  Scene s = base;
+  s.solver.method = m;
+  s.solver.integrator = in;
+  s.solver.projection = proj;
+  s.solver.dt = dt;
+  s.duration = c.duration;
+  label(row, base, "loopsim", method_name(m), integrator_name(in), proj ? "on" : "off", dt);
+  return measure(c, dt, ref, repeats, row, [&] { return make_simulation(s); });
+}
+
 void run_ode(const Scene& base, OdeStepper stepper, double dt, const BenchConfig& c, const Positions* ref,
              int repeats, BenchRow& row) {
   Scene s = base;
@@ -162,36 +170,19 @@ void run_ode(const Scene& base, OdeStepper stepper, double dt, const BenchConfig
   s.ode.dt = dt;
   const bool world = stepper == OdeStepper::World;
   label(row, base, "ode", world ? "dWorldStep" : "dWorldQuickStep", world ? "ode-world" : "ode-quick", "-", dt);
-  Tracker t;
-  t.ref = ref;
-  t.row = &row;
-  const long n = std::lround(c.duration / dt), every = std::max(1L, std::lround(c.sample_dt / dt));
-  const long nw = std::min(n, std::max(1L, std::lround(c.repeat_window / dt)));
-  std::vector<double> ns;
+  // the ODE world starts from the minimal model's assembled state
+  Snapshot start;
+  Scene assembled;
   try {
     std::unique_ptr<Simulation> sim = make_simulation(s);
-    Snapshot start, snap;
     sim->observe(start);
-    const Scene assembled = sim->scene();
-    for (int k = 0; k < std::max(1, repeats) && row.status == "ok"; ++k) {
-      OdeWorld w(assembled, start);
-      const bool track = k == 0;
-      if (track) {
-        w.observe(snap);
-        if (!t.sample(snap)) break;
-      }
-      const double v = timed_steps(track ? n : nw, track ? every : 0, [&] { w.step(); }, [&] {
-        w.observe(snap);
-        return t.sample(snap);
-      });
-      if (v > 0) ns.push_back(v);
-    }
+    assembled = sim->scene();
   } catch (const std::exception& e) {
     stopped(row, e);
+    finish(row, Tracker{}, 1);
+    return;
   }
-  row.ns_per_step = median(ns);
-  row.cost_per_sim_s = row.ns_per_step * 1e-9 / dt;
-  finish(row, t, n / every + 1);
+  measure(c, dt, ref, repeats, row, [&] { return std::make_unique<OdeWorld>(assembled, start); });
 }
 
 std::string g(double v) {

@@ -249,15 +249,20 @@ TEST(RenderGolden, SameStateGivesIdenticalPixels) {
 
 // The comparison can fail: these must not match the goldens.
 
+// An image that must differ from golden `name` by more than twice the bound.
+void expect_rejected(const std::string& name, const Image& im) {
+  const ImageDiff d = against_golden(name, im);
+  std::printf("%ld pixels differ (%.4f%%)\n", d.differing, 100.0 * d.fraction);
+  EXPECT_GT(d.fraction, 2 * kMaxFraction) << d.differing << " pixels differ";
+}
+
 TEST(RenderGolden, ComparisonFailsOnActuatorMovedOneCentimetre) {
   if (regenerating()) GTEST_SKIP() << "regenerating goldens";
   std::vector<double> moved = kStewartPose;
   moved[0] += 0.01;
   auto st = state(test::stewart, moved);
   auto r = renderer(*st, kWidth, kHeight, false);
-  const ImageDiff d = against_golden("stewart", frame(*r, st->snap));
-  std::printf("%ld pixels differ (%.4f%%)\n", d.differing, 100.0 * d.fraction);
-  EXPECT_GT(d.fraction, 2 * kMaxFraction) << d.differing << " pixels differ";
+  expect_rejected("stewart", frame(*r, st->snap));
 }
 
 TEST(RenderGolden, ComparisonFailsOnActuatedJointTurnedTwoDegrees) {
@@ -266,9 +271,7 @@ TEST(RenderGolden, ComparisonFailsOnActuatedJointTurnedTwoDegrees) {
   moved[0] += 2.0 * kDeg;
   auto st = state(test::shoulder, moved);
   auto r = renderer(*st, kWidth, kHeight, false);
-  const ImageDiff d = against_golden("shoulder", frame(*r, st->snap));
-  std::printf("%ld pixels differ (%.4f%%)\n", d.differing, 100.0 * d.fraction);
-  EXPECT_GT(d.fraction, 2 * kMaxFraction) << d.differing << " pixels differ";
+  expect_rejected("shoulder", frame(*r, st->snap));
 }
 
 TEST(RenderGolden, ComparisonFailsOnMissingJoint) {
@@ -282,9 +285,7 @@ TEST(RenderGolden, ComparisonFailsOnMissingJoint) {
         return;
       }
   });
-  const ImageDiff d = against_golden("stewart", im);
-  std::printf("%ld pixels differ (%.4f%%)\n", d.differing, 100.0 * d.fraction);
-  EXPECT_GT(d.fraction, 2 * kMaxFraction) << d.differing << " pixels differ";
+  expect_rejected("stewart", im);
 }
 
 TEST(RenderGolden, ComparisonFailsOnChangedColour) {
@@ -298,9 +299,7 @@ TEST(RenderGolden, ComparisonFailsOnChangedColour) {
         return;
       }
   });
-  const ImageDiff d = against_golden("stewart", im);
-  std::printf("%ld pixels differ (%.4f%%)\n", d.differing, 100.0 * d.fraction);
-  EXPECT_GT(d.fraction, 2 * kMaxFraction) << d.differing << " pixels differ";
+  expect_rejected("stewart", im);
 }
 
 }  // namespace
