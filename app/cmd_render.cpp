@@ -285,8 +285,7 @@ int cmd_render(int argc, char** argv) {
   const auto wall0 = std::chrono::steady_clock::now();
   const double cpu0 = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID), main0 = cpu_seconds(CLOCK_THREAD_CPUTIME_ID);
   Snapshot snap, ode_snap;
-  Deviation dev, dev_max;
-  double closure_max = 0.0, ode_closure_max = 0.0;
+  ComparisonStats stats;
   render::OverlayFrame ov;
   ov.title = sc.name + "  -  " + sc.mechanism.name;
   ov.plots = &history;
@@ -304,14 +303,8 @@ int cmd_render(int argc, char** argv) {
       }
       if (g_stop) break;
       sim->observe(snap);
-      closure_max = std::max(closure_max, snap.closure_pos);
-      if (ode) {
-        ode->world().observe(ode_snap);
-        ode_closure_max = std::max(ode_closure_max, ode_snap.closure_pos);
-        dev = platform_deviation(snap, ode_snap);
-        dev_max.pos = std::max(dev_max.pos, dev.pos);
-        dev_max.rot = std::max(dev_max.rot, dev.rot);
-      }
+      if (ode) ode->world().observe(ode_snap);
+      stats.record(snap, ode ? &ode_snap : nullptr);
       csv.write(snap, ode ? &ode_snap : nullptr);
       history.record(snap, ode ? &ode_snap : nullptr);
       t_sim += seconds_since(t0);
@@ -324,7 +317,7 @@ int cmd_render(int argc, char** argv) {
                               n_frames - 1);
       if (ode && len > 0 && len < int(sizeof status))
         std::snprintf(status + len, sizeof status - len, "   ODE: %.0f ns/step, deviation %.2e m",
-                      1e9 * ode->ode_seconds() / std::max(1L, ode->ode_steps()), dev.pos);
+                      1e9 * ode->ode_seconds() / std::max(1L, ode->ode_steps()), stats.last.pos);
       ov.status = status;
       const std::uint8_t* px = renderer.render(snap, opt.overlay ? &ov : nullptr, ode ? &ode_snap : nullptr);
       t_draw += seconds_since(t0);
@@ -387,7 +380,8 @@ int cmd_render(int argc, char** argv) {
                   "; ODE world: %.0f ns/step (minimal %.0f ns/step), deviation final %.2e m %.2e rad, largest %.2e m "
                   "%.2e rad, largest closure minimal %.2e m ode %.2e m",
                   1e9 * ode->ode_seconds() / std::max(1L, ode->ode_steps()), 1e9 * t_step / std::max(1L, sim->steps()),
-                  dev.pos, dev.rot, dev_max.pos, dev_max.rot, closure_max, ode_closure_max);
+                  stats.last.pos, stats.last.rot, stats.largest.pos, stats.largest.rot, stats.closure_max,
+                  stats.ode_closure_max);
     compare = buf;
   }
   // main-thread stages are wall time (the critical path); writer stages CPU

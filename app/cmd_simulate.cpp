@@ -68,19 +68,13 @@ int cmd_simulate(int argc, char** argv) {
   if (compare_ode) ode = std::make_unique<OdeComparison>(*sim);
   TrajectoryCsv csv(out, sim->dof(), sim->body_names(), compare_ode);
   Snapshot snap, ode_snap;
-  Deviation dev, dev_max;
-  double closure_max = 0.0, ode_closure_max = 0.0;
+  ComparisonStats stats;
   // With the ODE world: both observed at every instant they share (the
   // largest deviation and closure are over all of them, not only the rows).
   auto observe = [&] {
     sim->observe(snap);
-    closure_max = std::max(closure_max, snap.closure_pos);
-    if (!ode) return;
-    ode->world().observe(ode_snap);
-    ode_closure_max = std::max(ode_closure_max, ode_snap.closure_pos);
-    dev = platform_deviation(snap, ode_snap);
-    dev_max.pos = std::max(dev_max.pos, dev.pos);
-    dev_max.rot = std::max(dev_max.rot, dev.rot);
+    if (ode) ode->world().observe(ode_snap);
+    stats.record(snap, ode ? &ode_snap : nullptr);
   };
   observe();
   csv.write(snap, ode ? &ode_snap : nullptr);
@@ -122,8 +116,8 @@ int cmd_simulate(int argc, char** argv) {
         "largest %.2e m %.2e rad, largest closure minimal %.2e m ode %.2e m, ode balance error %.2e J",
         stepper.c_str(), ode->world().dt(),
         o.erp, o.cfm, ode_drive_name(o.drive), 1e9 * ode->ode_seconds() / std::max(1L, ode->ode_steps()),
-        1e9 * step_seconds / std::max(1L, n_steps), dev.pos, dev.rot, dev_max.pos, dev_max.rot, closure_max,
-        ode_closure_max, ode_snap.energy - ode_e0 - ode_snap.work);
+        1e9 * step_seconds / std::max(1L, n_steps), stats.last.pos, stats.last.rot, stats.largest.pos,
+        stats.largest.rot, stats.closure_max, stats.ode_closure_max, ode_snap.energy - ode_e0 - ode_snap.work);
   }
   std::printf(" -> %s\n", out.c_str());
   return 0;

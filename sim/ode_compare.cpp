@@ -1,5 +1,6 @@
 #include "sim/ode_compare.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -12,6 +13,15 @@ Deviation platform_deviation(const Snapshot& a, const Snapshot& b) {
   d.pos = (a.bodies[0].x - b.bodies[0].x).norm();
   d.rot = a.bodies[0].q.angularDistance(b.bodies[0].q);
   return d;
+}
+
+void ComparisonStats::record(const Snapshot& minimal, const Snapshot* ode) {
+  closure_max = std::max(closure_max, minimal.closure_pos);
+  if (!ode) return;
+  ode_closure_max = std::max(ode_closure_max, ode->closure_pos);
+  last = platform_deviation(minimal, *ode);
+  largest.pos = std::max(largest.pos, last.pos);
+  largest.rot = std::max(largest.rot, last.rot);
 }
 
 void check_ode_rows(const Scene& s, long every, const std::string& what) {

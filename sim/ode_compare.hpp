@@ -22,6 +22,15 @@ struct Deviation {
 };
 Deviation platform_deviation(const Snapshot& minimal, const Snapshot& ode);
 
+// What simulate and render report of a comparison: the last deviation and the
+// largest deviation and loop-closure violations over the recorded instants.
+struct ComparisonStats {
+  Deviation last, largest;
+  double closure_max = 0.0, ode_closure_max = 0.0;
+  // ode: null without the ODE world (only the minimal closure is kept)
+  void record(const Snapshot& minimal, const Snapshot* ode);
+};
+
 // Output rows every `every` minimal steps (and the last one) must fall on ODE
 // steps too; `what` names the flag or field in the error.
 void check_ode_rows(const Scene& s, long every, const std::string& what);
