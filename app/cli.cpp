@@ -1,6 +1,13 @@
+// The command-line parser. It stays hand-written (mended, not replaced by
+// Debian's CLI11, libcli11-dev): it is small, every command already reads its
+// flags through Args, and what CLI11 would add here (empty and repeated
+// values, unknown options, number ranges) takes a few lines.
 #include "app/cli.hpp"
 
+#include <cerrno>
+#include <climits>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 #include "sim/error.hpp"
@@ -19,27 +26,35 @@ Args::Args(int argc, char** argv, int first) {
 }
 
 bool Args::flag(const std::string& name) {
-  for (size_t i = 0; i < args_.size(); ++i)
-    if (!used_[i] && args_[i] == name) { used_[i] = true; return true; }
-  return false;
+  bool found = false;
+  for (size_t i = 0; i < args_.size(); ++i) {
+    if (used_[i] || args_[i] != name) continue;
+    if (found) throw InputError(name + ": given twice");
+    used_[i] = found = true;
+  }
+  return found;
 }
 
+// --name VALUE or --name=VALUE, once; the value must not be empty.
 bool Args::value(const std::string& name, std::string& out) {
+  bool found = false;
   for (size_t i = 0; i < args_.size(); ++i) {
     if (used_[i]) continue;
-    if (args_[i] == name) {
+    const bool split = args_[i] == name, joined = args_[i].rfind(name + "=", 0) == 0;
+    if (!split && !joined) continue;
+    if (found) throw InputError(name + ": given twice");
+    found = true;
+    used_[i] = true;
+    if (split) {
       if (i + 1 >= args_.size()) throw InputError(name + ": missing value");
-      used_[i] = used_[i + 1] = true;
-      out = args_[i + 1];
-      return true;
-    }
-    if (args_[i].rfind(name + "=", 0) == 0) {
-      used_[i] = true;
+      used_[++i] = true;
+      out = args_[i];
+    } else {
       out = args_[i].substr(name.size() + 1);
-      return true;
     }
+    if (out.empty()) throw InputError(name + ": empty value");
   }
-  return false;
+  return found;
 }
 
 std::vector<std::string> Args::positional() {
@@ -47,23 +62,62 @@ std::vector<std::string> Args::positional() {
   for (size_t i = 0; i < args_.size(); ++i) {
     if (used_[i]) continue;
     if (args_[i].size() > 1 && args_[i][0] == '-') throw InputError(args_[i] + ": unknown option (see --help)");
+    if (args_[i].empty()) throw InputError("empty argument");
     out.push_back(args_[i]);
   }
   return out;
 }
 
+// Finite and not subnormal: 1e400, nan, inf, 1e-310 are refused.
 double parse_double(const std::string& flag, const std::string& v) {
   char* end = nullptr;
+  errno = 0;
   const double x = std::strtod(v.c_str(), &end);
   if (v.empty() || *end != '\0' || !std::isfinite(x)) throw InputError(flag + ": not a number: '" + v + "'");
+  if (errno == ERANGE || std::fpclassify(x) == FP_SUBNORMAL)
+    throw InputError(flag + ": out of the range of a double: '" + v + "'");
   return x;
 }
 
+// A whole number that fits an int.
 long parse_long(const std::string& flag, const std::string& v) {
   char* end = nullptr;
+  errno = 0;
   const long x = std::strtol(v.c_str(), &end, 10);
   if (v.empty() || *end != '\0') throw InputError(flag + ": not an integer: '" + v + "'");
+  if (errno == ERANGE || x > INT_MAX || x < -INT_MAX) throw InputError(flag + ": out of range: '" + v + "'");
   return x;
+}
+
+void parse_size(const std::string& v, int& w, int& h) {
+  const size_t x = v.find_first_of("xX");
+  auto side = [&](const std::string& s) {
+    if (s.empty() || s.size() > 5 || s.find_first_not_of("0123456789") != std::string::npos)
+      throw InputError("--size: expected WxH, e.g. 1280x720, got '" + v + "'");
+    return std::stoi(s);
+  };
+  if (x == std::string::npos) throw InputError("--size: expected WxH, e.g. 1280x720, got '" + v + "'");
+  w = side(v.substr(0, x));
+  h = side(v.substr(x + 1));
+  if (w < 16 || h < 16 || w > 8192 || h > 8192) throw InputError("--size: width and height must lie in 16..8192, got '" + v + "'");
+}
+
+void parse_camera(const std::string& v, CameraSettings& c) {
+  std::vector<std::string> f;
+  for (size_t a = 0;;) {
+    const size_t b = v.find(',', a);
+    f.push_back(v.substr(a, b == std::string::npos ? std::string::npos : b - a));
+    if (b == std::string::npos) break;
+    a = b + 1;
+  }
+  if (f.size() != 3) throw InputError("--camera: expected AZ,EL,DIST (degrees, degrees, metres), got '" + v + "'");
+  const double az = parse_double("--camera", f[0]), el = parse_double("--camera", f[1]), d = parse_double("--camera", f[2]);
+  if (const char* why = camera_azimuth_problem(az)) throw InputError(std::string("--camera: azimuth ") + why);
+  if (const char* why = camera_elevation_problem(el)) throw InputError(std::string("--camera: elevation ") + why);
+  if (const char* why = camera_distance_problem(d)) throw InputError(std::string("--camera: distance ") + why);
+  c.azimuth_deg = az;
+  c.elevation_deg = el;
+  c.distance = d;
 }
 
 bool parse_on_off(const std::string& flag, const std::string& v) {
@@ -88,14 +142,13 @@ void apply_solver_flags(const SolverFlags& f, Scene& s) {
     throw InputError("--method: unknown method '" + f.method + "' (ictm, hocm, pcdm)");
   if (!f.integrator.empty() && !parse_integrator(f.integrator, s.solver.integrator))
     throw InputError("--integrator: unknown integrator '" + f.integrator + "' (euler, symplectic-euler, rk4)");
-  if (!f.dt.empty()) {
-    s.solver.dt = parse_double("--dt", f.dt);
-    check_step(s, "--dt");
-  }
+  if (!f.dt.empty()) s.solver.dt = parse_double("--dt", f.dt);
   if (!f.duration.empty()) {
     s.duration = parse_double("--duration", f.duration);
-    if (!(s.duration > 0)) throw InputError("--duration: must be positive, got '" + f.duration + "'");
+    if (!(s.duration > 0 && s.duration <= kMaxDuration))
+      throw InputError("--duration: must be positive and at most 1e6 s, got '" + f.duration + "'");
   }
+  if (!f.dt.empty() || !f.duration.empty()) check_step(s, f.dt.empty() ? "--duration" : "--dt");
   if (!f.projection.empty()) s.solver.projection = parse_on_off("--projection", f.projection);
   if (!f.independent.empty()) {
     if (f.independent != "adaptive" && f.independent != "actuated")
@@ -121,6 +174,13 @@ void apply_ode_flags(const OdeCliFlags& f, Scene& s) {
   const bool any = !(v.stepper + v.iterations + v.erp + v.cfm + v.dt + v.drive).empty();
   if (any && !f.compare) throw InputError("--ode-*: the ODE options need --compare-ode");
   loopsim::apply_ode_flags(v, s.ode);
+  const double dt = s.ode.dt > 0.0 ? s.ode.dt : s.solver.dt;
+  if (f.compare && !(s.duration / dt <= kMaxSteps)) {
+    char buf[128];
+    std::snprintf(buf, sizeof buf, ": ODE time step %g s makes %.3g steps over the duration %g s (at most %g)", dt,
+                  s.duration / dt, s.duration, kMaxSteps);
+    throw InputError((v.dt.empty() ? s.file + ": field 'ode.dt'" : std::string("--ode-dt")) + buf);
+  }
 }
 
 const char* kOdeHelp =

@@ -1,6 +1,11 @@
 // loopsim inspect SCENE: the model summary and the conditioning at the start.
+// A singular start is reported too (exit code 3): the model is assembled
+// without the simulator's singularity threshold and judged against it here.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
+#include <string>
 
 #include "app/cli.hpp"
 #include "app/commands.hpp"
@@ -20,9 +25,18 @@ int cmd_inspect(int argc, char** argv) {
   const auto pos = args.positional();
   if (pos.size() != 1) throw InputError("inspect: expected one SCENE file (see loopsim inspect --help)");
   const Scene scene = load_scene(pos[0]);
-  auto sim = make_simulation(scene);
+  Scene probe = scene;
+  probe.solver.singular_rcond_min = 0.0;  // only a NaN condition still refuses to assemble
+  std::unique_ptr<Simulation> sim;
+  std::string refused;
+  try {
+    sim = make_simulation(probe);
+  } catch (const InputError& e) {
+    if (std::string(e.what()).find("is singular") == std::string::npos) throw;
+    refused = e.what();
+  }
   const MechanismDesc& m = scene.mechanism;
-  const int n = sim->dof();
+  const int n = task_dim(m.task);
   std::printf("scene      %s (%s)\n", scene.name.c_str(), scene.file.c_str());
   std::printf("mechanism  %s (%s), task space %s\n", m.name.c_str(), m.file.c_str(),
               m.task == TaskSpace::Planar ? "planar u = (x, y, theta)" : "spatial u = platform twist (v, w)");
@@ -35,6 +49,11 @@ int cmd_inspect(int argc, char** argv) {
       total += b.mass;
     }
   std::printf("           total %.4f kg\n", total);
+  if (!sim) {
+    std::printf("singular   yes (the conditioning is not a number)\n");
+    std::fflush(stdout);
+    throw SimulationError(refused);
+  }
   const ConditionReport rep = sim->conditioning();
   std::printf("actuated  ");
   for (int r = 0; r < n; ++r) {
@@ -50,9 +69,15 @@ int cmd_inspect(int argc, char** argv) {
   std::printf("  ICTM [G_u^a] %dx%d     %.3e\n", n, n, rep.rcond_G_ua);
   std::printf("  chain Jacobians      ");
   for (double r : rep.rcond_chain) std::printf(" %.3e", r);
-  const bool singular = !(std::min(rep.rcond_A, rep.rcond_G_ua) >= scene.solver.singular_rcond_min);
+  const double worst = std::min(rep.rcond_A, rep.rcond_G_ua), limit = scene.solver.singular_rcond_min;
+  const bool singular = !(worst >= limit);
   std::printf("\nsingular   %s\n", singular ? "yes" : "no");
-  return 0;
+  if (!singular) return 0;
+  std::fflush(stdout);
+  char buf[160];
+  std::snprintf(buf, sizeof buf, ": field 'initial': the start is singular (reciprocal condition %.3g < "
+                "singular_rcond_min %.3g)", worst, limit);
+  throw SimulationError(scene.file + buf);  // exit code 3
 }
 
 }  // namespace loopsim

@@ -89,25 +89,8 @@ struct SignalGuard {
   }
 };
 
-void parse_size(const std::string& v, int& w, int& h) {
-  char x = 0;
-  char rest = 0;
-  if (std::sscanf(v.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X'))
-    throw InputError("--size: expected WxH, e.g. 1280x720, got '" + v + "'");
-  if (w < 16 || h < 16 || w > 8192 || h > 8192) throw InputError("--size: width and height must lie in 16..8192, got '" + v + "'");
-}
-
-void parse_camera(const std::string& v, CameraSettings& c) {
-  double az, el, d;
-  char rest = 0;
-  if (std::sscanf(v.c_str(), "%lf,%lf,%lf%c", &az, &el, &d, &rest) != 3)
-    throw InputError("--camera: expected AZ,EL,DIST (degrees, degrees, metres), got '" + v + "'");
-  if (!(std::abs(el) < 89.0)) throw InputError("--camera: elevation must lie strictly between -89 and 89 degrees");
-  if (!(d > 0.0)) throw InputError("--camera: distance must be positive");
-  c.azimuth_deg = az;
-  c.elevation_deg = el;
-  c.distance = d;
-}
+using cli::parse_camera;  // finite values in range (cli.cpp)
+using cli::parse_size;
 
 double cpu_seconds(clockid_t clock) {
   timespec t;

@@ -1,8 +1,12 @@
 #include "sim/json_reader.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
-#include <fstream>
-#include <sstream>
+#include <cstring>
 
 #include <Eigen/Geometry>
 
@@ -15,17 +19,143 @@ JsonObject::JsonObject(const nlohmann::json& j, std::string file, std::string pa
   if (!j_.is_object()) throw InputError(file_ + ": " + (path_.empty() ? "top level" : path_) + ": expected an object");
 }
 
+namespace {
+
+std::string mib(std::size_t bytes) { return std::to_string(bytes >> 20) + " MiB"; }
+
+std::string type_problem(mode_t mode) {
+  if (S_ISDIR(mode)) return "is a directory, not a file";
+  if (S_ISFIFO(mode)) return "is a FIFO (named pipe), not a regular file";
+  if (S_ISCHR(mode) || S_ISBLK(mode)) return "is a device, not a regular file";
+  if (S_ISSOCK(mode)) return "is a socket, not a regular file";
+  if (!S_ISREG(mode)) return "is not a regular file";
+  return "";
+}
+
+std::string errno_problem(int err) {
+  if (err == ENOENT) return "file not found";
+  if (err == ELOOP) return "too many levels of symbolic links";
+  if (err == ENAMETOOLONG) return "file name too long";
+  return std::string("cannot open: ") + std::strerror(err);
+}
+
+std::string size_problem(off_t size, std::size_t max_bytes) {
+  if (static_cast<unsigned long long>(size) <= max_bytes) return "";
+  return "larger than " + mib(max_bytes) + " (" + std::to_string(size) + " bytes)";
+}
+
+// Where the parser is (the field being read), for duplicate keys and number
+// overflow; paths are written like JsonObject's ("a.b[2].c").
+class FieldTracker {
+ public:
+  bool event(nlohmann::json::parse_event_t e, const nlohmann::json& parsed, const std::string& file) {
+    using E = nlohmann::json::parse_event_t;
+    switch (e) {
+      case E::object_start:
+      case E::array_start:
+        start_element();
+        if (frames_.size() >= kMaxDepth) throw InputError(file + ": field '" + path() + "': nested too deeply (over 64 levels)");
+        frames_.push_back({e == E::object_start, {}, {}, false, 0});
+        break;
+      case E::key: {
+        Frame& f = frames_.back();
+        f.key = parsed.get<std::string>();
+        f.has_key = true;
+        if (!f.keys.insert(f.key).second) throw InputError(file + ": field '" + path() + "': duplicate key");
+        break;
+      }
+      case E::object_end:
+      case E::array_end: frames_.pop_back(); break;
+      case E::value: start_element(); break;
+    }
+    return true;
+  }
+  // The field being parsed ("top level" outside any object).
+  std::string path() const {
+    std::string p;
+    for (const Frame& f : frames_) {
+      if (f.object && f.has_key) p += (p.empty() ? "" : ".") + f.key;
+      if (!f.object && f.count > 0) p += "[" + std::to_string(f.count - 1) + "]";
+    }
+    return p.empty() ? "top level" : p;
+  }
+  // A value failed to parse: it is the element after the last one begun.
+  void failed_element() {
+    if (!frames_.empty() && !frames_.back().object) ++frames_.back().count;
+  }
+
+ private:
+  struct Frame {
+    bool object;
+    std::set<std::string> keys;
+    std::string key;
+    bool has_key;
+    long count;  // arrays: elements begun
+  };
+  static constexpr size_t kMaxDepth = 64;
+  std::vector<Frame> frames_;
+  void start_element() {
+    if (!frames_.empty() && !frames_.back().object) ++frames_.back().count;
+  }
+};
+
+}  // namespace
+
+std::string input_file_problem(const std::string& path, std::size_t max_bytes) {
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0) return errno_problem(errno);
+  if (std::string why = type_problem(st.st_mode); !why.empty()) return why;
+  return size_problem(st.st_size, max_bytes);
+}
+
+std::string read_input_file(const std::string& path, std::size_t max_bytes) {
+  if (std::string why = input_file_problem(path, max_bytes); !why.empty()) throw InputError(path + ": " + why);
+  // O_NONBLOCK: a file replaced by a FIFO after the check must not block open()
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (fd < 0) throw InputError(path + ": " + errno_problem(errno));
+  struct stat st;
+  std::string why = ::fstat(fd, &st) != 0 ? errno_problem(errno) : type_problem(st.st_mode);
+  std::string text;
+  if (why.empty()) why = size_problem(st.st_size, max_bytes);
+  if (why.empty()) {
+    text.resize(static_cast<std::size_t>(st.st_size) + 1);
+    std::size_t got = 0;
+    while (got < text.size()) {
+      const ssize_t n = ::read(fd, &text[got], text.size() - got);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) { why = std::string("read error: ") + std::strerror(errno); break; }
+      if (n == 0) break;
+      got += static_cast<std::size_t>(n);
+    }
+    if (why.empty() && got > static_cast<std::size_t>(st.st_size)) why = "changed while being read";
+    text.resize(got);
+  }
+  ::close(fd);
+  if (!why.empty()) throw InputError(path + ": " + why);
+  return text;
+}
+
 nlohmann::json JsonObject::parse_file(const std::string& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError(file + ": cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  return parse_text(read_input_file(file, kMaxJsonBytes), file);
+}
+
+nlohmann::json JsonObject::parse_text(const std::string& text, const std::string& file) {
+  FieldTracker where;
   try {
-    return nlohmann::json::parse(ss.str());
+    return nlohmann::json::parse(text, [&](int, nlohmann::json::parse_event_t e, nlohmann::json& parsed) {
+      return where.event(e, parsed, file);
+    });
   } catch (const nlohmann::json::parse_error& e) {
     std::string msg = e.what();
     const auto pos = msg.find("parse error");
     throw InputError(file + ": malformed JSON: " + (pos == std::string::npos ? msg : msg.substr(pos)));
+  } catch (const nlohmann::json::exception& e) {
+    // 406: a number beyond the range of a double (1e400, a 400-digit integer)
+    where.failed_element();
+    std::string msg = e.what();
+    const auto pos = msg.find("] ");
+    throw InputError(file + ": field '" + where.path() + "': " +
+                     (pos == std::string::npos ? msg : msg.substr(pos + 2)) + " (beyond the range of a double)");
   }
 }
 
@@ -50,6 +180,7 @@ double JsonObject::number(const std::string& key) {
   if (!v.is_number()) fail(key, "expected a number");
   const double x = v.get<double>();
   if (!std::isfinite(x)) fail(key, "not finite");
+  if (std::fpclassify(x) == FP_SUBNORMAL) fail(key, "too small (subnormal)");
   return x;
 }
 
@@ -78,6 +209,16 @@ std::string JsonObject::string(const std::string& key, const std::string& fallba
   return has(key) ? string(key) : fallback;
 }
 
+std::string JsonObject::name(const std::string& key) {
+  const std::string s = string(key);
+  if (s.empty()) fail(key, "must not be empty");
+  if (s.size() > 200) fail(key, "longer than 200 characters");
+  for (const char c : s)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f || c == ',' || c == '"')
+      fail(key, "must not contain control characters, ',' or '\"'");
+  return s;
+}
+
 std::vector<double> JsonObject::numbers(const std::string& key, int size) {
   const auto& v = get(key);
   if (!v.is_array()) fail(key, "expected an array of numbers");
@@ -86,6 +227,7 @@ std::vector<double> JsonObject::numbers(const std::string& key, int size) {
     if (!x.is_number()) fail(key, "expected an array of numbers");
     out.push_back(x.get<double>());
     if (!std::isfinite(out.back())) fail(key, "not finite");
+    if (std::fpclassify(out.back()) == FP_SUBNORMAL) fail(key, "too small (subnormal)");
   }
   if (size >= 0 && static_cast<int>(out.size()) != size)
     fail(key, "expected " + std::to_string(size) + " numbers, got " + std::to_string(out.size()));

@@ -2,6 +2,7 @@
 // and the field, and unknown fields are errors (finish()).
 #pragma once
 
+#include <cstddef>
 #include <set>
 #include <string>
 #include <vector>
@@ -11,10 +12,21 @@
 
 namespace loopsim {
 
+// Input files are regular files of bounded size: a FIFO, a device, a directory
+// or an oversized file is refused before it is read (no hang, bounded memory).
+constexpr std::size_t kMaxJsonBytes = std::size_t{16} << 20;  // scene and mechanism files
+// Why `path` cannot be read as an input file of at most max_bytes ("" if it can).
+std::string input_file_problem(const std::string& path, std::size_t max_bytes);
+// The whole file after those checks; errors name the file.
+std::string read_input_file(const std::string& path, std::size_t max_bytes);
+
 class JsonObject {
  public:
   JsonObject(const nlohmann::json& j, std::string file, std::string path);
   static nlohmann::json parse_file(const std::string& file);
+  // Parses text read from `file`: malformed JSON, numbers beyond a double and
+  // duplicate keys are errors naming the file (and the field where known).
+  static nlohmann::json parse_text(const std::string& text, const std::string& file);
 
   bool has(const std::string& key) const { return j_.contains(key); }
   const nlohmann::json& raw(const std::string& key);
@@ -24,6 +36,9 @@ class JsonObject {
   bool boolean(const std::string& key, bool fallback);
   std::string string(const std::string& key);
   std::string string(const std::string& key, const std::string& fallback);
+  // A name (of a body, joint, chain, scene): not empty, no control characters,
+  // no ',' or '"' (names become CSV column names and file names).
+  std::string name(const std::string& key);
   std::vector<double> numbers(const std::string& key, int size = -1);
   Eigen::Vector3d vec3(const std::string& key);
   JsonObject object(const std::string& key);

@@ -1,7 +1,7 @@
 #include "sim/mechanism_io.hpp"
 
 #include <cmath>
-#include <set>
+#include <map>
 
 #include <Eigen/Eigenvalues>
 
@@ -39,7 +39,7 @@ Eigen::Matrix3d read_inertia(JsonObject& o, const std::string& key) {
 
 BodyDesc read_body(JsonObject o, const ChainDesc* chain) {
   BodyDesc b;
-  b.name = o.string("name");
+  b.name = o.name("name");
   b.mass = o.number("mass");
   if (!(b.mass > 0.0)) o.fail("mass", "must be positive, got " + std::to_string(b.mass));
   b.com = o.vec3("com");
@@ -57,7 +57,7 @@ BodyDesc read_body(JsonObject o, const ChainDesc* chain) {
 
 JointDesc read_joint(JsonObject o) {
   JointDesc j;
-  j.name = o.string("name");
+  j.name = o.name("name");
   const std::string type = o.string("type");
   if (type == "revolute") j.type = JointType::Revolute;
   else if (type == "prismatic") j.type = JointType::Prismatic;
@@ -87,7 +87,7 @@ MechanismDesc load_mechanism(const std::string& path) {
   JsonObject o(j, path, "");
   MechanismDesc m;
   m.file = path;
-  m.name = o.string("name");
+  m.name = o.name("name");
   o.string("note", "");
   const std::string task = o.string("task_space");
   if (task == "planar") m.task = TaskSpace::Planar;
@@ -97,7 +97,7 @@ MechanismDesc load_mechanism(const std::string& path) {
   m.platform = read_body(o.object("platform"), nullptr);
   for (JsonObject& co : o.objects("chains")) {
     ChainDesc c;
-    c.name = co.string("name");
+    c.name = co.name("name");
     for (JsonObject& jo : co.objects("joints")) c.joints.push_back(read_joint(jo));
     c.platform_frame = read_pose(co.object("platform_frame"), "xyz");
     for (JsonObject& bo : co.objects("bodies")) c.bodies.push_back(read_body(bo, &c));
@@ -138,11 +138,26 @@ void validate(const MechanismDesc& m) {
                            "along z, prismatic axes and offsets in the xy plane)");
       }
     }
-    std::set<std::string> names;
-    for (const BodyDesc& b : c.bodies)
-      if (!names.insert(b.name).second) throw InputError(f + "body name '" + b.name + "' is used twice");
     if (static_cast<int>(c.bodies.size()) > no)
       throw InputError(f + "chain '" + c.name + "' has more bodies than joints");
+  }
+  // Names identify chains in messages, joints within a chain (a body's "link")
+  // and bodies in the trajectory CSV's columns: each must be unique.
+  auto unique = [&](std::map<std::string, std::string>& seen, const std::string& name, const std::string& field,
+                    const char* what) {
+    const auto [it, fresh] = seen.emplace(name, field);
+    if (!fresh)
+      throw InputError(f + "field '" + field + "': " + what + " name '" + name + "' is already used by '" + it->second + "'");
+  };
+  std::map<std::string, std::string> chains, bodies{{m.platform.name, "platform.name"}};
+  for (size_t r = 0; r < m.chains.size(); ++r) {
+    const std::string base = "chains[" + std::to_string(r) + "]";
+    unique(chains, m.chains[r].name, base + ".name", "chain");
+    std::map<std::string, std::string> joints;
+    for (size_t j = 0; j < m.chains[r].joints.size(); ++j)
+      unique(joints, m.chains[r].joints[j].name, base + ".joints[" + std::to_string(j) + "].name", "joint");
+    for (size_t b = 0; b < m.chains[r].bodies.size(); ++b)
+      unique(bodies, m.chains[r].bodies[b].name, base + ".bodies[" + std::to_string(b) + "].name", "body");
   }
 }
 

@@ -29,16 +29,17 @@ namespace {
 
 const char* kErpRange = "must be in [0, 1]";
 const char* kCfmRange = "must not be negative";
-const char* kIterRange = "must be a whole number of at least 1";
+const char* kIterRange = "must be a whole number in 1..10000";
 
 bool erp_ok(double x) { return x >= 0.0 && x <= 1.0; }
 bool cfm_ok(double x) { return x >= 0.0 && std::isfinite(x); }
-bool iterations_ok(double x) { return x >= 1.0 && x == std::floor(x) && x < 1e9; }
+bool iterations_ok(double x) { return x >= 1.0 && x == std::floor(x) && x <= 10000.0; }
 
 double flag_number(const std::string& flag, const std::string& v) {
   char* end = nullptr;
   const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !std::isfinite(x)) throw InputError(flag + ": not a number: '" + v + "'");
+  if (v.empty() || *end != '\0' || !std::isfinite(x) || std::fpclassify(x) == FP_SUBNORMAL)
+    throw InputError(flag + ": not a number: '" + v + "'");
   return x;
 }
 

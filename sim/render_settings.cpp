@@ -17,16 +17,38 @@ const char* plot_quantity_name(PlotQuantity q) {
   return "?";
 }
 
+const char* camera_azimuth_problem(double deg) {
+  return std::abs(deg) <= 360.0 ? nullptr : "must lie between -360 and 360 degrees";
+}
+const char* camera_elevation_problem(double deg) {
+  return std::abs(deg) < 89.0 ? nullptr : "must lie strictly between -89 and 89 degrees";
+}
+const char* camera_distance_problem(double m) {
+  return m >= 1e-3 && m <= 1e4 ? nullptr : "must lie between 1e-3 and 1e4 m";
+}
+const char* plot_window_problem(double s) {
+  return s >= 1e-3 && s <= 1e6 ? nullptr : "must lie between 1e-3 and 1e6 s";
+}
+
 namespace {
 
 CameraSettings read_camera(JsonObject o) {
   CameraSettings c;
-  if (o.has("target")) c.target = o.vec3("target");
-  if (o.has("distance")) c.distance = o.positive("distance");
-  if (o.has("azimuth_deg")) c.azimuth_deg = o.number("azimuth_deg");
+  if (o.has("target")) {
+    c.target = o.vec3("target");
+    if (!(c.target->cwiseAbs().maxCoeff() <= 1e6)) o.fail("target", "must lie within 1e6 m of the origin");
+  }
+  if (o.has("distance")) {
+    c.distance = o.number("distance");
+    if (const char* why = camera_distance_problem(*c.distance)) o.fail("distance", why);
+  }
+  if (o.has("azimuth_deg")) {
+    c.azimuth_deg = o.number("azimuth_deg");
+    if (const char* why = camera_azimuth_problem(*c.azimuth_deg)) o.fail("azimuth_deg", why);
+  }
   if (o.has("elevation_deg")) {
     c.elevation_deg = o.number("elevation_deg");
-    if (std::abs(*c.elevation_deg) >= 89.0) o.fail("elevation_deg", "must lie strictly between -89 and 89");
+    if (const char* why = camera_elevation_problem(*c.elevation_deg)) o.fail("elevation_deg", why);
   }
   if (o.has("fov_deg")) {
     c.fov_deg = o.number("fov_deg");
@@ -51,7 +73,10 @@ PlotSettings read_plot(JsonObject o) {
   else if (c == "bottom-left") p.corner = PlotCorner::BottomLeft;
   else if (c == "bottom-right") p.corner = PlotCorner::BottomRight;
   else o.fail("corner", "unknown corner '" + c + "' (top-left, top-right, bottom-left, bottom-right)");
-  if (o.has("window")) p.window = o.positive("window");
+  if (o.has("window")) {
+    p.window = o.number("window");
+    if (const char* why = plot_window_problem(p.window)) o.fail("window", why);
+  }
   o.finish();
   return p;
 }

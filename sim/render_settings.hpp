@@ -60,6 +60,14 @@ struct RenderSettings {
 class JsonObject;
 RenderSettings read_render_settings(JsonObject o);
 
+// Why a camera value or a plot window is out of range (nullptr when it is
+// not), for the scene's "render" section and for render --camera.
+const char* camera_azimuth_problem(double deg);    // |azimuth| <= 360
+const char* camera_elevation_problem(double deg);  // strictly between -89 and 89
+const char* camera_distance_problem(double m);     // 1e-3 .. 1e4 m
+// 1e-3 .. 1e6 s: the time axis needs ticks that t + step can tell apart
+const char* plot_window_problem(double s);
+
 const char* plot_quantity_name(PlotQuantity q);
 
 }  // namespace loopsim

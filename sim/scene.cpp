@@ -1,6 +1,7 @@
 #include "sim/scene.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "sim/error.hpp"
@@ -46,6 +47,16 @@ bool parse_integrator(const std::string& s, Integrator& i) {
 void check_step(const Scene& s, const std::string& what) {
   const double dt = s.solver.dt;
   if (!(dt > 0.0) || !std::isfinite(dt)) throw InputError(what + ": time step must be positive, got " + std::to_string(dt));
+  char buf[160];
+  if (!(dt <= s.duration)) {
+    std::snprintf(buf, sizeof buf, ": time step %g s is longer than the duration %g s", dt, s.duration);
+    throw InputError(what + buf);
+  }
+  if (!(s.duration / dt <= kMaxSteps)) {
+    std::snprintf(buf, sizeof buf, ": time step %g s makes %.3g steps over the duration %g s (at most %g)", dt,
+                  s.duration / dt, s.duration, kMaxSteps);
+    throw InputError(what + buf);
+  }
   if (s.actuator.kind == ActuatorLaw::Kind::None) return;
   const double n = s.actuator.period / dt;
   if (std::abs(n - std::round(n)) > 1e-9 * n || std::round(n) < 1)
@@ -59,6 +70,7 @@ ActuatorLaw read_actuator(JsonObject o, int n, const std::string& scene_dir, boo
   ActuatorLaw a;
   const std::string law = o.string("law");
   a.period = o.has("period") ? o.positive("period") : 1e-3;
+  if (a.period > kMaxDuration) o.fail("period", "must be at most 1e6 s");
   offset_is_home = true;
   if (law == "none") {
     a.kind = ActuatorLaw::Kind::None;
@@ -120,16 +132,19 @@ Scene load_scene(const std::string& path) {
   JsonObject o(j, path, "");
   Scene s;
   s.file = path;
-  s.name = o.string("name");
+  s.name = o.name("name");
+  if (s.name.find('/') != std::string::npos) o.fail("name", "must not contain '/' (it names the output file)");
   s.description = o.string("description", "");
   std::filesystem::path mech = o.string("mechanism");
   const std::string dir = std::filesystem::path(path).parent_path().string();
   if (mech.is_relative()) mech = std::filesystem::path(dir) / mech;
-  if (!std::filesystem::exists(mech)) o.fail("mechanism", "file not found: " + mech.string());
+  if (const std::string why = input_file_problem(mech.string(), kMaxJsonBytes); !why.empty())
+    o.fail("mechanism", mech.string() + ": " + why);
   s.mechanism = load_mechanism(mech.lexically_normal().string());
   const int n = task_dim(s.mechanism.task);
   s.gravity = o.vec3("gravity");
   s.duration = o.positive("duration");
+  if (s.duration > kMaxDuration) o.fail("duration", "must be at most 1e6 s");
   if (o.has("initial")) {
     JsonObject in = o.object("initial");
     if (in.has("pose")) {

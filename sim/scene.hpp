@@ -58,8 +58,14 @@ const char* integrator_name(Integrator i);
 bool parse_method(const std::string& s, Method& m);
 bool parse_integrator(const std::string& s, Integrator& i);
 
+// Bounds that keep step counts and times far inside a double's and a long's
+// range: a duration (and a control period) of at most 1e6 s, at most 1e9 steps.
+constexpr double kMaxDuration = 1e6;
+constexpr double kMaxSteps = 1e9;
+
 // Checks that the integration step divides the control period (scenarios.md),
-// naming `what` (a field or a flag) in the error.
+// is at most the duration and gives at most kMaxSteps steps, naming `what` (a
+// field or a flag) in the error.
 void check_step(const Scene& s, const std::string& what);
 
 }  // namespace loopsim
