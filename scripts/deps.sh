@@ -3,7 +3,8 @@
 # Sourced by scripts/run and scripts/test.
 set -euo pipefail
 LOOPSIM_PACKAGES=(cmake ninja-build g++ pkg-config libeigen3-dev libode-dev libosmesa6-dev libimgui-dev
-                  libstb-dev libgtest-dev libbenchmark-dev nlohmann-json3-dev zlib1g-dev ffmpeg fonts-dejavu-core)
+                  libstb-dev libgtest-dev libbenchmark-dev nlohmann-json3-dev zlib1g-dev ffmpeg fonts-dejavu-core
+                  clang libclang-rt-14-dev)  # clang and its libFuzzer runtime: tests/fuzz/ (a Recommends only)
 missing=()
 for p in "${LOOPSIM_PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
