@@ -329,15 +329,20 @@ int cmd_render(int argc, char** argv) {
     } catch (const std::runtime_error&) {
     }
     throw;
-  } catch (const std::runtime_error& e) {  // a frame could not be written (disk full, ffmpeg gone)
+  } catch (const std::runtime_error& e) {  // a frame or a CSV row could not be written (disk full, ffmpeg gone)
     progress.clear();
-    csv.flush();
-    std::fprintf(stderr, "loopsim: render stopped: %s; the frames before it are complete on disk\n", e.what());
+    std::string what = e.what();
+    try {
+      csv.flush();
+    } catch (const WriteError& w) {
+      what += std::string("; ") + w.what();
+    }
+    std::fprintf(stderr, "loopsim: render stopped: %s; the frames before it are complete on disk\n", what.c_str());
     return 1;
   }
-  csv.flush();
   const auto t_fin = std::chrono::steady_clock::now();
   try {
+    csv.close();
     writer.finish();
     if (vid) vid->finish();
   } catch (const std::runtime_error& e) {

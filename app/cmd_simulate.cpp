@@ -101,6 +101,7 @@ int cmd_simulate(int argc, char** argv) {
     throw;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  csv.close();  // a write failure (disk full) is WriteError, exit 1, before any success line
   sim->observe(snap);
   std::printf(
       "simulate %s: %s %s dt=%g projection=%s: %ld steps, wall %.3f s, %.0f ns/step, final closure %.2e m, "

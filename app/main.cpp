@@ -72,6 +72,9 @@ int main(int argc, char** argv) {
   } catch (const loopsim::SimulationError& e) {
     std::fprintf(stderr, "loopsim: simulation stopped: %s\n", one_line(e.what()).c_str());
     return 3;
+  } catch (const loopsim::WriteError& e) {
+    std::fprintf(stderr, "loopsim: error: %s\n", one_line(e.what()).c_str());
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "loopsim: internal error: %s\n", one_line(e.what()).c_str());
     return 1;

@@ -1,11 +1,18 @@
-// The trajectory CSV of `loopsim simulate` (README.md, "Output formats"):
-// t, q_a*, qd_a*, tau_a*, per body .x .y .z .vx .vy .vz .wx .wy .wz, platform
-// .qw .qx .qy .qz, closure_pos, closure_vel, energy, then closure_rot, work;
-// with the ODE world (--compare-ode) then the same body columns prefixed ode.,
-// ode.closure_pos, ode.energy, dev_pos, dev_rot.
+// The trajectory CSV of `loopsim simulate` (README.md, "Output: the trajectory
+// CSV"): t, q_a*, qd_a*, tau_a*, per body .x .y .z .vx .vy .vz .wx .wy .wz,
+// platform .qw .qx .qy .qz, closure_pos, closure_vel, energy, then closure_rot,
+// work; with the ODE world (--compare-ode) then the same body columns prefixed
+// ode., ode.closure_pos, ode.energy, dev_pos, dev_rot.
+//
+// Rows are formatted into a buffer and written with write(2) whenever it holds
+// kBuffer bytes (no flush per row), so every write is checked and a failure
+// is known to the byte: WriteError names the file and the row it stopped at
+// (rows before it are complete on disk, that one is partial or missing), e.g.
+// "out.csv: write failed at row 1234 (t = 1.233 s): No space left on device".
+// Rows are numbered from 1 (the t = 0 row) after the header. After a failure
+// the writer is dead: further calls do nothing (the error was thrown once).
 #pragma once
 
-#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -15,21 +22,40 @@ namespace loopsim {
 
 class TrajectoryCsv {
  public:
+  static constexpr std::size_t kBuffer = 64 * 1024;
+
+  // Throws InputError if the file cannot be opened.
   TrajectoryCsv(const std::string& path, int n_actuated, const std::vector<std::string>& body_names,
                 bool with_ode = false);
+  // Writes what is buffered and closes; never throws (call close() to see failures).
   ~TrajectoryCsv();
   TrajectoryCsv(const TrajectoryCsv&) = delete;
   TrajectoryCsv& operator=(const TrajectoryCsv&) = delete;
-  void write(const Snapshot& s, const Snapshot* ode = nullptr);  // ode: required with_ode
-  void flush();
+
+  void write(const Snapshot& s, const Snapshot* ode = nullptr);  // ode: required with_ode; throws WriteError
+  void flush();  // writes the buffered rows to the file; throws WriteError
+  void close();  // flush, then close(2) checked; throws WriteError
   const std::string& path() const { return path_; }
+  long rows() const { return rows_; }  // data rows handed to write()
+  bool failed() const { return failed_; }
 
  private:
+  void cell(double v);
+  void end_row(double t);
+  void write_out();  // the buffer to the file, or WriteError
+
   std::string path_;
-  std::FILE* f_ = nullptr;
+  int fd_ = -1;
   int n_ = 0;
-  size_t n_bodies_ = 0;
+  std::size_t n_bodies_ = 0;
   bool with_ode_ = false;
+  bool failed_ = false;
+  std::string buf_;
+  // rows in the buffer: where each ends, and its time (to name the row a failure hits)
+  std::vector<std::size_t> row_end_;
+  std::vector<double> row_t_;
+  long rows_ = 0;           // rows handed to write()
+  long rows_on_disk_ = 0;   // rows completely written to the file
 };
 
 }  // namespace loopsim

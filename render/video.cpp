@@ -17,6 +17,12 @@
 extern char** environ;
 
 namespace loopsim::render {
+namespace {
+// what a failure leaves: the unfinished file, or nothing
+std::string leftover(const std::string& partial) {
+  return ::access(partial.c_str(), F_OK) == 0 ? "the unfinished video is left as " + partial : "no video was written";
+}
+}  // namespace
 
 std::string find_ffmpeg() {
   const char* path = std::getenv("PATH");
@@ -34,6 +40,9 @@ VideoPipe::VideoPipe(const std::string& ffmpeg, const std::string& path, int wid
                      const std::string& log_path)
     : path_(path), log_path_(log_path) {
   ::signal(SIGPIPE, SIG_IGN);  // a dead ffmpeg shows as EPIPE on write, not as a killed loopsim
+  // an older video of that name must not pass for this run's (it appears only on success)
+  if (::unlink(path.c_str()) != 0 && errno != ENOENT && errno != ENOTDIR)
+    throw std::runtime_error(path + ": cannot replace the older video: " + std::strerror(errno));
   int fds[2];
   if (::pipe(fds) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
   ::fcntl(fds[1], F_SETFD, FD_CLOEXEC);
@@ -45,7 +54,7 @@ VideoPipe::VideoPipe(const std::string& ffmpeg, const std::string& path, int wid
                                    "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", size, "-r", rate, "-i", "pipe:0",
                                    "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264",
                                    "-preset", "veryfast", "-crf", "20", "-pix_fmt", "yuv420p",
-                                   "-movflags", "+faststart", path};
+                                   "-movflags", "+faststart", "-f", "mp4", path + ".partial"};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -78,9 +87,10 @@ VideoPipe::VideoPipe(const std::string& ffmpeg, const std::string& path, int wid
 }
 
 VideoPipe::~VideoPipe() {
-  try {
-    finish();
-  } catch (...) {
+  // not finished: whatever ffmpeg made stays NAME.partial
+  if (!finished_) {
+    finished_ = true;
+    wait_ffmpeg();
   }
 }
 
@@ -89,24 +99,42 @@ void VideoPipe::write(const void* data, std::size_t bytes) {
   while (bytes > 0) {
     const ssize_t n = ::write(fd_, p, bytes);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) throw std::runtime_error("ffmpeg stopped taking frames (see " + log_path_ + ")");
+    if (n <= 0) {
+      broken_ = true;
+      throw std::runtime_error("ffmpeg stopped taking frames after " + std::to_string(frames_) + " (see " + log_path_ +
+                               "; " + leftover(partial_path()) + ")");
+    }
     p += n;
     bytes -= static_cast<std::size_t>(n);
   }
   ++frames_;
 }
 
-void VideoPipe::finish() {
-  if (finished_) return;
-  finished_ = true;
+int VideoPipe::wait_ffmpeg() {
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
   int status = 0;
-  while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
-  }
+  if (pid_ > 0)
+    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+    }
+  pid_ = -1;
+  return status;
+}
+
+void VideoPipe::finish() {
+  if (finished_) return;
+  finished_ = true;
+  const int status = wait_ffmpeg();
+  std::string why;
   if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0))
-    throw std::runtime_error("ffmpeg failed (exit status " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
-                             "; see " + log_path_ + ")");
+    why = WIFEXITED(status) ? "ffmpeg failed (exit status " + std::to_string(WEXITSTATUS(status)) + ")"
+                            : "ffmpeg was killed (signal " + std::to_string(WIFSIGNALED(status) ? WTERMSIG(status) : -1) + ")";
+  else if (broken_)
+    why = "ffmpeg stopped taking frames after " + std::to_string(frames_);
+  if (!why.empty())
+    throw std::runtime_error(why + "; see " + log_path_ + "; " + leftover(partial_path()));
+  if (std::rename(partial_path().c_str(), path_.c_str()) != 0)
+    throw std::runtime_error(partial_path() + ": cannot rename to " + path_ + ": " + std::strerror(errno));
 }
 
 }  // namespace loopsim::render

@@ -2,6 +2,12 @@
 // opens it) from top-down RGB frames. ffmpeg runs in its own process group, so
 // a Ctrl-C in the terminal reaches loopsim only: loopsim then closes the pipe
 // and ffmpeg finishes a valid file with the frames it got.
+//
+// ffmpeg writes NAME.partial (any old NAME is removed at the start); finish()
+// renames it to NAME only when ffmpeg exited 0 and took every frame written to
+// the pipe. Otherwise NAME.partial stays (a failed finish() says so) and NAME
+// does not exist: no unplayable file looks finished. ffmpeg's stdout and
+// stderr go to the log file.
 #pragma once
 
 #include <cstddef>
@@ -17,7 +23,7 @@ std::string find_ffmpeg();
 
 class VideoPipe {
  public:
-  // Starts `ffmpeg` writing `path`; its messages go to `log_path`.
+  // Starts `ffmpeg` writing `path`.partial; its messages go to `log_path`.
   VideoPipe(const std::string& ffmpeg, const std::string& path, int width, int height, double fps,
             const std::string& log_path);
   ~VideoPipe();
@@ -25,16 +31,20 @@ class VideoPipe {
   VideoPipe& operator=(const VideoPipe&) = delete;
 
   void write(const void* rgb, std::size_t bytes);  // one frame; throws std::runtime_error if ffmpeg is gone
-  void finish();                                    // closes the pipe, waits for ffmpeg, throws on failure
+  // Closes the pipe, waits for ffmpeg and renames the video into place; throws
+  // std::runtime_error (naming the log and the .partial file) on failure.
+  void finish();
   long frames() const { return frames_; }
   const std::string& path() const { return path_; }
+  std::string partial_path() const { return path_ + ".partial"; }
 
  private:
   std::string path_, log_path_;
   pid_t pid_ = -1;
   int fd_ = -1;
   long frames_ = 0;
-  bool finished_ = false;
+  bool finished_ = false, broken_ = false;  // broken_: a frame could not be piped
+  int wait_ffmpeg();                          // closes the pipe, reaps ffmpeg, its wait status
 };
 
 }  // namespace loopsim::render
