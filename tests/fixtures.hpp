@@ -10,6 +10,12 @@ namespace loopsim::test {
 
 inline std::string scene_path(const std::string& name) { return std::string(LOOPSIM_ASSETS) + "/scenes/" + name + ".json"; }
 inline Scene scene(const std::string& name) { return load_scene(scene_path(name)); }
+// Test-only scenes and mechanisms (tests/data/): variants of the reference
+// mechanisms with the platform's centre of mass off its frame origin and full
+// inertias, and fast-turning coasting scenes.
+inline std::string data_path(const std::string& name) {
+  return std::string(LOOPSIM_ASSETS) + "/../tests/data/" + name + ".json";
+}
 
 inline const char* shoulder = "shoulder-track";
 inline const char* stewart = "stewart-track";

@@ -86,8 +86,12 @@ TEST_F(Cli, HelpAndVersion) {
 
 TEST_F(Cli, SimulateWritesTheTrajectoryCsv) {
   const std::string out = (dir / "t.csv").string();
+  // a scene without the command is a bad command line: nothing is simulated or written
   const Result r = run(test::scene_path("stewart-track") + " --duration 0.01 --out " + out);
-  (void)r;
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(test::scene_path("stewart-track")), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
   const Result s = run("simulate " + test::scene_path("stewart-track") + " --duration 0.01 --dt 0.0005 --out " + out);
   ASSERT_EQ(s.code, 0) << s.err;
   EXPECT_NE(s.out.find("ns/step"), std::string::npos);

@@ -39,8 +39,9 @@ TEST(ClosedChainDynamics, InverseThenForwardRoundTripOnPlanarShoulder) { check_r
 TEST(ClosedChainDynamics, InverseThenForwardRoundTripOnStewartPlatform) { check_round_trip<6>(test::stewart); }
 
 template <int N>
-void check_inertia_and_energy(const std::string& scene_name) {
-  Simulator<N> sim(test::scene(scene_name));
+void check_inertia_and_energy(const std::string& scene_file) {
+  const std::string& scene_name = scene_file;
+  Simulator<N> sim(load_scene(scene_file));
   const Model<N>& m = sim.model();
   Data<N>& d = sim.data();
   std::mt19937 rng(5);
@@ -62,17 +63,24 @@ void check_inertia_and_energy(const std::string& scene_name) {
 }
 
 TEST(ClosedChainDynamics, InertiaIsSymmetricPositiveDefiniteAndGivesBodyEnergyOnPlanarShoulder) {
-  check_inertia_and_energy<3>(test::shoulder);
+  check_inertia_and_energy<3>(test::scene_path(test::shoulder));
 }
 TEST(ClosedChainDynamics, InertiaIsSymmetricPositiveDefiniteAndGivesBodyEnergyOnStewartPlatform) {
-  check_inertia_and_energy<6>(test::stewart);
+  check_inertia_and_energy<6>(test::scene_path(test::stewart));
+}
+TEST(ClosedChainDynamics, InertiaIsSymmetricPositiveDefiniteAndGivesBodyEnergyOnOffCentreFullInertiaShoulder) {
+  check_inertia_and_energy<3>(test::data_path("shoulder-offset-track"));
+}
+TEST(ClosedChainDynamics, InertiaIsSymmetricPositiveDefiniteAndGivesBodyEnergyOnOffCentreFullInertiaStewartPlatform) {
+  check_inertia_and_energy<6>(test::data_path("stewart-offset-track"));
 }
 
 // The efforts that hold the mechanism at rest equal dV/dq_a along the
 // loop-closure manifold (central differences of the potential energy).
 template <int N>
-void check_statics(const std::string& scene_name) {
-  Simulator<N> sim(test::scene(scene_name));
+void check_statics(const std::string& scene_file) {
+  const std::string& scene_name = scene_file;
+  Simulator<N> sim(load_scene(scene_file));
   const Model<N>& m = sim.model();
   Data<N>& d = sim.data();
   const Eigen::Vector3d g = sim.scene().gravity;
@@ -104,8 +112,20 @@ void check_statics(const std::string& scene_name) {
   }
 }
 
-TEST(ClosedChainDynamics, StaticEffortsEqualPotentialGradientOnPlanarShoulder) { check_statics<3>(test::shoulder); }
-TEST(ClosedChainDynamics, StaticEffortsEqualPotentialGradientOnStewartPlatform) { check_statics<6>(test::stewart); }
+// On the reference mechanisms and on their variants with the platform's
+// centre of mass off its frame origin and full inertias (tests/data/).
+TEST(ClosedChainDynamics, StaticEffortsEqualPotentialGradientOnPlanarShoulder) {
+  check_statics<3>(test::scene_path(test::shoulder));
+}
+TEST(ClosedChainDynamics, StaticEffortsEqualPotentialGradientOnStewartPlatform) {
+  check_statics<6>(test::scene_path(test::stewart));
+}
+TEST(ClosedChainDynamics, StaticEffortsEqualPotentialGradientOnOffCentreFullInertiaShoulder) {
+  check_statics<3>(test::data_path("shoulder-offset-track"));
+}
+TEST(ClosedChainDynamics, StaticEffortsEqualPotentialGradientOnOffCentreFullInertiaStewartPlatform) {
+  check_statics<6>(test::data_path("stewart-offset-track"));
+}
 
 // The motion does not depend on which joints are taken as independent: the
 // joint accelerations of all joints agree (partition.hpp).

@@ -85,8 +85,25 @@ TEST(OdeWorld, HasOneBodyPerRigidBodyAndOneJointPerMechanismJoint) {
 
 // --- home and rest --------------------------------------------------------------
 
+// Every physics check below runs on the reference mechanisms and on their
+// variants with the platform's centre of mass off its frame origin and full
+// (non-diagonal) inertias (tests/data/).
+struct SceneCase {
+  const char* label;
+  std::string file;
+};
+std::ostream& operator<<(std::ostream& o, const SceneCase& c) { return o << c.label; }
+std::string case_name(const ::testing::TestParamInfo<SceneCase>& info) { return info.param.label; }
+
+const SceneCase kTrackScenes[] = {
+    {"ShoulderTrack", test::scene_path("shoulder-track")},
+    {"StewartTrack", test::scene_path("stewart-track")},
+    {"OffCentreFullInertiaShoulderTrack", test::data_path("shoulder-offset-track")},
+    {"OffCentreFullInertiaStewartTrack", test::data_path("stewart-offset-track")},
+};
+
 void check_home_and_rest(const std::string& name) {
-  Scene s = test::scene(name);
+  Scene s = load_scene(name);
   s.gravity.setZero();
   s.actuator = ActuatorLaw{};  // none: the mechanism stays at rest
   auto sim = make_simulation(s);
@@ -115,8 +132,10 @@ void check_home_and_rest(const std::string& name) {
   EXPECT_LT(b.closure_pos, kCoincide);
 }
 
-TEST(OdeWorld, CoincidesWithMinimalModelAtHomeAndRestOnShoulder) { check_home_and_rest("shoulder-track"); }
-TEST(OdeWorld, CoincidesWithMinimalModelAtHomeAndRestOnStewartPlatform) { check_home_and_rest("stewart-track"); }
+class OdeTrack : public ::testing::TestWithParam<SceneCase> {};
+INSTANTIATE_TEST_SUITE_P(Mechanisms, OdeTrack, ::testing::ValuesIn(kTrackScenes), case_name);
+
+TEST_P(OdeTrack, CoincidesWithMinimalModelAtHomeAndRest) { check_home_and_rest(GetParam().file); }
 
 // --- tracking -------------------------------------------------------------------
 
@@ -157,7 +176,7 @@ Comparison compare(Scene s, double dt, double duration, OdeDrive drive = OdeDriv
 
 void check_within_bound(const std::string& name) {
   const double dt = 1e-4;
-  const Comparison c = compare(test::scene(name), dt, 1.0);
+  const Comparison c = compare(load_scene(name), dt, 1.0);
   const double B = c.bound(dt);
   std::printf("%s dt %g: largest platform deviation %.3e m, bound %.3e m (integral |a_P| %.4f m/s, ODE closure %.2e m)\n",
               name.c_str(), dt, c.dev_max, B, c.int_abs_a, c.ode_closure_max);
@@ -167,14 +186,13 @@ void check_within_bound(const std::string& name) {
   EXPECT_GT(c.dev_max, 0.0);          // two different integrators, not one world twice
 }
 
-TEST(OdeWorld, ShoulderTrackStaysWithinDerivedBoundOverOneSecond) { check_within_bound("shoulder-track"); }
-TEST(OdeWorld, StewartTrackStaysWithinDerivedBoundOverOneSecond) { check_within_bound("stewart-track"); }
+TEST_P(OdeTrack, StaysWithinDerivedBoundOverOneSecond) { check_within_bound(GetParam().file); }
 
 void check_converges(const std::string& name) {
   const double dts[] = {5e-4, 2e-4, 1e-4};
   double dev[3];
   for (int i = 0; i < 3; ++i) {
-    dev[i] = compare(test::scene(name), dts[i], 1.0).dev_max;
+    dev[i] = compare(load_scene(name), dts[i], 1.0).dev_max;
     std::printf("%s dt %g: largest platform deviation %.3e m\n", name.c_str(), dts[i], dev[i]);
   }
   EXPECT_LT(dev[1], dev[0]) << name;
@@ -187,8 +205,125 @@ void check_converges(const std::string& name) {
   }
 }
 
-TEST(OdeWorld, ShoulderTrackDeviationShrinksWithTimeStep) { check_converges("shoulder-track"); }
-TEST(OdeWorld, StewartTrackDeviationShrinksWithTimeStep) { check_converges("stewart-track"); }
+TEST_P(OdeTrack, DeviationShrinksWithTimeStep) { check_converges(GetParam().file); }
+
+// --- fast turning in 3D ----------------------------------------------------------
+//
+// stewart-spin (tests/data/): the Stewart platform coasting without gravity
+// from large leg rates, so that the platform and every leg turn fast about
+// tilted axes and the gyroscopic (omega x I omega) and Coriolis terms are
+// large; also on the variant with the platform's centre of mass off its frame
+// origin and full inertias. Without servo or damping nothing pulls the two
+// worlds together, so the check is convergence: the ODE world's error is
+// first order in dt, e(t; dt) = dt e1(t) + O(dt^2), and the minimal model's
+// (RK4) is negligible, so the Richardson combination of two ODE runs,
+// 2 x_ode(dt / 2) - x_ode(dt), is a second-order approximation of the exact
+// motion. Its distance from the minimal model must be far below the raw
+// deviation at dt / 2 (kRichardsonShare): a term missing from the minimal
+// model is an error that does not shrink with dt and stays in it. Distances
+// are over every body and sample: centre of mass (m) and orientation (rad,
+// times 0.5 m, about the platform's radius). Measured over 0.2 s at
+// dt = 2e-4 / 1e-4: deviation 6.0e-5 / 3.0e-5 (reference mechanism) and
+// 6.9e-5 / 3.4e-5 (variant), Richardson combination 5.1e-7 and 5.4e-7, under
+// 2% of the raw deviation.
+struct Track {
+  std::vector<std::vector<Eigen::Vector3d>> x;  // per sample, every body's centre of mass
+  std::vector<std::vector<Eigen::Quaterniond>> q;
+};
+struct SpinRun {
+  Track minimal, ode;
+  double w_min = 1e300, w_max = 0.0;  // smallest and largest body angular rate, rad/s
+};
+
+// Samples every `every` steps.
+SpinRun spin_run(Scene s, double dt, double duration, int every) {
+  s.solver.dt = dt;
+  s.duration = duration;
+  s.ode.dt = 0.0;
+  s.ode.stepper = OdeStepper::World;
+  auto sim = make_simulation(s);
+  OdeComparison cmp(*sim);
+  SpinRun run;
+  Snapshot a, b;
+  auto record = [&](Track& t, const Snapshot& snap) {
+    t.x.emplace_back();
+    t.q.emplace_back();
+    for (const BodyState& body : snap.bodies) {
+      t.x.back().push_back(body.x);
+      t.q.back().push_back(body.q);
+    }
+  };
+  sim->observe(a);
+  cmp.world().observe(b);
+  record(run.minimal, a);
+  record(run.ode, b);
+  const long n = std::lround(duration / dt);
+  for (long i = 1; i <= n; ++i) {
+    sim->step();
+    cmp.follow();
+    sim->observe(a);
+    cmp.world().observe(b);
+    for (const BodyState& body : a.bodies) {
+      run.w_min = std::min(run.w_min, body.w.norm());
+      run.w_max = std::max(run.w_max, body.w.norm());
+    }
+    if (i % every == 0) {
+      record(run.minimal, a);
+      record(run.ode, b);
+    }
+  }
+  return run;
+}
+
+// Largest distance over samples and bodies between track a and the combination
+// wa * b + wb * c of tracks b and c (positions, m; orientations by the angle of
+// the combined quaternion, rad, times `arm` m).
+double track_distance(const Track& a, const Track& b, double wb, const Track* c, double wc, double arm) {
+  double worst = 0.0;
+  for (size_t k = 0; k < a.x.size(); ++k)
+    for (size_t i = 0; i < a.x[k].size(); ++i) {
+      Eigen::Vector3d x = wb * b.x[k][i];
+      Eigen::Vector4d q = wb * b.q[k][i].coeffs();
+      if (c) {
+        x += wc * c->x[k][i];
+        const Eigen::Vector4d qc = c->q[k][i].coeffs();
+        q += wc * (qc.dot(q) < 0 ? Eigen::Vector4d(-qc) : qc);
+      }
+      Eigen::Quaterniond qq(q[3], q[0], q[1], q[2]);
+      qq.normalize();
+      worst = std::max({worst, (x - a.x[k][i]).norm(), arm * qq.angularDistance(a.q[k][i])});
+    }
+  return worst;
+}
+
+constexpr double kRichardsonShare = 0.1;  // of the raw deviation at dt / 2
+
+void check_spin(const std::string& file) {
+  const Scene s = load_scene(file);
+  const double dt = 2e-4, duration = s.duration, arm = 0.5;  // arm: about the platform radius
+  const SpinRun coarse = spin_run(s, dt, duration, 1), fine = spin_run(s, dt / 2, duration, 2);
+  ASSERT_EQ(coarse.ode.x.size(), fine.ode.x.size());
+  const double dev_coarse = track_distance(coarse.minimal, coarse.ode, 1.0, nullptr, 0.0, arm);
+  const double dev_fine = track_distance(fine.minimal, fine.ode, 1.0, nullptr, 0.0, arm);
+  const double minimal_dt = track_distance(fine.minimal, coarse.minimal, 1.0, nullptr, 0.0, arm);
+  const double richardson = track_distance(fine.minimal, fine.ode, 2.0, &coarse.ode, -1.0, arm);
+  std::printf("%s over %g s: body rates %.2f..%.2f rad/s; largest deviation dt %g: %.3e, dt %g: %.3e; "
+              "minimal model dt vs dt/2 %.2e; Richardson 2 x(dt/2) - x(dt) vs minimal %.3e (%.1f%%)\n",
+              file.c_str(), duration, fine.w_min, fine.w_max, dt, dev_coarse, dt / 2, dev_fine, minimal_dt,
+              richardson, 100.0 * richardson / dev_fine);
+  EXPECT_GT(fine.w_min, 0.9) << "every body turns, all the time";
+  EXPECT_GT(fine.w_max, 4.0) << "fast";
+  EXPECT_LT(minimal_dt, 1e-3 * dev_fine) << "the minimal model's own error is negligible";
+  // first order: halving dt halves the deviation
+  EXPECT_GT(dev_coarse / dev_fine, 1.7);
+  EXPECT_LT(dev_coarse / dev_fine, 2.3);
+  EXPECT_LT(richardson, kRichardsonShare * dev_fine) << "an error that does not shrink with dt";
+}
+
+TEST(OdeWorld, FastTurningStewartPlatformConvergesToTheMinimalModel) { check_spin(test::data_path("stewart-spin")); }
+TEST(OdeWorld, FastTurningOffCentreFullInertiaStewartPlatformConvergesToTheMinimalModel) {
+  check_spin(test::data_path("stewart-offset-spin"));
+}
 
 TEST(OdeWorld, ReplayHoldsTheMinimalModelsEffortsOverEachControlPeriod) {
   Scene s = test::scene("stewart-track");

@@ -60,9 +60,9 @@ TEST(Simulation, ShoulderCoastConservesEnergyWithEveryMethod) {
     EXPECT_LT(r.closure_max, 1e-12) << method_name(method);
     EXPECT_GT(r.switches, 0) << "the coast crosses a singularity of the actuated joints";
     if (method == Method::Ictm) {
-      // the run went close to the chain extensions, and reports its fallbacks
+      // the run went close to the chain extensions (its fallbacks, if any, are
+      // counted: test_loop_constraints checks the count at an exact extension)
       EXPECT_LT(r.worst_chain_rcond, 2e-2);
-      EXPECT_GE(r.fallbacks, 0);
       std::printf("[ shoulder-coast ictm ] relative energy change %.3e, worst chain rcond %.3e, fallbacks %ld, "
                   "partition switches %ld\n", rel, r.worst_chain_rcond, r.fallbacks, r.switches);
     }
