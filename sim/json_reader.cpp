@@ -102,6 +102,8 @@ class FieldTracker {
 }  // namespace
 
 std::string input_file_problem(const std::string& path, std::size_t max_bytes) {
+  if (path.empty()) return "empty file name";
+  if (path.find('\0') != std::string::npos) return "file name contains a NUL character";
   struct stat st;
   if (::stat(path.c_str(), &st) != 0) return errno_problem(errno);
   if (std::string why = type_problem(st.st_mode); !why.empty()) return why;
