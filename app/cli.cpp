@@ -134,6 +134,8 @@ SolverFlags read_solver_flags(Args& a) {
   a.value("--duration", f.duration);
   a.value("--projection", f.projection);
   a.value("--independent", f.independent);
+  a.value("--tol", f.tol);
+  a.value("--on-defect", f.on_defect);
   return f;
 }
 
@@ -141,7 +143,7 @@ void apply_solver_flags(const SolverFlags& f, Scene& s) {
   if (!f.method.empty() && !parse_method(f.method, s.solver.method))
     throw InputError("--method: unknown method '" + f.method + "' (ictm, hocm, pcdm)");
   if (!f.integrator.empty() && !parse_integrator(f.integrator, s.solver.integrator))
-    throw InputError("--integrator: unknown integrator '" + f.integrator + "' (euler, symplectic-euler, rk4)");
+    throw InputError("--integrator: unknown integrator '" + f.integrator + "' (euler, symplectic-euler, rk4, rk45)");
   if (!f.dt.empty()) s.solver.dt = parse_double("--dt", f.dt);
   if (!f.duration.empty()) {
     s.duration = parse_double("--duration", f.duration);
@@ -155,6 +157,12 @@ void apply_solver_flags(const SolverFlags& f, Scene& s) {
       throw InputError("--independent: expected adaptive or actuated, got '" + f.independent + "'");
     s.solver.adaptive_partition = f.independent == "adaptive";
   }
+  if (!f.tol.empty()) {
+    s.solver.tol = parse_double("--tol", f.tol);
+    if (!(s.solver.tol >= 1e-14 && s.solver.tol <= 1.0)) throw InputError("--tol: must be in [1e-14, 1], got '" + f.tol + "'");
+  }
+  if (!f.on_defect.empty() && !parse_policy(f.on_defect, s.solver.on_defect))
+    throw InputError("--on-defect: expected stop, warn or ignore, got '" + f.on_defect + "'");
 }
 
 OdeCliFlags read_ode_flags(Args& a) {

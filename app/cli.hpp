@@ -33,7 +33,7 @@ void parse_camera(const std::string& v, CameraSettings& c);          // --camera
 // --method, --integrator, --dt, --duration, --projection: read before the
 // scene is loaded, applied after, so that flags override the scene.
 struct SolverFlags {
-  std::string method, integrator, dt, duration, projection, independent;
+  std::string method, integrator, dt, duration, projection, independent, tol, on_defect;
 };
 SolverFlags read_solver_flags(Args& a);
 void apply_solver_flags(const SolverFlags& f, Scene& s);

@@ -7,6 +7,7 @@
 
 #include "app/cli.hpp"
 #include "app/commands.hpp"
+#include "app/interrupt.hpp"
 #include "app/trajectory_csv.hpp"
 #include "sim/error.hpp"
 #include "sim/ode_compare.hpp"
@@ -23,7 +24,12 @@ const char* kHelp =
     "\n"
     "options (defaults from the scene's \"solver\" section):\n"
     "  --method ictm|hocm|pcdm          loop-constraint method (paper section 3)\n"
-    "  --integrator euler|symplectic-euler|rk4\n"
+    "  --integrator euler|symplectic-euler|rk4|rk45\n"
+    "                                   rk45: Dormand-Prince 5(4), error-controlled steps\n"
+    "                                   inside every dt (dt: the output and control grid)\n"
+    "  --tol X                          rk45: absolute error per step (m, rad; default 1e-9)\n"
+    "  --on-defect stop|warn|ignore     a step whose energy change misses its actuator work\n"
+    "                                   (default stop: exit 3)\n"
     "  --dt SECONDS                     integration step; must divide the control period\n"
     "  --duration SECONDS               simulated time (default: the scene's)\n"
     "  --projection on|off              put the dependent joints back on the loop-closure\n"
@@ -37,6 +43,16 @@ const char* kHelp =
     "\n";
 
 }  // namespace
+
+void print_warnings(const Simulation& sim) {
+  const Simulation::Warnings w = sim.warnings();
+  if (w.defect_steps > 0)
+    std::fprintf(stderr, "loopsim: warning: %ld steps with an energy defect above solver.defect_max; the first: %s\n",
+                 w.defect_steps, w.first_defect.c_str());
+  if (w.limit_steps > 0)
+    std::fprintf(stderr, "loopsim: warning: %ld steps with a joint outside its range; the first: %s\n", w.limit_steps,
+                 w.first_limit.c_str());
+}
 
 int cmd_simulate(int argc, char** argv) {
   cli::Args args(argc, argv, 2);
@@ -82,8 +98,9 @@ int cmd_simulate(int argc, char** argv) {
   const long n_steps = std::lround(scene.duration / scene.solver.dt);
   double step_seconds = 0.0;
   const auto wall0 = std::chrono::steady_clock::now();
+  InterruptGuard interrupt;
   try {
-    for (long i = 1; i <= n_steps; ++i) {
+    for (long i = 1; i <= n_steps && !interrupt.interrupted(); ++i) {
       const auto t0 = std::chrono::steady_clock::now();
       sim->step();
       step_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -100,15 +117,25 @@ int cmd_simulate(int argc, char** argv) {
     csv.flush();
     throw;
   }
+  if (interrupt.interrupted()) {
+    csv.close();
+    std::fprintf(stderr, "loopsim: interrupted at t = %.6f s: %s holds the rows until then\n", sim->time(),
+                 out.c_str());
+    return 130;
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   csv.close();  // a write failure (disk full) is WriteError, exit 1, before any success line
   sim->observe(snap);
   std::printf(
       "simulate %s: %s %s dt=%g projection=%s: %ld steps, wall %.3f s, %.0f ns/step, final closure %.2e m, "
-      "energy change %.6g J (actuator work %.6g J, balance error %.2e J), ictm fallbacks %ld, partition switches %ld",
+      "energy change %.6g J (actuator work %.6g J, balance error %.2e J), largest step energy defect %.2e, "
+      "ictm fallbacks %ld, partition switches %ld",
       scene.name.c_str(), method_name(scene.solver.method), integrator_name(scene.solver.integrator), scene.solver.dt,
       scene.solver.projection ? "on" : "off", n_steps, wall, 1e9 * step_seconds / std::max(1L, n_steps),
-      snap.closure_pos, snap.energy - e0, snap.work, snap.energy - e0 - snap.work, sim->fallbacks(), sim->partition_switches());
+      snap.closure_pos, snap.energy - e0, snap.work, snap.energy - e0 - snap.work, sim->defect_worst(),
+      sim->fallbacks(), sim->partition_switches());
+  if (scene.solver.integrator == Integrator::Rk45)
+    std::printf(", rk45 tol=%g: %ld steps, %ld rejected", scene.solver.tol, sim->rk45_steps(), sim->rk45_rejected());
   if (ode) {
     const OdeSettings& o = scene.ode;
     const std::string stepper = o.stepper == OdeStepper::World ? "world" : "quick:" + std::to_string(o.iterations);
@@ -121,6 +148,7 @@ int cmd_simulate(int argc, char** argv) {
         stats.largest.rot, stats.closure_max, stats.ode_closure_max, ode_snap.energy - ode_e0 - ode_snap.work);
   }
   std::printf(" -> %s\n", out.c_str());
+  print_warnings(*sim);
   return 0;
 }
 

@@ -10,4 +10,8 @@ int cmd_inspect(int argc, char** argv);
 int cmd_bench(int argc, char** argv);
 int cmd_render(int argc, char** argv);
 
+class Simulation;
+// One stderr line per check that warned (simulator.hpp: energy defect, joint ranges).
+void print_warnings(const Simulation& sim);
+
 }  // namespace loopsim

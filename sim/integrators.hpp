@@ -8,6 +8,7 @@
 //                     so the closure drifts unless projection is on).
 //   symplectic-euler: phi_a_dot first, then phi += [G_a^phi] phi_a_dot_new dt.
 //   rk4:              classical fourth-order Runge-Kutta on y.
+//   rk45:             Dormand-Prince 5(4) with step-size control (dormand_prince.hpp).
 // Deriv:  void(const PhiVector&, const JointVector&, PhiVector& phid, JointVector& qdd)
 // Rates:  void(const JointVector& qd_a, PhiVector& phid), with the G of the last Deriv call
 #pragma once
@@ -53,6 +54,8 @@ void integrate_step(Integrator kind, IntegratorWorkspace<N>& w, PhiVector<N>& ph
       qd += (dt / 6.0) * (w.qdd[0] + 2.0 * w.qdd[1] + 2.0 * w.qdd[2] + w.qdd[3]);
       break;
     }
+    case Integrator::Rk45:  // error-controlled, over a whole interval: dormand_prince.hpp
+      break;
   }
 }
 

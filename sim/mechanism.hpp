@@ -34,6 +34,7 @@ struct JointDesc {
   bool actuated = false;
   double seed = 0.0;                               // Newton start for the assembly solve
   double lower = -1e300, upper = 1e300;            // admissible range at assembly (stroke, branch)
+  bool limits_motion = false;                      // the range also bounds the motion ("range", not "branch")
 };
 
 struct BodyDesc {

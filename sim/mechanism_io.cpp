@@ -70,11 +70,17 @@ JointDesc read_joint(JsonObject o) {
   j.axis /= n;
   j.actuated = o.boolean("actuated", false);
   j.seed = o.number("seed", 0.0);
-  if (o.has("range")) {
-    const auto r = o.numbers("range", 2);
-    if (!(r[0] < r[1])) o.fail("range", "lower bound must be below upper bound");
+  // "range": a limit of the motion (a stroke), checked at assembly and while
+  // running; "branch": only selects the assembly branch at the start (an elbow
+  // sign), the motion may leave it (a chain through full extension).
+  for (const char* key : {"range", "branch"}) {
+    if (!o.has(key)) continue;
+    if (j.lower > -1e300) o.fail(key, "give either \"range\" or \"branch\", not both");
+    const auto r = o.numbers(key, 2);
+    if (!(r[0] < r[1])) o.fail(key, "lower bound must be below upper bound");
     j.lower = r[0];
     j.upper = r[1];
+    j.limits_motion = std::string(key) == "range";
   }
   o.finish();
   return j;

@@ -13,6 +13,19 @@ inline double body_energy(double m, const Eigen::Matrix3d& Ic_world, const Eigen
   return 0.5 * m * v.squaredNorm() + 0.5 * w.dot(Ic_world * w) - m * gravity.dot(x);
 }
 
+// Potential energy -sum m g.x of the platform and every body (needs open_chain_positions).
+template <int N>
+double potential_energy(const Model<N>& model, const Data<N>& d, const Eigen::Vector3d& gravity) {
+  const ChainFrames<double, N>& f0 = d.frames[0];
+  double v = -model.platform.mass * gravity.dot(f0.o_P + f0.R_P * model.platform.com);
+  for (int r = 0; r < N; ++r)
+    for (int bi = 0; bi < model.chains[r].n_bodies; ++bi) {
+      const BodyModel& bm = model.chains[r].bodies[bi];
+      v -= bm.mass * gravity.dot(d.frames[r].p[bm.link] + d.frames[r].R[bm.link] * bm.com);
+    }
+  return v;
+}
+
 template <int N>
 void fill_observables(const Model<N>& model, const Data<N>& d, const Eigen::Vector3d& gravity, Snapshot& s) {
   int n_bodies = 1;

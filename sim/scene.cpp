@@ -24,8 +24,26 @@ const char* integrator_name(Integrator i) {
     case Integrator::Euler: return "euler";
     case Integrator::SymplecticEuler: return "symplectic-euler";
     case Integrator::Rk4: return "rk4";
+    case Integrator::Rk45: return "rk45";
   }
   return "?";
+}
+
+const char* policy_name(Policy p) {
+  switch (p) {
+    case Policy::Stop: return "stop";
+    case Policy::Warn: return "warn";
+    case Policy::Ignore: return "ignore";
+  }
+  return "?";
+}
+
+bool parse_policy(const std::string& s, Policy& p) {
+  if (s == "stop") p = Policy::Stop;
+  else if (s == "warn") p = Policy::Warn;
+  else if (s == "ignore") p = Policy::Ignore;
+  else return false;
+  return true;
 }
 
 bool parse_method(const std::string& s, Method& m) {
@@ -40,6 +58,7 @@ bool parse_integrator(const std::string& s, Integrator& i) {
   if (s == "euler") i = Integrator::Euler;
   else if (s == "symplectic-euler") i = Integrator::SymplecticEuler;
   else if (s == "rk4") i = Integrator::Rk4;
+  else if (s == "rk45") i = Integrator::Rk45;
   else return false;
   return true;
 }
@@ -111,7 +130,7 @@ SolverSettings read_solver(JsonObject o) {
   if (o.has("method") && !parse_method(o.string("method"), s.method))
     o.fail("method", "unknown method '" + o.string("method") + "' (ictm, hocm, pcdm)");
   if (o.has("integrator") && !parse_integrator(o.string("integrator"), s.integrator))
-    o.fail("integrator", "unknown integrator '" + o.string("integrator") + "' (euler, symplectic-euler, rk4)");
+    o.fail("integrator", "unknown integrator '" + o.string("integrator") + "' (euler, symplectic-euler, rk4, rk45)");
   if (o.has("dt")) s.dt = o.positive("dt");
   s.projection = o.boolean("projection", s.projection);
   if (o.has("independent_joints")) {
@@ -121,6 +140,13 @@ SolverSettings read_solver(JsonObject o) {
   }
   if (o.has("ictm_rcond_min")) s.ictm_rcond_min = o.positive("ictm_rcond_min");
   if (o.has("singular_rcond_min")) s.singular_rcond_min = o.positive("singular_rcond_min");
+  if (o.has("tol")) {
+    s.tol = o.positive("tol");
+    if (!(s.tol >= 1e-14 && s.tol <= 1.0)) o.fail("tol", "must be in [1e-14, 1]");
+  }
+  if (o.has("on_defect") && !parse_policy(o.string("on_defect"), s.on_defect))
+    o.fail("on_defect", "expected \"stop\", \"warn\" or \"ignore\", got '" + o.string("on_defect") + "'");
+  if (o.has("defect_max")) s.defect_max = o.positive("defect_max");
   o.finish();
   return s;
 }
@@ -165,6 +191,8 @@ Scene load_scene(const std::string& path) {
   if (s.initial.actuated_velocities.empty()) s.initial.actuated_velocities.assign(n, 0.0);
   s.actuator = read_actuator(o.object("actuator"), n, dir, s.offset_is_home);
   if (o.has("solver")) s.solver = read_solver(o.object("solver"));
+  if (o.has("limits") && !parse_policy(o.string("limits"), s.limits))
+    o.fail("limits", "expected \"stop\", \"warn\" or \"ignore\", got '" + o.string("limits") + "'");
   if (o.has("ode")) s.ode = read_ode_settings(o.object("ode"));
   if (o.has("render")) s.render = read_render_settings(o.object("render"));
   o.finish();

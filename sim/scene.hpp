@@ -16,7 +16,10 @@
 
 namespace loopsim {
 
-enum class Integrator { Euler, SymplecticEuler, Rk4 };
+enum class Integrator { Euler, SymplecticEuler, Rk4, Rk45 };
+
+// What a run does when a check fails (an energy defect, a joint outside its range).
+enum class Policy { Stop, Warn, Ignore };
 
 struct SolverSettings {
   Method method = Method::Ictm;
@@ -26,6 +29,9 @@ struct SolverSettings {
   bool adaptive_partition = true;  // independent joints may leave the actuated ones (partition.hpp)
   double ictm_rcond_min = 1e-6;
   double singular_rcond_min = 1e-10;
+  double tol = 1e-9;                 // rk45: absolute error per step, positions (m, rad) and rates (m/s, rad/s)
+  Policy on_defect = Policy::Stop;   // energy change of a step against its actuator work (simulator.hpp)
+  double defect_max = 1e-2;          // relative defect that counts (simulator.hpp, step_defect)
 };
 
 struct InitialState {
@@ -46,6 +52,7 @@ struct Scene {
   ActuatorLaw actuator;  // offsets default to the home actuated values (filled at assembly)
   bool offset_is_home = true;
   SolverSettings solver;
+  Policy limits = Policy::Stop;  // a joint leaving its "range" while running
   OdeSettings ode;  // the ODE comparison world (ode_world.hpp), used only when asked for
   RenderSettings render;  // camera and overlay plots of `loopsim render`
 };
@@ -57,6 +64,8 @@ const char* method_name(Method m);
 const char* integrator_name(Integrator i);
 bool parse_method(const std::string& s, Method& m);
 bool parse_integrator(const std::string& s, Integrator& i);
+const char* policy_name(Policy p);
+bool parse_policy(const std::string& s, Policy& p);
 
 // Bounds that keep step counts and times far inside a double's and a long's
 // range: a duration (and a control period) of at most 1e6 s, at most 1e9 steps.

@@ -17,6 +17,13 @@ class SimulationN final : public Simulation {
   long fallbacks() const override { return sim_.fallbacks(); }
   long partition_switches() const override { return sim_.partition_switches(); }
   long evaluations() const override { return const_cast<Simulator<N>&>(sim_).data().evaluations; }
+  Warnings warnings() const override {
+    const auto& w = sim_.warnings();
+    return {w.defect_steps, w.limit_steps, w.first_defect, w.first_limit};
+  }
+  double defect_worst() const override { return sim_.defect_worst(); }
+  long rk45_steps() const override { return sim_.rk45_accepted(); }
+  long rk45_rejected() const override { return sim_.rk45_rejected(); }
   double worst_rcond_chain() const override { return sim_.worst_rcond_chain(); }
   double worst_rcond_mech() const override { return sim_.worst_rcond_mech(); }
   const Scene& scene() const override { return sim_.scene(); }

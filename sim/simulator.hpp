@@ -1,15 +1,34 @@
 // Simulator<N>: steps one scene with the minimal-coordinate forward dynamics.
 // The model and workspace are built once; step() allocates nothing.
 //
-// One step (section 4.3): at a control instant t_k = k * period the actuator
-// law reads the state and sets tau (held until the next instant); the chosen
-// integrator advances (phi, phi_a_dot) by dt; with projection on, the
-// dependent joints are then put back on the loop-closure manifold by Newton.
+// One step (section 4.3): the chosen integrator advances (phi, phi_a_dot) by
+// dt under the held effort tau (rk45: as many error-controlled steps as it
+// needs, landing on t + dt); with projection on, the dependent joints are then
+// put back on the loop-closure manifold by Newton; at a control instant
+// t_k = k * period the actuator law then reads the new state and sets the
+// effort held from t_k on (zero-order hold), so tau() at t_k is the effort
+// applied from t_k to t_k+1.
+//
+// Checks after every step, each naming the time (SimulationError, exit 3):
+//   - divergence: a state, rate or effort that is not finite or beyond
+//     kMaxRate;
+//   - the energy defect: E(t_k+1) - E(t_k) - W_k, the energy change of a step
+//     against the actuator work done in it (exact for a held effort, since
+//     the model has no other non-conservative force), relative to the
+//     energy scale (the kinetic energies at both ends, the work, and the
+//     mechanism's own scale m g L); above solver.defect_max (1e-2) the step is
+//     wrong whatever the condition numbers say (solver.on_defect: stop, warn,
+//     ignore). rk4 at 1 ms stays near 1e-10 on the reference scenes, explicit
+//     Euler below 5e-3, a step through a type-2 singularity loses 1e-2 and more;
+//   - joint ranges: a joint whose "range" limits the motion leaving it
+//     (scene "limits": stop, warn, ignore).
 #pragma once
 
 #include <cmath>
+#include <limits>
 #include <string>
 
+#include "sim/dormand_prince.hpp"
 #include "sim/error.hpp"
 #include "sim/integrators.hpp"
 #include "sim/loop_closure.hpp"
@@ -44,6 +63,25 @@ class Simulator {
   int projection_iterations_max() const { return proj_iter_max_; }
   long partition_switches() const { return switches_; }
   bool independent_is_actuated() const { return data_.indep == actuated_partition_; }
+  // Checks that warned instead of stopping (Policy::Warn), and the largest defect seen.
+  struct Warnings {
+    long defect_steps = 0, limit_steps = 0;
+    double first_defect_t = 0.0, first_limit_t = 0.0;
+    std::string first_defect, first_limit;
+  };
+  const Warnings& warnings() const { return warnings_; }
+  double defect_worst() const { return defect_worst_; }
+  double defect_worst_t() const { return defect_worst_t_; }
+  long rk45_accepted() const { return rk45_accepted_; }
+  long rk45_rejected() const { return rk45_rejected_; }
+  // Rates of the actuated joints, whatever the independent ones are.
+  JointVector<N> actuated_rates() {
+    if (independent_is_actuated()) return qd_;
+    const PhiVector<N>& pd = full_rates();
+    JointVector<N> v;
+    for (int r = 0; r < N; ++r) v[r] = pd[Model<N>::phi_index(r, model_.chains[r].actuated)];
+    return v;
+  }
 
   // Sets the state (phi consistent with closure, actuated rates); for tests.
   void set_state(const PhiVector<N>& phi, const JointVector<N>& qd_a) { phi_ = phi; qd_ = qd_a; }
@@ -57,6 +95,11 @@ class Simulator {
     return q;
   }
   [[noreturn]] void fail(const std::string& what) const;
+  std::string at_time(const char* what) const {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "t = %.6f s: ", stage_time_);
+    return buf + std::string(what);
+  }
   // Rates of all joints at the current state (HOCM, the current partition).
   const PhiVector<N>& full_rates() {
     open_chain_positions(model_, data_, phi_);
@@ -64,18 +107,20 @@ class Simulator {
     dependent_rates(model_, data_, qd_);
     return data_.phid;
   }
-  JointVector<N> actuated_rates() {
-    if (independent_is_actuated()) return qd_;
-    const PhiVector<N>& pd = full_rates();
-    JointVector<N> v;
-    for (int r = 0; r < N; ++r) v[r] = pd[Model<N>::phi_index(r, model_.chains[r].actuated)];
-    return v;
-  }
   void update_control() {
     const JointVector<N> q = actuated(phi_);
     const JointVector<N> v = actuated_rates();
     for (int i = 0; i < N; ++i) tau_[i] = scene_.actuator.effort(i, time(), q[i], v[i]);
+    if (!tau_.allFinite() || tau_.cwiseAbs().maxCoeff() > kMaxEffort) {
+      char buf[128];
+      std::snprintf(buf, sizeof buf, "diverged: the actuator effort reached %.3g (N or N m; bound %.0e)",
+                    tau_.cwiseAbs().maxCoeff(), kMaxEffort);
+      fail(buf);
+    }
   }
+  void check_divergence();
+  void check_defect(double e_now);
+  void check_limits();
   // Moves phi_a away from a singularity of the current choice (partition.hpp).
   void update_partition();
   void set_partition(const std::array<int, N>& p) {
@@ -87,12 +132,25 @@ class Simulator {
 
   static constexpr double kSearchFactor = 8.0;  // search when max|G| exceeds 8x its start value
   static constexpr double kReturnFactor = 4.0;  // return when the actuated choice is below 4x again
+  static constexpr double kMaxRate = 1e6;        // rad/s or m/s: beyond it the integration has diverged
+  static constexpr double kMaxEffort = 1e12;     // N or N m
 
   Scene scene_;
   Model<N> model_;
   Data<N> data_;
   ConstraintSettings cs_;
   IntegratorWorkspace<N> work_space_;
+  Dopri5Workspace<N> dopri_;
+  long rk45_accepted_ = 0, rk45_rejected_ = 0;
+  // energy defect bookkeeping: the energy at the start of the step, from its first evaluation
+  double e_stage1_ = 0.0, ke_stage1_ = 0.0;
+  double e_prev_ = 0.0, ke_prev_ = 0.0, w_prev_ = 0.0;
+  bool have_prev_ = false;
+  bool first_eval_ = false;  // the next evaluation is the step's first, at its start
+  double e_scale_ = 1.0;  // J: the mechanism's energy scale (assemble)
+  double e_size_ = 1.0;   // m: its size
+  double defect_worst_ = 0.0, defect_worst_t_ = 0.0;
+  Warnings warnings_;
   PhiVector<N> phi_;
   JointVector<N> qd_, tau_, q_home_;
   long steps_ = 0;
@@ -169,8 +227,30 @@ void Simulator<N>::assemble() {
         throw InputError(scene_.file + ": field 'initial.actuated_positions': unreachable: the loops do not close");
     }
   }
+  for (int r = 0; r < N; ++r)
+    for (int j = 0; j < N; ++j) {
+      const JointDesc& jd = md.chains[r].joints[j];
+      const double q = phi_[Model<N>::phi_index(r, j)];
+      if (q < jd.lower || q > jd.upper)
+        throw InputError(scene_.file + ": field 'initial.actuated_positions': joint '" + md.chains[r].name + "." +
+                         jd.name + "' would be at " + std::to_string(q) + ", outside its range [" +
+                         std::to_string(jd.lower) + ", " + std::to_string(jd.upper) + "]");
+    }
   qd_ = Eigen::Map<const JointVector<N>>(scene_.initial.actuated_velocities.data());
+  if (!qd_.allFinite() || qd_.cwiseAbs().maxCoeff() > kMaxRate)
+    throw InputError(scene_.file + ": field 'initial.actuated_velocities': each rate must be finite and at most 1e6");
   kinematics(model_, data_, cs_, phi_, qd_);
+  // The energy scale of the mechanism: lifting it by its own size L (the
+  // spread of its bodies at the start) under gravity, at least 1 m/s^2.
+  Snapshot start;
+  fill_observables(model_, data_, scene_.gravity, start);
+  double mass = model_.platform.mass, size = 0.1;
+  for (const auto& c : model_.chains)
+    for (int bi = 0; bi < c.n_bodies; ++bi) mass += c.bodies[bi].mass;
+  for (const BodyState& a : start.bodies)
+    for (const BodyState& b : start.bodies) size = std::max(size, (a.x - b.x).norm());
+  e_scale_ = mass * std::max(1.0, scene_.gravity.norm()) * size;
+  e_size_ = size;
   g_home_ = std::max(1.0, data_.G_ap.cwiseAbs().maxCoeff());
   g_last_ = data_.G_ap.cwiseAbs().maxCoeff();
   g_search_ = kSearchFactor * g_home_;
@@ -186,6 +266,12 @@ void Simulator<N>::derivative(const PhiVector<N>& phi, const JointVector<N>& qd,
                               JointVector<N>& qdd) {
   forward_dynamics(model_, data_, cs_, scene_.gravity, phi, qd, tau_);
   if (&phi == &phi_) g_last_ = data_.G_ap.cwiseAbs().maxCoeff();
+  if (first_eval_) {  // the first evaluation of a step: its start
+    first_eval_ = false;
+    ke_stage1_ = 0.5 * qd.dot(data_.I_aa * qd);
+    e_stage1_ = ke_stage1_ + potential_energy(model_, data_, scene_.gravity);
+  }
+  if (!phi.allFinite() || !qd.allFinite()) fail("diverged: the state is not finite");
   if (data_.rcond_chain_min < worst_rcond_chain_) worst_rcond_chain_ = data_.rcond_chain_min;
   if (data_.rcond_mech < worst_rcond_mech_ || !(data_.rcond_mech == data_.rcond_mech)) worst_rcond_mech_ = data_.rcond_mech;
   if (!(data_.rcond_mech >= cs_.singular_rcond_min)) {
@@ -196,8 +282,74 @@ void Simulator<N>::derivative(const PhiVector<N>& phi, const JointVector<N>& qd,
                   data_.rcond_mech, cs_.singular_rcond_min);
     fail(buf);
   }
+  if (!data_.qdd_a.allFinite()) fail("diverged: the accelerations are not finite");
   phid = data_.phid;
   qdd = data_.qdd_a;
+}
+
+template <int N>
+void Simulator<N>::check_divergence() {
+  if (!phi_.allFinite() || !qd_.allFinite()) fail("diverged: the state is not finite");
+  const double rate = qd_.cwiseAbs().maxCoeff();
+  if (rate > kMaxRate) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "diverged: a joint rate reached %.3g (rad/s or m/s; bound %.0e)", rate, kMaxRate);
+    fail(buf);
+  }
+}
+
+// Called at the start of step k+1 with E(t_k+1), for the step k -> k+1.
+template <int N>
+void Simulator<N>::check_defect(double e_now) {
+  if (have_prev_) {
+    const double defect = e_now - e_prev_ - w_prev_;
+    const double scale = ke_prev_ + ke_stage1_ + std::abs(w_prev_) + e_scale_;
+    const double rel = std::abs(defect) / scale;
+    if (!(rel <= defect_worst_)) {
+      defect_worst_ = rel;
+      defect_worst_t_ = stage_time_;
+    }
+    if (!(rel <= scene_.solver.defect_max) && scene_.solver.on_defect != Policy::Ignore) {
+      char buf[320];
+      std::snprintf(buf, sizeof buf,
+                    "energy defect: the step from t = %.6f s changed the energy by %.4g J against %.4g J of actuator "
+                    "work (defect %.3g J, %.3g of the step's energy scale %.3g J; limit %.3g); condition number of "
+                    "%s %.3g, chain Jacobians %.3g",
+                    stage_time_ - scene_.solver.dt, e_now - e_prev_, w_prev_, defect, rel, scale,
+                    scene_.solver.defect_max, cs_.method == Method::Ictm ? "[G_u^a]" : "[A]",
+                    1.0 / data_.rcond_mech, 1.0 / data_.rcond_chain_min);
+      if (scene_.solver.on_defect == Policy::Stop) fail(buf);
+      if (warnings_.defect_steps++ == 0) {
+        warnings_.first_defect = at_time(buf);
+        warnings_.first_defect_t = stage_time_;
+      }
+    }
+  }
+  e_prev_ = e_now;
+  ke_prev_ = ke_stage1_;
+  have_prev_ = true;
+}
+
+template <int N>
+void Simulator<N>::check_limits() {
+  if (scene_.limits == Policy::Ignore) return;
+  const MechanismDesc& md = scene_.mechanism;
+  for (int r = 0; r < N; ++r)
+    for (int j = 0; j < N; ++j) {
+      const JointDesc& jd = md.chains[r].joints[j];
+      const double q = phi_[Model<N>::phi_index(r, j)];
+      if (!jd.limits_motion || (q >= jd.lower && q <= jd.upper)) continue;
+      char buf[256];
+      std::snprintf(buf, sizeof buf, "joint '%s.%s' left its range: %.6g %s, range [%.6g, %.6g] (scene \"limits\": %s)",
+                    md.chains[r].name.c_str(), jd.name.c_str(), q, jd.type == JointType::Prismatic ? "m" : "rad",
+                    jd.lower, jd.upper, policy_name(scene_.limits));
+      if (scene_.limits == Policy::Stop) fail(buf);
+      if (warnings_.limit_steps++ == 0) {
+        warnings_.first_limit = at_time(buf);
+        warnings_.first_limit_t = stage_time_;
+      }
+      return;
+    }
 }
 
 template <int N>
@@ -235,20 +387,55 @@ template <int N>
 void Simulator<N>::step() {
   stage_time_ = time();
   update_partition();
-  if (steps_ % steps_per_control_ == 0) update_control();
   const JointVector<N> q_before = actuated(phi_);
-  integrate_step<N>(
-      scene_.solver.integrator, work_space_, phi_, qd_, scene_.solver.dt,
-      [this](const PhiVector<N>& p, const JointVector<N>& v, PhiVector<N>& pd, JointVector<N>& a) {
-        derivative(p, v, pd, a);
-      },
-      [this](const JointVector<N>& v, PhiVector<N>& pd) {
-        dependent_rates(model_, data_, v);
-        pd = data_.phid;
-      });
+  first_eval_ = true;
+  auto deriv = [this](const PhiVector<N>& p, const JointVector<N>& v, PhiVector<N>& pd, JointVector<N>& a) {
+    derivative(p, v, pd, a);
+  };
+  if (scene_.solver.integrator == Integrator::Rk45) {
+    // The energy balance of every step, from the evaluation at its new state
+    // (already done: it is the next step's first stage), to tol times the
+    // mechanism's force scale m g.
+    double e_old = std::numeric_limits<double>::quiet_NaN();  // E at the step's start: its first stage's
+    double e_new = 0.0;
+    const double tol_energy = scene_.solver.tol * e_scale_ / e_size_;
+    auto energy_check = [&](const PhiVector<N>& p_old, const PhiVector<N>& p_new, const JointVector<N>& v_new) {
+      if (e_old != e_old) e_old = e_stage1_;
+      e_new = 0.5 * v_new.dot(data_.I_aa * v_new) + potential_energy(model_, data_, scene_.gravity);
+      return std::abs(e_new - e_old - tau_.dot(actuated(p_new) - actuated(p_old))) / tol_energy;
+    };
+    const Dopri5Result res = dopri5_advance<N>(dopri_, phi_, qd_, scene_.solver.dt, scene_.solver.tol, deriv,
+                                               energy_check, [&] {
+                                                 e_old = e_new;
+                                                 // the partition may move inside the interval too
+                                                 g_last_ = data_.G_ap.cwiseAbs().maxCoeff();
+                                                 const long before = switches_;
+                                                 update_partition();
+                                                 return switches_ != before;
+                                               });
+    rk45_accepted_ += res.accepted;
+    rk45_rejected_ += res.rejected;
+    if (!res.ok) {
+      stage_time_ += res.t_fail;
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "rk45 cannot meet --tol %.3g: the step fell to %.3g s (error %.3g x tol); condition number of "
+                    "%s %.3g, chain Jacobians %.3g",
+                    scene_.solver.tol, res.h_last, res.err_last, cs_.method == Method::Ictm ? "[G_u^a]" : "[A]",
+                    1.0 / data_.rcond_mech, 1.0 / data_.rcond_chain_min);
+      fail(buf);
+    }
+  } else {
+    integrate_step<N>(scene_.solver.integrator, work_space_, phi_, qd_, scene_.solver.dt, deriv,
+                      [this](const JointVector<N>& v, PhiVector<N>& pd) {
+                        dependent_rates(model_, data_, v);
+                        pd = data_.phid;
+                      });
+  }
+  check_defect(e_stage1_);  // E(t_k) is known now: the check of the step before
   ++steps_;
   stage_time_ = time();
-  if (!phi_.allFinite() || !qd_.allFinite()) fail("the state is not finite (the integration diverged)");
+  check_divergence();
   if (scene_.solver.projection) {
     const ClosureResult res = project_to_closure(model_, data_, phi_);
     if (!res.converged) {
@@ -258,20 +445,24 @@ void Simulator<N>::step() {
     }
     if (res.iterations > proj_iter_max_) proj_iter_max_ = res.iterations;
   }
-  work_ += tau_.dot(actuated(phi_) - q_before);
+  check_limits();
+  w_prev_ = tau_.dot(actuated(phi_) - q_before);
+  work_ += w_prev_;
+  if (steps_ % steps_per_control_ == 0) update_control();  // the effort held from t_k on
 }
 
 template <int N>
 void Simulator<N>::observe(Snapshot& s) {
-  kinematics(model_, data_, cs_, phi_, qd_);
   s.t = time();
   s.q_a.resize(N);
   s.qd_a.resize(N);
   s.tau_a.resize(N);
   const JointVector<N> q = actuated(phi_);
+  const JointVector<N> qd = actuated_rates();
+  kinematics(model_, data_, cs_, phi_, qd_);
   for (int i = 0; i < N; ++i) {
     s.q_a[i] = q[i];
-    s.qd_a[i] = qd_[i];
+    s.qd_a[i] = qd[i];
     s.tau_a[i] = tau_[i];
   }
   fill_observables(model_, data_, scene_.gravity, s);
