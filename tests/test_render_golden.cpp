@@ -1,9 +1,14 @@
 // Visual regression tests: fixed states of both mechanisms rendered off-screen
 // and compared with the golden PNGs in tests/golden/.
 //
-// Tolerance (kThreshold, kMaxFraction): a pixel differs when one of its
-// channels differs by more than 24 of 255; an image matches when at most
-// 0.02% of its pixels differ (15 of 320x240). llvmpipe is deterministic, so on
+// Tolerance, two bounds that must both hold: (kThreshold, kMaxFraction) at
+// most 0.02% of the pixels (15 of 320x240) differ in a channel by more than 24
+// of 255, and (kFineThreshold, kMaxFineFraction) at most 0.2% of the pixels
+// (154 of 320x240) differ by more than 6. The first alone lets a colour shift
+// of 13/255 pass; the second catches it, over the whole picture and over the
+// mechanism alone (12156 pixels) (ComparisonFailsOnColourShift*). Softpipe
+// against the goldens, by more than 6: 13 (Stewart, 0.017%), 8 (shoulder),
+// 36 (overlay, 0.007%) and 99 pixels (ghost, 0.13%); llvmpipe run to run: 0. llvmpipe is deterministic, so on
 // the machine that made the goldens nothing differs. Measured when the
 // goldens were made (Mesa 22.3.6): Mesa's other rasteriser, softpipe
 // (GALLIUM_DRIVER=softpipe), differs from them in 4 (Stewart), 2 (shoulder)
@@ -14,8 +19,11 @@
 //
 // On a mismatch the actual frame and a difference image (differing pixels red)
 // are written to render_failures/ in the test's working directory and named in
-// the failure message. scripts/regen-goldens rewrites the goldens
-// (LOOPSIM_REGEN_GOLDENS=1); nothing else ever does.
+// the failure message. scripts/regen-goldens rewrites the goldens by running
+// this executable with --regenerate-goldens; nothing else ever does. The
+// environment variable LOOPSIM_REGEN_GOLDENS of earlier versions regenerates
+// nothing: set in a plain run (ctest), it makes the run fail, so that a
+// stray variable can neither rewrite the goldens nor skip the must-fail tests.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -23,6 +31,7 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <string>
 
 #include "fixtures.hpp"
 #include "render/frame_renderer.hpp"
@@ -39,6 +48,8 @@ const int kNoShaderCache = setenv("MESA_SHADER_CACHE_DISABLE", "true", 0);
 
 constexpr int kThreshold = 24;          // per channel, of 255
 constexpr double kMaxFraction = 2e-4;   // of all pixels
+constexpr int kFineThreshold = 6;       // per channel, of 255
+constexpr double kMaxFineFraction = 2e-3;  // of all pixels
 constexpr int kWidth = 320, kHeight = 240;
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
@@ -107,7 +118,23 @@ Image frame(FrameRenderer& r, const Snapshot& s, const std::function<void(std::v
 }
 
 std::string golden_path(const std::string& name) { return std::string(LOOPSIM_GOLDEN_DIR) + "/" + name + ".png"; }
-bool regenerating() { return std::getenv("LOOPSIM_REGEN_GOLDENS") != nullptr; }
+
+// Set by --regenerate-goldens on the command line (main() below), which only
+// scripts/regen-goldens passes; ctest never does.
+bool g_regenerate = false;
+bool regenerating() { return g_regenerate; }
+
+// Both bounds of the comparison.
+struct GoldenDiff {
+  ImageDiff coarse;  // channels differing by more than kThreshold
+  ImageDiff fine;    // channels differing by more than kFineThreshold
+  bool matches() const {
+    return coarse.same_size && coarse.fraction <= kMaxFraction && fine.fraction <= kMaxFineFraction;
+  }
+};
+GoldenDiff compare_with_golden(const Image& golden, const Image& actual) {
+  return {compare_images(golden, actual, kThreshold), compare_images(golden, actual, kFineThreshold)};
+}
 
 // Compares with the golden; writes actual and diff images on a mismatch.
 ::testing::AssertionResult matches_golden(const std::string& name, const Image& actual) {
@@ -116,24 +143,39 @@ bool regenerating() { return std::getenv("LOOPSIM_REGEN_GOLDENS") != nullptr; }
     return ::testing::AssertionSuccess() << "regenerated " << golden_path(name);
   }
   const Image golden = read_png(golden_path(name));
-  const ImageDiff d = compare_images(golden, actual, kThreshold);
-  std::printf("%s: %ld pixels differ by more than %d (%.4f%%, bound %.4f%%), largest difference %d\n", name.c_str(),
-              d.differing, kThreshold, 100.0 * d.fraction, 100.0 * kMaxFraction, d.max_delta);
-  if (d.same_size && d.fraction <= kMaxFraction) return ::testing::AssertionSuccess();
+  const GoldenDiff g = compare_with_golden(golden, actual);
+  const ImageDiff& d = g.coarse;
+  std::printf("%s: %ld pixels differ by more than %d (%.4f%%, bound %.4f%%), %ld by more than %d (%.4f%%, bound "
+              "%.4f%%), largest difference %d\n",
+              name.c_str(), d.differing, kThreshold, 100.0 * d.fraction, 100.0 * kMaxFraction, g.fine.differing,
+              kFineThreshold, 100.0 * g.fine.fraction, 100.0 * kMaxFineFraction, d.max_delta);
+  if (g.matches()) return ::testing::AssertionSuccess();
   fs::create_directories("render_failures");
   const std::string a = fs::absolute("render_failures/" + name + "_actual.png").string();
   const std::string f = fs::absolute("render_failures/" + name + "_diff.png").string();
   write_png(a, actual);
-  if (d.same_size) write_png(f, d.diff);
+  if (d.same_size) write_png(f, d.fraction > kMaxFraction ? d.diff : g.fine.diff);
   return ::testing::AssertionFailure() << name << ": " << d.differing << " pixels (" << 100.0 * d.fraction
                                        << "%) differ by more than " << kThreshold << " (bound " << 100.0 * kMaxFraction
-                                       << "%), largest difference " << d.max_delta << "; actual: " << a
-                                       << ", difference: " << f;
+                                       << "%), " << g.fine.differing << " (" << 100.0 * g.fine.fraction
+                                       << "%) by more than " << kFineThreshold << " (bound "
+                                       << 100.0 * kMaxFineFraction << "%), largest difference " << d.max_delta
+                                       << "; actual: " << a << ", difference: " << f;
 }
 
 // How far an image is from the golden (for the must-fail tests).
 ImageDiff against_golden(const std::string& name, const Image& actual) {
   return compare_images(read_png(golden_path(name)), actual, kThreshold);
+}
+
+// A stray LOOPSIM_REGEN_GOLDENS (the variable earlier versions regenerated
+// with) must not pass for a test run: goldens are rewritten by
+// scripts/regen-goldens only.
+TEST(RenderGolden, RegenerationVariableIsNotSetInATestRun) {
+  if (regenerating()) GTEST_SKIP() << "regenerating goldens (scripts/regen-goldens)";
+  EXPECT_EQ(std::getenv("LOOPSIM_REGEN_GOLDENS"), nullptr)
+      << "LOOPSIM_REGEN_GOLDENS is set: it regenerates nothing and fails the test run; regenerate the goldens with "
+         "scripts/regen-goldens";
 }
 
 // ---------------------------------------------------------------------------
@@ -256,6 +298,55 @@ void expect_rejected(const std::string& name, const Image& im) {
   EXPECT_GT(d.fraction, 2 * kMaxFraction) << d.differing << " pixels differ";
 }
 
+// A colour shift of 13/255 stays below the per-channel threshold of 24, so it
+// is the second bound that must see it: over the whole picture, and over the
+// mechanism alone (the pixels that change when its moving parts are drawn).
+Image shifted(const Image& im, int by, const std::vector<bool>& where) {
+  Image out = im;
+  for (size_t p = 0; p < where.size(); ++p)
+    if (where[p])
+      for (int c = 0; c < 3; ++c) {
+        const int v = out.rgb[3 * p + c];
+        out.rgb[3 * p + c] = static_cast<std::uint8_t>(v + by <= 255 ? v + by : v - by);  // always |by| away
+      }
+  return out;
+}
+
+void expect_shift_rejected(const std::string& name, const Image& golden, const std::vector<bool>& where) {
+  long n = 0;
+  for (bool b : where) n += b;
+  const Image im = shifted(golden, 13, where);
+  const GoldenDiff g = compare_with_golden(golden, im);
+  std::printf("%s shifted by 13/255 on %ld pixels: %ld differ by more than %d, %ld by more than %d\n", name.c_str(), n,
+              g.coarse.differing, kThreshold, g.fine.differing, kFineThreshold);
+  EXPECT_EQ(g.coarse.max_delta, 13);
+  EXPECT_FALSE(g.matches()) << name << ": a colour shift of 13/255 on " << n << " pixels passes";
+  EXPECT_GT(g.fine.fraction, 2 * kMaxFineFraction) << name;
+}
+
+TEST(RenderGolden, ComparisonFailsOnColourShiftOfTheWholePicture) {
+  if (regenerating()) GTEST_SKIP() << "regenerating goldens";
+  for (const char* name : {"stewart", "shoulder", "stewart_overlay"}) {
+    const Image golden = read_png(golden_path(name));
+    expect_shift_rejected(name, golden, std::vector<bool>(golden.rgb.size() / 3, true));
+  }
+}
+
+TEST(RenderGolden, ComparisonFailsOnColourShiftOfTheMechanism) {
+  if (regenerating()) GTEST_SKIP() << "regenerating goldens";
+  auto st = state(test::stewart, kStewartPose);
+  auto r = renderer(*st, kWidth, kHeight, false);
+  const Image solid = frame(*r, st->snap);
+  const Image background = frame(*r, st->snap, [](std::vector<DrawItem>& items) {
+    items.erase(std::remove_if(items.begin(), items.end(), [](const DrawItem& it) { return !it.fixed && it.shape != Shape::Base; }),
+                items.end());
+  });
+  const ImageDiff parts = compare_images(background, solid, 0);
+  std::vector<bool> where(solid.rgb.size() / 3);
+  for (size_t p = 0; p < where.size(); ++p) where[p] = parts.diff.rgb[3 * p] == 255 && parts.diff.rgb[3 * p + 1] == 0;
+  expect_shift_rejected("stewart mechanism", read_png(golden_path("stewart")), where);
+}
+
 TEST(RenderGolden, ComparisonFailsOnActuatorMovedOneCentimetre) {
   if (regenerating()) GTEST_SKIP() << "regenerating goldens";
   std::vector<double> moved = kStewartPose;
@@ -304,3 +395,18 @@ TEST(RenderGolden, ComparisonFailsOnChangedColour) {
 
 }  // namespace
 }  // namespace loopsim::render
+
+// scripts/regen-goldens runs `test_render_golden --regenerate-goldens`.
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--regenerate-goldens") {
+      loopsim::render::g_regenerate = true;
+    } else {
+      std::fprintf(stderr, "test_render_golden: unknown argument '%s' (--regenerate-goldens, or gtest's flags)\n",
+                   argv[i]);
+      return 2;
+    }
+  }
+  return RUN_ALL_TESTS();
+}
