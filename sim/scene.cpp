@@ -140,6 +140,10 @@ SolverSettings read_solver(JsonObject o) {
   }
   if (o.has("ictm_rcond_min")) s.ictm_rcond_min = o.positive("ictm_rcond_min");
   if (o.has("singular_rcond_min")) s.singular_rcond_min = o.positive("singular_rcond_min");
+  if (o.has("partition_search")) s.partition_search = o.number("partition_search");
+  if (o.has("partition_return")) s.partition_return = o.number("partition_return");
+  if (!(s.partition_return >= 1.0 && s.partition_search > s.partition_return && s.partition_search <= 1e6))
+    o.fail("partition_search", "need 1 <= partition_return < partition_search <= 1e6");
   if (o.has("tol")) {
     s.tol = o.positive("tol");
     if (!(s.tol >= 1e-14 && s.tol <= 1.0)) o.fail("tol", "must be in [1e-14, 1]");

@@ -27,6 +27,13 @@ struct SolverSettings {
   double dt = 1e-3;
   bool projection = true;
   bool adaptive_partition = true;  // independent joints may leave the actuated ones (partition.hpp)
+  // Search another partition when max|G_a^p| exceeds `partition_search` x its
+  // value at the start (or at the last switch); return to the actuated joints
+  // when theirs is below `partition_return` x the start value again. At 3 and
+  // 1.5 fixed-step rk4 keeps its smooth-region accuracy through the switches
+  // (README, "Independent coordinates"); the earlier 8 and 4 lost 100x more.
+  double partition_search = 3.0;
+  double partition_return = 1.5;
   double ictm_rcond_min = 1e-6;
   double singular_rcond_min = 1e-10;
   double tol = 1e-9;                 // rk45: absolute error per step, positions (m, rad) and rates (m/s, rad/s)

@@ -130,8 +130,6 @@ class Simulator {
     ++switches_;
   }
 
-  static constexpr double kSearchFactor = 8.0;  // search when max|G| exceeds 8x its start value
-  static constexpr double kReturnFactor = 4.0;  // return when the actuated choice is below 4x again
   static constexpr double kMaxRate = 1e6;        // rad/s or m/s: beyond it the integration has diverged
   static constexpr double kMaxEffort = 1e12;     // N or N m
 
@@ -253,7 +251,7 @@ void Simulator<N>::assemble() {
   e_size_ = size;
   g_home_ = std::max(1.0, data_.G_ap.cwiseAbs().maxCoeff());
   g_last_ = data_.G_ap.cwiseAbs().maxCoeff();
-  g_search_ = kSearchFactor * g_home_;
+  g_search_ = scene_.solver.partition_search * g_home_;
   if (!(data_.rcond_mech >= cs_.singular_rcond_min)) {
     char buf[128];
     std::snprintf(buf, sizeof buf, "the initial configuration is singular (reciprocal condition %.3g)", data_.rcond_mech);
@@ -362,9 +360,9 @@ void Simulator<N>::update_partition() {
     data_.indep = actuated_partition_;
     const double g_act = partition_score(model_, data_);
     data_.indep = current;
-    if (g_act < kReturnFactor * g_home_) {
+    if (g_act < scene_.solver.partition_return * g_home_) {
       set_partition(actuated_partition_);
-      g_search_ = kSearchFactor * g_home_;
+      g_search_ = scene_.solver.partition_search * g_home_;
       return;
     }
   }
@@ -377,7 +375,7 @@ void Simulator<N>::update_partition() {
   data_.indep = current;
   if (g_best < 0.5 * g_now) {
     set_partition(best);
-    g_search_ = kSearchFactor * std::max(g_best, g_home_);
+    g_search_ = scene_.solver.partition_search * std::max(g_best, g_home_);
   } else {
     g_search_ = 2.0 * g_now;  // nothing better here: look again when it is twice as bad
   }
