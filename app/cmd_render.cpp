@@ -1,14 +1,12 @@
 // loopsim render SCENE --out DIR [options]: simulate a scene and write its
 // frames (PNG sequence and/or an MP4 through ffmpeg) and its trajectory CSV.
 #include <malloc.h>
-#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <ctime>
 #include <cstdio>
 #include <cstring>
@@ -18,6 +16,7 @@
 
 #include "app/cli.hpp"
 #include "app/commands.hpp"
+#include "app/interrupt.hpp"
 #include "app/trajectory_csv.hpp"
 #include "render/frame_renderer.hpp"
 #include "render/plot_history.hpp"
@@ -44,6 +43,7 @@ const char* kHelp =
     "  --fps N                   frames per second of simulated time (default 60)\n"
     "  --duration SECONDS        simulated time (default: the scene's)\n"
     "  --method ictm|hocm|pcdm   --integrator euler|symplectic-euler|rk4   --dt SECONDS\n"
+    "  --integrator rk45 --tol X   --on-defect stop|warn|ignore\n"
     "  --projection on|off   --independent adaptive|actuated   as for simulate\n"
     "  --camera AZ,EL,DIST       orbit camera: azimuth and elevation in degrees, distance in m\n"
     "  --aa fxaa|msaa4|none      anti-aliasing (default fxaa; msaa4 is ~3x slower here)\n"
@@ -63,31 +63,6 @@ const char* kHelp =
     "Exit codes: 0 done, 1 writing failed (disk full, ffmpeg stopped), 2 bad input,\n"
     "3 simulation failed, 130 interrupted.\n"
     "\n";
-
-volatile std::sig_atomic_t g_stop = 0;
-
-extern "C" void on_signal(int) {
-  g_stop = 1;
-  // a second Ctrl-C ends the process at once (frames on disk stay valid)
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
-}
-
-struct SignalGuard {
-  struct sigaction old_int {}, old_term {};
-  SignalGuard() {
-    g_stop = 0;
-    struct sigaction sa {};
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
-  }
-  ~SignalGuard() {
-    sigaction(SIGINT, &old_int, nullptr);
-    sigaction(SIGTERM, &old_term, nullptr);
-  }
-};
 
 using cli::parse_camera;  // finite values in range (cli.cpp)
 using cli::parse_size;
@@ -262,7 +237,7 @@ int cmd_render(int argc, char** argv) {
   const double dt = sc.solver.dt;
   const long n_frames = static_cast<long>(std::floor(sc.duration * fps + 1e-9)) + 1;
   Progress progress(n_frames);
-  SignalGuard signals;
+  InterruptGuard signals;  // a second Ctrl-C ends the process at once (frames on disk stay valid)
   double t_sim = 0, t_step = 0, t_draw = 0, t_read = 0, t_wait = 0;
   long frames = 0;
   const auto wall0 = std::chrono::steady_clock::now();
@@ -274,17 +249,17 @@ int cmd_render(int argc, char** argv) {
   ov.plots = &history;
   if (ode) ov.ghost = "ODE world (ghost)";
   try {
-    for (long k = 0; k < n_frames && !g_stop; ++k) {
+    for (long k = 0; k < n_frames && !g_interrupted; ++k) {
       // simulate up to the step nearest to t_k = k / fps
       const long target = frame_step(k, fps, dt);
       auto t0 = std::chrono::steady_clock::now();
-      while (sim->steps() < target && !g_stop) {
+      while (sim->steps() < target && !g_interrupted) {
         const auto ts = std::chrono::steady_clock::now();
         sim->step();
         t_step += seconds_since(ts);
         if (ode) ode->follow();
       }
-      if (g_stop) break;
+      if (g_interrupted) break;
       sim->observe(snap);
       if (ode) ode->world().observe(ode_snap);
       stats.record(snap, ode ? &ode_snap : nullptr);
@@ -378,12 +353,13 @@ int cmd_render(int argc, char** argv) {
       "render %s: %s%ld frames %dx%d (%s%s) in %.2f s = %.1f fps; per frame: main thread sim %.1f ms, draw %.1f ms, "
       "read-back %.1f ms, writer wait %.1f ms; CPU %.1f ms in all: main %.1f, llvmpipe %.1f, FXAA %.1f, PNG %.1f, "
       "files %.1f (%d writer threads)%s -> %s\n",
-      sc.name.c_str(), g_stop ? "interrupted after " : "", frames, opt.width, opt.height,
+      sc.name.c_str(), g_interrupted ? "interrupted after " : "", frames, opt.width, opt.height,
       render::antialias_name(opt.antialias), opt.overlay ? ", overlay" : "", wall, frames / std::max(wall, 1e-9),
       t_sim * per, t_draw * per, t_read * per, (t_wait + t_finish) * per, cpu_all * per, cpu_main * per,
       (cpu_all - cpu_main - wt.finish - wt.encode - wt.write) * per, wt.finish * per, wt.encode * per, wt.write * per,
       threads, compare.c_str(), where.c_str());
-  return g_stop ? 130 : 0;
+  print_warnings(*sim);
+  return g_interrupted ? 130 : 0;
 }
 
 }  // namespace loopsim

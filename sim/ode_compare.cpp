@@ -46,16 +46,16 @@ OdeComparison::OdeComparison(Simulation& sim) : sim_(sim) {
 }
 
 void OdeComparison::follow() {
-  // the minimal model's step that just ended began at step index steps() - 1
-  if (replay_ && sim_steps_per_control_ > 0 && (sim_.steps() - 1) % sim_steps_per_control_ == 0) {
-    sim_.observe(probe_);
-    ode_->set_effort(probe_.tau_a);
-  }
   const double slack = 1e-6 * ode_->dt();
   while (ode_->time() < sim_.time() - slack) {
     const auto t0 = std::chrono::steady_clock::now();
     ode_->step();
     ode_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  // at a control instant the minimal model's effort is the one held from now on
+  if (replay_ && sim_steps_per_control_ > 0 && sim_.steps() % sim_steps_per_control_ == 0) {
+    sim_.observe(probe_);
+    ode_->set_effort(probe_.tau_a);
   }
 }
 

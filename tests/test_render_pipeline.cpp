@@ -25,6 +25,7 @@
 #include "render/mechanism_view.hpp"
 #include "render/plot_history.hpp"
 #include "render/video.hpp"
+#include "run_loopsim.hpp"
 #include "sim/simulation.hpp"
 
 namespace loopsim::render {
@@ -202,45 +203,14 @@ TEST(FrameWriter, ReportsAFailedWrite) {
 
 // [SECTION] loopsim render -----------------------------------------------------------
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+using Result = loopsim::test::RunResult;
+using loopsim::test::slurp;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// Starts loopsim with `args`, stdout and stderr to files in `dir`.
 pid_t spawn(const std::vector<std::string>& args, const fs::path& dir, const char* path_env = nullptr) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int out = open((dir / "stdout.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int err = open((dir / "stderr.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    dup2(out, 1);
-    dup2(err, 2);
-    if (path_env) setenv("PATH", path_env, 1);
-    std::vector<char*> argv{const_cast<char*>(LOOPSIM_BIN)};
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(LOOPSIM_BIN, argv.data());
-    _exit(127);
-  }
-  return pid;
+  return loopsim::test::spawn_loopsim(args, dir, path_env);
 }
 
-Result wait_for(pid_t pid, const fs::path& dir) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = slurp(dir / "stdout.txt");
-  r.err = slurp(dir / "stderr.txt");
-  return r;
-}
+Result wait_for(pid_t pid, const fs::path& dir) { return loopsim::test::wait_loopsim(pid, dir); }
 
 class RenderCli : public ::testing::Test {
  protected:
