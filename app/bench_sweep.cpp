@@ -71,12 +71,33 @@ struct Tracker {
   }
 };
 
+// The status of a run that stopped, from the SimulationError message of
+// simulator.hpp (the checks that stop a run each name themselves first).
 void stopped(BenchRow& row, const std::exception& e) {
   const std::string what = e.what();
-  row.status = what.find("singular") != std::string::npos ? "singular" : "diverged";
-  if (what.find("NaN") != std::string::npos || what.find("nan") != std::string::npos) row.status = "nan";
+  auto has = [&](const char* s) { return what.find(s) != std::string::npos; };
+  if (has("energy defect:")) row.status = "defect";
+  else if (has("left its range")) row.status = "limit";
+  else if (has("rk45 cannot meet")) row.status = "tol";
+  else {
+    row.status = has("singular") ? "singular" : "diverged";
+    if (has("NaN") || has("nan")) row.status = "nan";
+  }
   row.note = what;
+  char tol[32] = "";
+  if (row.tol > 0) std::snprintf(tol, sizeof tol, " tol=%g", row.tol);
+  std::fprintf(stderr, "bench %s: %s %s proj %s dt=%g%s stopped (%s): %s\n", row.scenario.c_str(),
+               row.method.c_str(), row.integrator.c_str(), row.projection.c_str(), row.dt, tol, row.status.c_str(),
+               what.c_str());
 }
+
+// What the stepper counted over the tracked run (also when it stopped).
+void record(BenchRow& row, Simulation& w) {
+  row.defect_worst = w.defect_worst();
+  row.rk45_steps = w.rk45_steps();
+  row.rk45_rejected = w.rk45_rejected();
+}
+void record(BenchRow&, OdeWorld&) {}
 
 void finish(BenchRow& row, const Tracker& t, long expected_samples) {
   if (row.status == "ok" && long(t.x.size()) < expected_samples) row.status = "diverged";
@@ -124,8 +145,9 @@ Positions measure(const BenchConfig& c, double dt, const Positions* ref, int rep
   const long nw = std::min(n, std::max(1L, std::lround(c.repeat_window / dt)));
   std::vector<double> ns;
   for (int k = 0; k < std::max(1, repeats) && row.status == "ok"; ++k) {
+    decltype(make()) w;
     try {
-      auto w = make();
+      w = make();
       Snapshot snap;
       const bool track = k == 0;
       if (track) {
@@ -137,8 +159,12 @@ Positions measure(const BenchConfig& c, double dt, const Positions* ref, int rep
         return t.sample(snap);
       });
       if (v > 0) ns.push_back(v);
+      if (track) record(row, *w);
     } catch (const std::exception& e) {
-      if (k == 0) stopped(row, e);
+      if (k == 0) {
+        stopped(row, e);
+        if (w) record(row, *w);
+      }
       break;
     }
   }
@@ -148,16 +174,33 @@ Positions measure(const BenchConfig& c, double dt, const Positions* ref, int rep
   return t.x;
 }
 
-// One minimal-coordinate run; the positions at the sample instants.
+// The energy-defect check of every step (solver.on_defect) stays at the
+// scenes' default, stop, not warn: at the bench's settings no run trips it.
+// Measured with `loopsim simulate` (ictm, whole scene): the worst relative
+// defect of a step is explicit Euler's at dt = 1e-2 s on shoulder-coast,
+// 7.0e-3 with projection (1.2e-3 without) against the limit 1e-2; at 1 ms
+// the first-order schemes reach 2.3e-3 (stewart-track), 8e-5 (stewart-sway),
+// 1e-5 (shoulder-track); rk4 at most 2.2e-6 (shoulder-coast at 1e-2 s). So
+// "warn" would measure the same runs, while "stop" keeps the bench honest: a
+// run whose step misses its energy balance is listed as "defect" instead of
+// being measured as if it were right. defect_worst records every run's worst
+// step either way.
+constexpr Policy kBenchOnDefect = Policy::Stop;
+
+// One minimal-coordinate run (tol: rk45's tolerance, unused by the others);
+// the positions at the sample instants.
 Positions run_minimal(const Scene& base, Method m, Integrator in, bool proj, double dt, const BenchConfig& c,
-                      const Positions* ref, int repeats, BenchRow& row) {
+                      const Positions* ref, int repeats, BenchRow& row, double tol = 0) {
   Scene s = base;
   s.solver.method = m;
   s.solver.integrator = in;
   s.solver.projection = proj;
   s.solver.dt = dt;
+  s.solver.on_defect = kBenchOnDefect;
+  if (in == Integrator::Rk45) s.solver.tol = tol;
   s.duration = c.duration;
   label(row, base, "loopsim", method_name(m), integrator_name(in), proj ? "on" : "off", dt);
+  if (in == Integrator::Rk45) row.tol = tol;
   return measure(c, dt, ref, repeats, row, [&] { return make_simulation(s); });
 }
 
@@ -193,7 +236,14 @@ std::string g(double v) {
 
 std::string config_name(const BenchRow& r) {
   if (r.engine == "ode") return "ODE " + r.method;
+  if (r.integrator == "rk45") return r.method + " rk45 tol " + g(r.tol) + " proj " + r.projection;
   return r.method + " " + r.integrator + " proj " + r.projection;
+}
+
+// The plot's series: a configuration over dt; rk45 one line over tol per dt.
+std::string series_name(const BenchRow& r) {
+  if (r.integrator == "rk45") return r.method + " rk45 proj " + r.projection + ", dt " + g(r.dt) + ", over tol";
+  return config_name(r);
 }
 
 }  // namespace
@@ -203,7 +253,11 @@ BenchConfig bench_config(const Scene& s, bool quick) {
   const bool act = actuated(s);
   if (quick) {
     c.dts = act ? std::vector<double>{1e-3, 5e-4, 2.5e-4} : std::vector<double>{1e-2, 5e-3, 1e-3};
-    c.duration = std::min(s.duration, 0.2);
+    c.rk45_dts = {act ? 1e-3 : 1e-2};
+    c.rk45_tols = {1e-6, 1e-12};
+    // shoulder-coast 1 s: it starts from rest and speeds up, so rk45's tolerance
+    // only bites (more steps, a smaller error) after the first few tenths
+    c.duration = std::min(s.duration, act ? 0.2 : 1.0);
     c.ref_dt = 2.5e-5;
     c.repeats = 1;
     c.repeat_window = 0;
@@ -213,6 +267,14 @@ BenchConfig bench_config(const Scene& s, bool quick) {
     // and rk4 are most of it)
     c.dts = {1e-3, 5e-4, 2.5e-4, 1e-4, 5e-5, 2.5e-5};
     if (!act) c.dts.insert(c.dts.begin(), {1e-2, 5e-3, 2e-3});
+    // rk45: dt is its output grid, the 1 ms control period (unactuated: also
+    // 1e-2 s, nothing holds it to the control grid); its own steps are
+    // adaptive inside. ictm only: the three methods give the same trajectory
+    // to round-off, so rk45 takes the same steps with each and its cost scales
+    // as the fixed-step runs show (hocm ~2.7x, pcdm ~6x ictm per evaluation).
+    c.rk45_dts = {1e-3};
+    if (!act) c.rk45_dts.insert(c.rk45_dts.begin(), 1e-2);
+    c.rk45_tols = {1e-4, 1e-6, 1e-8, 1e-10, 1e-12};
     c.duration = s.duration;
     // rk4 at 1.25e-5 s differs from 2.5e-5 s by ~1e-13 m (the halving check in
     // report.md), three orders below the 1e-10 m asked for
@@ -250,6 +312,7 @@ ScenarioResult run_scenario_bench(const Scene& s, const BenchConfig& c) {
   ref.dt_check = 2 * c.ref_dt;
   ref.duration = c.duration;
   ref.sample_dt = c.sample_dt;
+  ref.defect_max = s.solver.defect_max;
   const auto t0 = Clock::now();
   BenchRow r1, r2;
   Positions coarse, fine;
@@ -267,10 +330,21 @@ ScenarioResult run_scenario_bench(const Scene& s, const BenchConfig& c) {
   ref.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   std::fprintf(stderr, "bench %s: reference rk4 dt=%g (halving check from %g: %.2e m) in %.1f s\n", s.name.c_str(),
                ref.dt, ref.dt_check, ref.halving_diff, ref.seconds);
-  const size_t n_min = 18 * c.dts.size();
+  const size_t n_rk45 = 2 * c.rk45_dts.size() * c.rk45_tols.size();
+  const size_t n_min = 18 * c.dts.size() + n_rk45;
   out.rows.resize(n_min + 2 * c.dts.size());
   std::vector<std::function<void()>> tasks, ode_tasks;
   size_t k = 0;
+  // rk45 (ictm, see bench_config), tightest tolerance first
+  for (auto tol_it = c.rk45_tols.rbegin(); tol_it != c.rk45_tols.rend(); ++tol_it)
+    for (double dt : c.rk45_dts)
+      for (bool proj : {true, false}) {
+        const double tol = *tol_it;
+        BenchRow* row = &out.rows[k++];
+        tasks.push_back([&, proj, dt, tol, row] {
+          run_minimal(s, Method::Ictm, Integrator::Rk45, proj, dt, c, &fine, c.repeats, *row, tol);
+        });
+      }
   // the most expensive (smallest dt, rk4, pcdm) first, so the threads finish together
   for (auto dt_it = c.dts.rbegin(); dt_it != c.dts.rend(); ++dt_it)
     for (Method m : kMethods)
@@ -286,12 +360,12 @@ ScenarioResult run_scenario_bench(const Scene& s, const BenchConfig& c) {
       ode_tasks.push_back([&, st, dt, row] { run_ode(s, st, dt, c, &fine, c.repeats, *row); });
     }
   run_tasks(tasks, ode_tasks, c.jobs);
-  // rows in a fixed order: method, integrator, projection, dt descending; then ODE
+  // rows in a fixed order: method, integrator, projection, dt descending, tol descending; then ODE
   std::stable_sort(out.rows.begin(), out.rows.begin() + n_min, [](const BenchRow& a, const BenchRow& b) {
     auto key = [](const BenchRow& r) {
       const int m = r.method == "pcdm" ? 0 : r.method == "hocm" ? 1 : 2;
-      const int i = r.integrator == "euler" ? 0 : r.integrator == "symplectic-euler" ? 1 : 2;
-      return std::make_tuple(m, i, r.projection == "on" ? 0 : 1, -r.dt);
+      const int i = r.integrator == "euler" ? 0 : r.integrator == "symplectic-euler" ? 1 : r.integrator == "rk4" ? 2 : 3;
+      return std::make_tuple(m, i, r.projection == "on" ? 0 : 1, -r.dt, -r.tol);
     };
     return key(a) < key(b);
   });
@@ -301,15 +375,24 @@ ScenarioResult run_scenario_bench(const Scene& s, const BenchConfig& c) {
 }
 
 std::string bench_csv_header() {
-  return "scenario,engine,method,integrator,projection,dt,ns_per_step,cost_per_sim_s,err_pos_max,err_pos_final,"
-         "closure_max,energy_err,status";
+  return "scenario,engine,method,integrator,projection,dt,tol,ns_per_step,cost_per_sim_s,err_pos_max,err_pos_final,"
+         "closure_max,energy_err,defect_worst,rk45_steps,rk45_rejected,status";
 }
 
 std::string bench_csv_row(const BenchRow& r) {
-  char b[512];
-  std::snprintf(b, sizeof b, "%s,%s,%s,%s,%s,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s", r.scenario.c_str(),
-                r.engine.c_str(), r.method.c_str(), r.integrator.c_str(), r.projection.c_str(), r.dt, r.ns_per_step,
-                r.cost_per_sim_s, r.err_pos_max, r.err_pos_final, r.closure_max, r.energy_err, r.status.c_str());
+  const bool rk45 = r.integrator == "rk45";
+  char tol[32] = "", defect[32] = "", steps[32] = "", rejected[32] = "";
+  if (rk45) {
+    std::snprintf(tol, sizeof tol, "%.6g", r.tol);
+    std::snprintf(steps, sizeof steps, "%ld", r.rk45_steps);
+    std::snprintf(rejected, sizeof rejected, "%ld", r.rk45_rejected);
+  }
+  if (r.defect_worst >= 0) std::snprintf(defect, sizeof defect, "%.6g", r.defect_worst);
+  char b[640];
+  std::snprintf(b, sizeof b, "%s,%s,%s,%s,%s,%.6g,%s,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%s,%s,%s", r.scenario.c_str(),
+                r.engine.c_str(), r.method.c_str(), r.integrator.c_str(), r.projection.c_str(), r.dt, tol,
+                r.ns_per_step, r.cost_per_sim_s, r.err_pos_max, r.err_pos_final, r.closure_max, r.energy_err, defect,
+                steps, rejected, r.status.c_str());
   return b;
 }
 
@@ -319,10 +402,10 @@ void write_work_precision_plot(const ScenarioResult& r, const std::string& path)
             g(r.ref.dt) + " s)";
   p.x_label = "computation time per simulated second (s/s), one thread";
   p.y_label = "largest platform position error (m)";
-  p.y_lines = {1e-3, 1e-6};
+  p.y_lines = {1e-3, 1e-6, 1e-10};
   std::vector<std::string> names;
   for (const BenchRow& row : r.rows) {
-    const std::string n = config_name(row);
+    const std::string n = series_name(row);
     auto it = std::find(names.begin(), names.end(), n);
     if (it == names.end()) {
       names.push_back(n);
@@ -332,6 +415,11 @@ void write_work_precision_plot(const ScenarioResult& r, const std::string& path)
         s.color = row.method == "dWorldStep" ? 0xff000000u : 0xff7f7f7fu;
         s.marker = row.method == "dWorldStep" ? Marker::Diamond : Marker::Cross;
         s.thickness = 2.5f;
+      } else if (row.integrator == "rk45") {
+        // its own colours; a thick line over tol, one per output grid dt
+        s.color = plot_color(8 + (row.projection == "on" ? 0 : 1));
+        s.marker = row.dt < 5e-3 ? Marker::Diamond : Marker::Circle;
+        s.thickness = row.dt < 5e-3 ? 3.0f : 2.0f;
       } else {
         const int mi = row.method == "pcdm" ? 0 : row.method == "hocm" ? 1 : 2;
         s.color = plot_color(mi * 2 + (row.projection == "on" ? 0 : 1));
@@ -364,7 +452,8 @@ std::string scenario_report(const ScenarioResult& r) {
     if (row.status == "ok") ok.push_back(&row);
     else ++bad;
   }
-  os << r.rows.size() << " runs, " << bad << " not ok (diverged, nan or singular; listed in bench.csv).\n\n";
+  os << r.rows.size() << " runs, " << bad
+     << " not ok (diverged, nan, singular, defect, limit or tol; listed in bench.csv).\n\n";
   std::sort(ok.begin(), ok.end(), [](const BenchRow* a, const BenchRow* b) { return a->cost_per_sim_s < b->cost_per_sim_s; });
   os << "Pareto front (no other run is both cheaper and more accurate):\n\n";
   os << "| configuration | dt (s) | ns/step | cost (s per simulated s) | err_pos_max (m) | err_pos_final (m) | closure_max (m) | energy_err (J) |\n";
@@ -380,7 +469,8 @@ std::string scenario_report(const ScenarioResult& r) {
   }
   os << "\nCheapest run reaching each error target (largest platform position error over the run):\n\n";
   os << "| target (m) | cheapest loopsim | cost | cheapest ODE | cost | ODE / loopsim |\n|---|---|---|---|---|---|\n";
-  for (double target : {1e-3, 1e-6}) {
+  const double targets[] = {1e-3, 1e-6, 1e-10};
+  for (double target : targets) {
     const BenchRow *mine = nullptr, *ode = nullptr;
     for (const BenchRow* row : ok) {
       if (row->err_pos_max > target) continue;
@@ -398,6 +488,39 @@ std::string scenario_report(const ScenarioResult& r) {
     else os << "-";
     os << " |\n";
   }
+  // rk45 beside rk4: the cheapest of each integrator (any method, projection, dt or tol) per target
+  os << "\nrk45 beside rk4 (cheapest run of each reaching the target; cost in s per simulated s):\n\n";
+  os << "| target (m) | cheapest rk4 | cost | cheapest rk45 | cost | rk45 / rk4 |\n|---|---|---|---|---|---|\n";
+  for (double target : targets) {
+    const BenchRow *rk4 = nullptr, *rk45 = nullptr;
+    for (const BenchRow* row : ok) {
+      if (row->err_pos_max > target) continue;
+      if (row->integrator == "rk4" && !rk4) rk4 = row;
+      if (row->integrator == "rk45" && !rk45) rk45 = row;
+    }
+    os << "| " << g(target) << " | ";
+    for (const BenchRow* row : {rk4, rk45}) {
+      if (row) os << config_name(*row) << ", dt " << g(row->dt) << " | " << g(row->cost_per_sim_s) << " | ";
+      else os << "none | - | ";
+    }
+    if (rk4 && rk45) os << g(rk45->cost_per_sim_s / rk4->cost_per_sim_s) << "x";
+    else os << "-";
+    os << " |\n";
+  }
+  os << "\nrk45 runs (dt: its output and control grid; steps: accepted adaptive steps per dt):\n\n";
+  os << "| configuration | dt (s) | steps per dt | rejected | cost | err_pos_max (m) | energy_err (J) | "
+        "defect_worst | status |\n|---|---|---|---|---|---|---|---|---|\n";
+  double defect_fixed = 0;
+  for (const BenchRow& row : r.rows) {
+    if (row.engine == "loopsim" && row.integrator != "rk45") defect_fixed = std::max(defect_fixed, row.defect_worst);
+    if (row.integrator != "rk45") continue;
+    const double intervals = std::max(1.0, std::round(f.duration / row.dt));
+    os << "| " << config_name(row) << " | " << g(row.dt) << " | " << g(row.rk45_steps / intervals) << " | "
+       << row.rk45_rejected << " | " << g(row.cost_per_sim_s) << " | " << g(row.err_pos_max) << " | "
+       << g(row.energy_err) << " | " << g(row.defect_worst) << " | " << row.status << " |\n";
+  }
+  os << "\nLargest relative energy defect of one step over the fixed-step runs: " << g(defect_fixed)
+     << " (the check stops a run above solver.defect_max = " << g(f.defect_max) << ").\n";
   os << "\n![work-precision " << f.scenario << "](work_precision_" << f.scenario << ".png)\n\n";
   return os.str();
 }

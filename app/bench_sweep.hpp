@@ -14,11 +14,17 @@ namespace loopsim {
 
 struct BenchRow {
   std::string scenario, engine, method, integrator, projection;
-  double dt = 0;
+  double dt = 0;   // the step; for rk45 the output and control grid (its adaptive steps are inside)
+  double tol = 0;  // rk45's --tol; 0 (an empty CSV cell) for the fixed-step integrators and the ODE world
   double ns_per_step = 0, cost_per_sim_s = 0;
   double err_pos_max = 0, err_pos_final = 0, closure_max = 0, energy_err = 0;
-  std::string status = "ok";  // ok | diverged | nan | singular
-  std::string note;           // why a run stopped (not in the CSV)
+  // largest relative energy defect of one step (Simulation::defect_worst; -1: the ODE world, empty in the CSV)
+  double defect_worst = -1;
+  long rk45_steps = 0, rk45_rejected = 0;  // accepted and rejected adaptive steps of the tracked run (rk45 only)
+  // ok | diverged | nan | singular | defect (the energy-defect check stopped it) | limit (a joint left its
+  // range) | tol (rk45 could not meet its tolerance)
+  std::string status = "ok";
+  std::string note;  // why a run stopped (not in the CSV)
 };
 
 struct ReferenceInfo {
@@ -27,10 +33,13 @@ struct ReferenceInfo {
   double halving_diff = 0;      // largest platform position difference between the two, m
   double duration = 0, sample_dt = 0;
   double seconds = 0;           // wall time of both reference runs
+  double defect_max = 0;        // the scene's solver.defect_max: the energy-defect check's limit
 };
 
 struct BenchConfig {
   std::vector<double> dts;
+  std::vector<double> rk45_dts;   // rk45's output grid: the control period (unactuated: also a coarser one)
+  std::vector<double> rk45_tols;  // its parameter
   double duration = 0, sample_dt = 0;
   double ref_dt = 0;
   int repeats = 3;           // timing repeats (the median is reported)

@@ -26,15 +26,17 @@ const char* kHelp =
     "\n"
     "Runs every reference scenario (shared/spec/scenarios.md) with each method\n"
     "(pcdm, hocm, ictm) x integrator (euler, symplectic-euler, rk4) x projection\n"
-    "(on, off) x dt, and the ODE world (dWorldStep, dWorldQuickStep) at the same\n"
-    "dt, against a reference solution (rk4, projection on, a small dt with a\n"
-    "halving check). Writes DIR/bench.csv, DIR/work_precision_<scenario>.png and\n"
-    "DIR/report.md (Pareto front, cheapest run per error target, op counts).\n"
+    "(on, off) x dt, rk45 (ictm, projection on, off) x tol at the control period,\n"
+    "and the ODE world (dWorldStep, dWorldQuickStep) at the same dt, against a\n"
+    "reference solution (rk4, projection on, a small dt with a halving check).\n"
+    "Writes DIR/bench.csv, DIR/work_precision_<scenario>.png and DIR/report.md\n"
+    "(Pareto front, cheapest run per error target, rk45 beside rk4, op counts).\n"
     "\n"
     "options:\n"
     "  --scenarios LIST  comma-separated scene names (assets/scenes/<name>.json) or\n"
     "                    files; default: shoulder-track,stewart-track,shoulder-coast,stewart-sway\n"
-    "  --quick           3 steps per scenario, 0.2 s horizon (under a minute)\n"
+    "  --quick           3 steps and 2 rk45 tolerances per scenario, 0.2 s horizon\n"
+    "                    (shoulder-coast 1 s; about 10 s in all)\n"
     "  --out DIR         output folder (default: bench-out)\n"
     "  --assets DIR      where scenes/ is (default: the source tree's assets)\n"
     "  --jobs N          runs at once, each on one thread (default 2, --quick 1)\n"
@@ -96,7 +98,9 @@ int cmd_bench(int argc, char** argv) {
          << "; " << jobs << " run(s) at once, each on one thread"
          << ", times steps per simulated second. Error is the largest distance between the platform's centre of mass "
             "and the reference's, sampled at common instants. closure_max: largest loop-closure gap (m); energy_err: "
-            "largest |E(t) - E(0) - actuator work| (J, scenarios.md).\n\n";
+            "largest |E(t) - E(0) - actuator work| (J, scenarios.md); defect_worst: largest energy defect of one step "
+            "relative to its energy scale (simulator.hpp). rk45's dt is its output and control grid, tol its "
+            "parameter; its cost counts all its adaptive steps.\n\n";
   for (const Scene& s : scenes) {
     BenchConfig c = bench_config(s, quick);
     c.jobs = jobs;
