@@ -128,7 +128,16 @@ struct OdeWorld::Impl {
         qd[r] = dJointGetHingeAngleRate(j.id);
       } else {
         q[r] = q_start[r] + dJointGetSliderPosition(j.id);
+        // ODE's rate is ax . (v1 - v2) of the two centres of mass; when they
+        // lie off the axis and the leg turns, the extension rate also has
+        // -ax . (w2 x (c1 - c2)) (the axis turns with the bodies)
         qd[r] = dJointGetSliderPositionRate(j.id);
+        if (j.parent >= 0) {
+          dVector3 ax;
+          dJointGetSliderAxis(j.id, ax);
+          const Eigen::Vector3d c = vec(dBodyGetPosition(bodies[j.child])) - vec(dBodyGetPosition(bodies[j.parent]));
+          qd[r] -= vec(ax).dot(vec(dBodyGetAngularVel(bodies[j.parent])).cross(c));
+        }
       }
     }
   }
