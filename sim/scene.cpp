@@ -117,7 +117,11 @@ ActuatorLaw read_actuator(JsonObject o, int n, const std::string& scene_dir, boo
     std::filesystem::path p = o.string("file");
     if (p.is_relative()) p = std::filesystem::path(scene_dir) / p;
     a.csv_file = p.string();
-    load_torque_csv(a, a.csv_file, n);
+    try {
+      load_torque_csv(a, a.csv_file, n);
+    } catch (const InputError& e) {
+      o.fail("file", e.what());  // names the scene's field and then the file's line
+    }
   } else {
     o.fail("law", "unknown actuator law '" + law + "' (none, pd, csv)");
   }
@@ -140,6 +144,8 @@ SolverSettings read_solver(JsonObject o) {
   }
   if (o.has("ictm_rcond_min")) s.ictm_rcond_min = o.positive("ictm_rcond_min");
   if (o.has("singular_rcond_min")) s.singular_rcond_min = o.positive("singular_rcond_min");
+  if (!(s.ictm_rcond_min <= 1.0)) o.fail("ictm_rcond_min", "a reciprocal condition number: at most 1");
+  if (!(s.singular_rcond_min <= 1.0)) o.fail("singular_rcond_min", "a reciprocal condition number: at most 1");
   if (o.has("partition_search")) s.partition_search = o.number("partition_search");
   if (o.has("partition_return")) s.partition_return = o.number("partition_return");
   if (!(s.partition_return >= 1.0 && s.partition_search > s.partition_return && s.partition_search <= 1e6))
