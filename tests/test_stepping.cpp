@@ -7,11 +7,14 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
+#include <vector>
 #include <string>
 
 #include <unistd.h>
 
 #include "fixtures.hpp"
+#include "run_loopsim.hpp"
 #include "sim/simulation.hpp"
 
 using namespace loopsim;
@@ -267,4 +270,45 @@ TEST(ZeroOrderHold, ReplayingTheEffortRowsReproducesTheRun) {
   }
   EXPECT_LT(dev, 1e-12);
   std::remove(csv.c_str());
+}
+
+// The same through the command line: `simulate`'s own CSV as the torque
+// history of a `law: csv` scene gives the same rows.
+TEST(ZeroOrderHold, SimulateThenCsvReplayGivesTheSameRows) {
+  test::ScratchDir dir("loopsim_zoh_cli");
+  const std::string first = (dir.path() / "first.csv").string(), second = (dir.path() / "second.csv").string();
+  ASSERT_EQ(test::run_loopsim({"simulate", test::scene_path("stewart-track"), "--duration", "0.5", "--out", first},
+                              dir.path()).code, 0);
+  const std::string mech = std::string(LOOPSIM_ASSETS) + "/mechanisms/stewart_platform.json";
+  const std::string replay = (dir.path() / "replay.json").string();
+  std::ofstream(replay) << R"({"name": "replay", "mechanism": ")" << mech
+                        << R"(", "gravity": [0, 0, -9.81], "duration": 0.5,
+    "actuator": {"law": "csv", "file": "first.csv", "period": 0.001},
+    "solver": {"method": "ictm", "integrator": "rk4", "dt": 0.001, "projection": true}})";
+  const test::RunResult r = test::run_loopsim({"simulate", replay, "--out", second}, dir.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream a(first), b(second);
+  std::string la, lb;
+  std::getline(a, la);
+  std::getline(b, lb);
+  ASSERT_EQ(la, lb);  // same columns
+  // columns: t, q_a0..5, qd_a0..5, tau_a0..5, platform.x ..
+  int rows = 0;
+  double dev = 0.0;
+  while (std::getline(a, la) && std::getline(b, lb)) {
+    std::vector<double> x, y;
+    for (auto* p : {&la, &lb}) {
+      std::vector<double>& v = p == &la ? x : y;
+      std::stringstream ss(*p);
+      std::string cell;
+      while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
+    }
+    ASSERT_EQ(x.size(), y.size());
+    for (int c = 13; c < 19; ++c) ASSERT_EQ(x[c], y[c]) << "tau column " << c - 13 << " at t = " << x[0];
+    for (int c = 19; c < 22; ++c) dev = std::max(dev, std::abs(x[c] - y[c]));
+    ++rows;
+  }
+  EXPECT_EQ(rows, 501);
+  EXPECT_LT(dev, 1e-12);
+  dir.remove();
 }
