@@ -27,6 +27,12 @@ struct Dopri5Workspace {
   PhiVector<N> kp[7], phi_stage, phi_new;
   JointVector<N> kv[7], qd_stage, qd_new;
   double h = 0.0;  // the step to try next; carried from interval to interval
+  // Stages are sums over all six slopes, the later ones with coefficient 0:
+  // they must start finite (0 x NaN is NaN).
+  Dopri5Workspace() {
+    for (auto& k : kp) k.setZero();
+    for (auto& k : kv) k.setZero();
+  }
 };
 
 struct Dopri5Result {
