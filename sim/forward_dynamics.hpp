@@ -8,6 +8,7 @@
 #include "sim/closed_chain_dynamics.hpp"
 #include "sim/ictm.hpp"
 #include "sim/pcdm.hpp"
+#include "sim/platform_wrench.hpp"
 
 namespace loopsim {
 
@@ -106,24 +107,31 @@ JointVector<N> independent_forces(const Model<N>& model, const Data<N>& d, const
 }
 
 // Forward dynamics: phi_a_ddot = [I_aa]^-1 (T_a - C_a) (section 4.3), with tau
-// the actuator efforts. Result in d.qdd_a.
+// the actuator efforts and, optionally, an external wrench on the platform
+// (platform_wrench.hpp) added to T_a. Result in d.qdd_a.
 template <int N>
 void forward_dynamics(const Model<N>& model, Data<N>& d, const ConstraintSettings& s, const Eigen::Vector3d& gravity,
-                      const PhiVector<N>& phi, const JointVector<N>& qd_a, const JointVector<N>& tau) {
+                      const PhiVector<N>& phi, const JointVector<N>& qd_a, const JointVector<N>& tau,
+                      const PlatformWrench* wrench = nullptr) {
   kinematics(model, d, s, phi, qd_a);
   dynamics_terms(model, d, gravity, qd_a);
   d.llt.compute(d.I_aa);
-  d.qdd_a = d.llt.solve(independent_forces(model, d, tau) - d.C_a);
+  JointVector<N> T = independent_forces(model, d, tau);
+  if (wrench && wrench->active()) T += wrench_forces(d, *wrench);
+  d.qdd_a = d.llt.solve(T - d.C_a);
 }
 
-// Inverse dynamics: T_a = [I_aa] phi_a_ddot + C_a (eqs 9-10).
+// Inverse dynamics: T_a = [I_aa] phi_a_ddot + C_a (eqs 9-10), less the
+// external wrench's share when one acts.
 template <int N>
 JointVector<N> inverse_dynamics(const Model<N>& model, Data<N>& d, const ConstraintSettings& s,
                                 const Eigen::Vector3d& gravity, const PhiVector<N>& phi, const JointVector<N>& qd_a,
-                                const JointVector<N>& qdd_a) {
+                                const JointVector<N>& qdd_a, const PlatformWrench* wrench = nullptr) {
   kinematics(model, d, s, phi, qd_a);
   dynamics_terms(model, d, gravity, qd_a);
-  return d.I_aa * qdd_a + d.C_a;
+  JointVector<N> T = d.I_aa * qdd_a + d.C_a;
+  if (wrench && wrench->active()) T -= wrench_forces(d, *wrench);
+  return T;
 }
 
 }  // namespace loopsim

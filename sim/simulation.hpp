@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/platform_wrench.hpp"
 #include "sim/scene.hpp"
 #include "sim/snapshot.hpp"
 
@@ -29,6 +30,8 @@ class Simulation {
   virtual void step() = 0;              // allocates nothing
   virtual void observe(Snapshot& s) = 0;  // the current state
   virtual long fallbacks() const = 0;     // ICTM evaluations done by HOCM
+  // An external wrench on the platform from the next step on (platform_wrench.hpp).
+  virtual void set_platform_wrench(const PlatformWrench& w) = 0;
   virtual long evaluations() const = 0;   // forward-dynamics evaluations so far
   virtual long partition_switches() const = 0;  // changes of the independent joints (partition.hpp)
   // The checks of simulator.hpp that warned instead of stopping.

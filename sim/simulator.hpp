@@ -83,6 +83,11 @@ class Simulator {
     return v;
   }
 
+  // An external wrench on the platform (platform_wrench.hpp), acting from the
+  // next step on; its work is counted in work() with the actuators'.
+  void set_platform_wrench(const PlatformWrench& w) { wrench_ = w; }
+  const PlatformWrench& platform_wrench() const { return wrench_; }
+
   // Sets the state (phi consistent with closure, actuated rates); for tests.
   void set_state(const PhiVector<N>& phi, const JointVector<N>& qd_a) { phi_ = phi; qd_ = qd_a; }
 
@@ -118,6 +123,15 @@ class Simulator {
       fail(buf);
     }
   }
+  // The work of the external wrench between two states (0 when none acts).
+  double wrench_work(const PhiVector<N>& from, const PhiVector<N>& to) {
+    if (!wrench_.active()) return 0.0;
+    auto point = [&](const PhiVector<N>& phi) {
+      chain_frames<double, N>(model_.chains[0], phi.template segment<N>(0), frames_scratch_);
+      return Eigen::Vector3d(frames_scratch_.o_P + frames_scratch_.R_P * wrench_.point);
+    };
+    return wrench_.force.dot(point(to) - point(from));
+  }
   void check_divergence();
   void check_defect(double e_now);
   void check_limits();
@@ -139,6 +153,9 @@ class Simulator {
   ConstraintSettings cs_;
   IntegratorWorkspace<N> work_space_;
   Dopri5Workspace<N> dopri_;
+  PlatformWrench wrench_;
+  ChainFrames<double, N> frames_scratch_;
+  PhiVector<N> phi_before_;
   long rk45_accepted_ = 0, rk45_rejected_ = 0;
   // energy defect bookkeeping: the energy at the start of the step, from its first evaluation
   double e_stage1_ = 0.0, ke_stage1_ = 0.0;
@@ -262,7 +279,7 @@ void Simulator<N>::assemble() {
 template <int N>
 void Simulator<N>::derivative(const PhiVector<N>& phi, const JointVector<N>& qd, PhiVector<N>& phid,
                               JointVector<N>& qdd) {
-  forward_dynamics(model_, data_, cs_, scene_.gravity, phi, qd, tau_);
+  forward_dynamics(model_, data_, cs_, scene_.gravity, phi, qd, tau_, &wrench_);
   if (&phi == &phi_) g_last_ = data_.G_ap.cwiseAbs().maxCoeff();
   if (first_eval_) {  // the first evaluation of a step: its start
     first_eval_ = false;
@@ -386,6 +403,7 @@ void Simulator<N>::step() {
   stage_time_ = time();
   update_partition();
   const JointVector<N> q_before = actuated(phi_);
+  if (wrench_.active()) phi_before_ = phi_;
   first_eval_ = true;
   auto deriv = [this](const PhiVector<N>& p, const JointVector<N>& v, PhiVector<N>& pd, JointVector<N>& a) {
     derivative(p, v, pd, a);
@@ -400,7 +418,8 @@ void Simulator<N>::step() {
     auto energy_check = [&](const PhiVector<N>& p_old, const PhiVector<N>& p_new, const JointVector<N>& v_new) {
       if (e_old != e_old) e_old = e_stage1_;
       e_new = 0.5 * v_new.dot(data_.I_aa * v_new) + potential_energy(model_, data_, scene_.gravity);
-      return std::abs(e_new - e_old - tau_.dot(actuated(p_new) - actuated(p_old))) / tol_energy;
+      const double w = tau_.dot(actuated(p_new) - actuated(p_old)) + wrench_work(p_old, p_new);
+      return std::abs(e_new - e_old - w) / tol_energy;
     };
     const Dopri5Result res = dopri5_advance<N>(dopri_, phi_, qd_, scene_.solver.dt, scene_.solver.tol, deriv,
                                                energy_check, [&] {
@@ -444,7 +463,7 @@ void Simulator<N>::step() {
     if (res.iterations > proj_iter_max_) proj_iter_max_ = res.iterations;
   }
   check_limits();
-  w_prev_ = tau_.dot(actuated(phi_) - q_before);
+  w_prev_ = tau_.dot(actuated(phi_) - q_before) + (wrench_.active() ? wrench_work(phi_before_, phi_) : 0.0);
   work_ += w_prev_;
   if (steps_ % steps_per_control_ == 0) update_control();  // the effort held from t_k on
 }
