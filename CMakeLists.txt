@@ -1,4 +1,17 @@
 cmake_minimum_required(VERSION 3.18)
+
+# Release flags: the project's default, set as a cache entry before project()
+# so that CMake's language setup keeps it and a user's
+# -DCMAKE_CXX_FLAGS_RELEASE=... (or an edit in the cache) wins over it.
+# (A plain set() after project() shadowed the user's value.)
+# -O3 rather than -O2: issue 11 measured one Stewart ictm evaluation at
+# 5.07 us (-O2) against 4.04 us (-O3), rk4 step 20.3 -> 16.4 us; with -O3
+# the microbenchmark here gave 4.5 us per evaluation (README "Speed").
+if(NOT DEFINED CACHE{CMAKE_CXX_FLAGS_RELEASE})
+  set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG" CACHE STRING
+    "Flags used by the CXX compiler during RELEASE builds.")
+endif()
+
 project(loopsim VERSION 0.1.0 LANGUAGES CXX)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -7,7 +20,27 @@ endif()
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+
+# Link-time optimization (Release only), off by default. Measured on the
+# loaded 2-core machine (stewart-track, rk4 with projection, `loopsim
+# simulate` ns/step, 3 interleaved runs): -O3 25.4-25.6 us, -O3 + LTO
+# 23.6-24.3 us; microbenchmark rk4/projection step 23.9 -> 23.2 us. At -O3
+# the shipped binary is already within 3% of the microbenchmark (the 25% gap
+# of issue 11 was at -O2), so LTO is not needed to inline the small helpers.
+# It stays off because with it test_allocation's CounterSeesAllocations
+# fails (a new/delete pair is elided, so the allocation counter that the
+# no-allocation tests rely on no longer sees it), and the full build takes
+# 9.7 instead of 8.6 min. -DLOOPSIM_LTO=ON turns it on.
+option(LOOPSIM_LTO "Link-time optimization in Release builds" OFF)
+if(LOOPSIM_LTO AND NOT DEFINED CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELEASE)
+  include(CheckIPOSupported)
+  check_ipo_supported(RESULT loopsim_ipo_ok OUTPUT loopsim_ipo_msg LANGUAGES CXX)
+  if(loopsim_ipo_ok)
+    set(CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELEASE ON)
+  else()
+    message(STATUS "LOOPSIM_LTO: link-time optimization not supported: ${loopsim_ipo_msg}")
+  endif()
+endif()
 add_compile_options(-Wall -Wextra)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
