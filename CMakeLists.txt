@@ -56,6 +56,7 @@ add_library(loopsim_sim STATIC
   sim/ode_settings.cpp
   sim/render_settings.cpp
   sim/scene.cpp
+  sim/scene_writer.cpp
   sim/simulation.cpp)
 target_include_directories(loopsim_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(loopsim_sim PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -32,7 +32,7 @@ void BM_Step(benchmark::State& st, const char* name, Method method, Integrator i
   s.solver.method = method;
   s.solver.integrator = integ;
   s.solver.projection = projection;
-  s.duration = 1e9;
+  s.duration = 1e5;  // long enough for any benchmark, within the 1e9-step bound
   Simulator<N> sim(s);
   for (auto _ : st) sim.step();
 }
