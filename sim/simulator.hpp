@@ -66,12 +66,10 @@ class Simulator {
   // Checks that warned instead of stopping (Policy::Warn), and the largest defect seen.
   struct Warnings {
     long defect_steps = 0, limit_steps = 0;
-    double first_defect_t = 0.0, first_limit_t = 0.0;
-    std::string first_defect, first_limit;
+    std::string first_defect, first_limit;  // each with its time
   };
   const Warnings& warnings() const { return warnings_; }
   double defect_worst() const { return defect_worst_; }
-  double defect_worst_t() const { return defect_worst_t_; }
   long rk45_accepted() const { return rk45_accepted_; }
   long rk45_rejected() const { return rk45_rejected_; }
   // Rates of the actuated joints, whatever the independent ones are.
@@ -100,6 +98,14 @@ class Simulator {
     return q;
   }
   [[noreturn]] void fail(const std::string& what) const;
+  // "condition number of [G_u^a] X, chain Jacobians Y" of the last evaluation
+  std::string conditioning() const {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "condition number of %s %.3g, chain Jacobians %.3g",
+                  cs_.method == Method::Ictm && !data_.fell_back ? "[G_u^a]" : "[A]", 1.0 / data_.rcond_mech,
+                  1.0 / data_.rcond_chain_min);
+    return buf;
+  }
   std::string at_time(const char* what) const {
     char buf[48];
     std::snprintf(buf, sizeof buf, "t = %.6f s: ", stage_time_);
@@ -164,7 +170,7 @@ class Simulator {
   bool first_eval_ = false;  // the next evaluation is the step's first, at its start
   double e_scale_ = 1.0;  // J: the mechanism's energy scale (assemble)
   double e_size_ = 1.0;   // m: its size
-  double defect_worst_ = 0.0, defect_worst_t_ = 0.0;
+  double defect_worst_ = 0.0;
   Warnings warnings_;
   PhiVector<N> phi_;
   JointVector<N> qd_, tau_, q_home_;
@@ -207,6 +213,18 @@ template <int N>
 void Simulator<N>::assemble() {
   // Home pose: each chain's inverse kinematics from the mechanism file's seed.
   const MechanismDesc& md = scene_.mechanism;
+  // Every joint within its range ("range" or "branch") at assembly.
+  auto check_ranges = [&](const std::string& what) {
+    for (int r = 0; r < N; ++r)
+      for (int j = 0; j < N; ++j) {
+        const JointDesc& jd = md.chains[r].joints[j];
+        const double q = phi_[Model<N>::phi_index(r, j)];
+        if (q < jd.lower || q > jd.upper)
+          throw InputError(what + ": joint '" + md.chains[r].name + "." + jd.name + "' would be at " +
+                           std::to_string(q) + ", outside its range [" + std::to_string(jd.lower) + ", " +
+                           std::to_string(jd.upper) + "]");
+      }
+  };
   auto solve_pose = [&](const Pose& X, const std::string& field) {
     for (int r = 0; r < N; ++r) {
       JointVector<N> q;
@@ -215,15 +233,9 @@ void Simulator<N>::assemble() {
       if (!res.converged)
         throw InputError(field + ": unreachable: chain '" + md.chains[r].name +
                          "' cannot reach the platform pose (residual " + std::to_string(res.residual) + ")");
-      for (int j = 0; j < N; ++j) {
-        const JointDesc& jd = md.chains[r].joints[j];
-        if (q[j] < jd.lower || q[j] > jd.upper)
-          throw InputError(field + ": unreachable: joint '" + md.chains[r].name + "." + jd.name + "' would be at " +
-                           std::to_string(q[j]) + ", outside its range [" + std::to_string(jd.lower) + ", " +
-                           std::to_string(jd.upper) + "]");
-        phi_[Model<N>::phi_index(r, j)] = q[j];
-      }
+      for (int j = 0; j < N; ++j) phi_[Model<N>::phi_index(r, j)] = q[j];
     }
+    check_ranges(field + ": unreachable");
   };
   solve_pose(model_.home, md.file + ": field 'home'");
   q_home_ = actuated(phi_);
@@ -242,15 +254,7 @@ void Simulator<N>::assemble() {
         throw InputError(scene_.file + ": field 'initial.actuated_positions': unreachable: the loops do not close");
     }
   }
-  for (int r = 0; r < N; ++r)
-    for (int j = 0; j < N; ++j) {
-      const JointDesc& jd = md.chains[r].joints[j];
-      const double q = phi_[Model<N>::phi_index(r, j)];
-      if (q < jd.lower || q > jd.upper)
-        throw InputError(scene_.file + ": field 'initial.actuated_positions': joint '" + md.chains[r].name + "." +
-                         jd.name + "' would be at " + std::to_string(q) + ", outside its range [" +
-                         std::to_string(jd.lower) + ", " + std::to_string(jd.upper) + "]");
-    }
+  if (!scene_.initial.actuated_positions.empty()) check_ranges(scene_.file + ": field 'initial.actuated_positions'");
   qd_ = Eigen::Map<const JointVector<N>>(scene_.initial.actuated_velocities.data());
   if (!qd_.allFinite() || qd_.cwiseAbs().maxCoeff() > kMaxRate)
     throw InputError(scene_.file + ": field 'initial.actuated_velocities': each rate must be finite and at most 1e6");
@@ -320,23 +324,17 @@ void Simulator<N>::check_defect(double e_now) {
     const double defect = e_now - e_prev_ - w_prev_;
     const double scale = ke_prev_ + ke_stage1_ + std::abs(w_prev_) + e_scale_;
     const double rel = std::abs(defect) / scale;
-    if (!(rel <= defect_worst_)) {
-      defect_worst_ = rel;
-      defect_worst_t_ = stage_time_;
-    }
+    if (!(rel <= defect_worst_)) defect_worst_ = rel;
     if (!(rel <= scene_.solver.defect_max) && scene_.solver.on_defect != Policy::Ignore) {
-      char buf[320];
+      char buf[400];
       std::snprintf(buf, sizeof buf,
                     "energy defect: the step from t = %.6f s changed the energy by %.4g J against %.4g J of actuator "
-                    "work (defect %.3g J, %.3g of the step's energy scale %.3g J; limit %.3g); condition number of "
-                    "%s %.3g, chain Jacobians %.3g",
+                    "work (defect %.3g J, %.3g of the step's energy scale %.3g J; limit %.3g); %s",
                     stage_time_ - scene_.solver.dt, e_now - e_prev_, w_prev_, defect, rel, scale,
-                    scene_.solver.defect_max, cs_.method == Method::Ictm ? "[G_u^a]" : "[A]",
-                    1.0 / data_.rcond_mech, 1.0 / data_.rcond_chain_min);
+                    scene_.solver.defect_max, conditioning().c_str());
       if (scene_.solver.on_defect == Policy::Stop) fail(buf);
       if (warnings_.defect_steps++ == 0) {
         warnings_.first_defect = at_time(buf);
-        warnings_.first_defect_t = stage_time_;
       }
     }
   }
@@ -361,7 +359,6 @@ void Simulator<N>::check_limits() {
       if (scene_.limits == Policy::Stop) fail(buf);
       if (warnings_.limit_steps++ == 0) {
         warnings_.first_limit = at_time(buf);
-        warnings_.first_limit_t = stage_time_;
       }
       return;
     }
@@ -434,12 +431,9 @@ void Simulator<N>::step() {
     rk45_rejected_ += res.rejected;
     if (!res.ok) {
       stage_time_ += res.t_fail;
-      char buf[256];
-      std::snprintf(buf, sizeof buf,
-                    "rk45 cannot meet --tol %.3g: the step fell to %.3g s (error %.3g x tol); condition number of "
-                    "%s %.3g, chain Jacobians %.3g",
-                    scene_.solver.tol, res.h_last, res.err_last, cs_.method == Method::Ictm ? "[G_u^a]" : "[A]",
-                    1.0 / data_.rcond_mech, 1.0 / data_.rcond_chain_min);
+      char buf[320];
+      std::snprintf(buf, sizeof buf, "rk45 cannot meet --tol %.3g: the step fell to %.3g s (error %.3g x tol); %s",
+                    scene_.solver.tol, res.h_last, res.err_last, conditioning().c_str());
       fail(buf);
     }
   } else {
