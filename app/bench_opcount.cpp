@@ -88,7 +88,7 @@ template <int N>
 void ictm_steps(Counter<N>& c) {
   auto& d = c.d;
   for (int r = 0; r < N; ++r) {
-    SmallLU<C, N>::invert(d.J[r], d.Jinv[r]);
+    chain_jacobian_inverse(c.model.chains[r], d.frames[r], d.J[r], d.Jinv[r]);
     const int k = d.indep[r];
     for (int j = 0; j < N; ++j) {
       if (j == k) d.G_ua.row(r) = d.Jinv[r].row(j);

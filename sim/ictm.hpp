@@ -1,7 +1,8 @@
 // Intermediate coordinate transfer method, ICTM (paper section 3.3, eqs 34-51).
 //
 // Each chain is inverted on its own, r_phi_dot = [rG_u^phi] u_dot with
-// [rG_u^phi] = [rG_phi^u]^-1 (eq 34) and rV = -[rG_u^phi] H_r (eq 36). Their
+// [rG_u^phi] = [rG_phi^u]^-1 (eq 34; by 3 x 3 blocks for a chain that ends in
+// a spherical joint, chain_inverse.hpp) and rV = -[rG_u^phi] H_r (eq 36). Their
 // actuated rows stack into [G_u^a], the passive rows into [G_u^p] (eq 37), and
 //   [G_a^u] = [G_u^a]^-1,  H_a = -[G_a^u] V_a          (eq 41)
 //   [G_a^p] = [G_u^p][G_a^u]                             (eq 45)
@@ -14,6 +15,7 @@
 // done by HOCM instead and counted in Data::fallbacks.
 #pragma once
 
+#include "sim/chain_inverse.hpp"
 #include "sim/hocm.hpp"
 
 namespace loopsim {
@@ -23,7 +25,7 @@ void ictm_first_order(const Model<N>& model, Data<N, S>& d, double ictm_rcond_mi
   d.fell_back = false;
   d.rcond_chain_min = 1.0;
   for (int r = 0; r < N; ++r) {
-    const double rc = SmallLU<S, N>::invert(d.J[r], d.Jinv[r]);  // eq 34
+    const double rc = chain_jacobian_inverse(model.chains[r], d.frames[r], d.J[r], d.Jinv[r]);  // eq 34
     if (rc < d.rcond_chain_min) d.rcond_chain_min = rc;
     if (!(rc >= ictm_rcond_min)) {  // also catches NaN
       d.fell_back = true;

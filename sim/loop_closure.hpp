@@ -45,14 +45,13 @@ template <int N>
 bool closure_step_by_chains(const Model<N>& model, const Data<N>& d,
                             const Eigen::Matrix<double, Dims<N>::NP, 1>& f, Eigen::Matrix<double, Dims<N>::NP, 1>& dp,
                             double rcond_min = 1e-6) {
-  (void)model;
   using MatN = Eigen::Matrix<double, N, N>;
   using VecN = Eigen::Matrix<double, N, 1>;
   std::array<MatN, N> Jinv;
   MatN G, G_inv;
   VecN b;
   for (int r = 0; r < N; ++r) {
-    if (!(SmallLU<double, N>::invert(d.J[r], Jinv[r]) >= rcond_min)) return false;
+    if (!(chain_jacobian_inverse(model.chains[r], d.frames[r], d.J[r], Jinv[r]) >= rcond_min)) return false;
     G.row(r) = Jinv[r].row(d.indep[r]);
     b[r] = r == 0 ? 0.0 : G.row(r).dot(f.template segment<N>((r - 1) * N));
   }

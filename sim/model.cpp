@@ -31,6 +31,15 @@ Model<N> build_model(const MechanismDesc& desc) {
           jm.axis_sign = jm.axis[a] > 0 ? 1.0 : -1.0;
         }
     }
+    // Spherical joint: three revolutes, the last two without offset (their
+    // axes pass through the first one's origin). The three axes must span
+    // space for the block inverse; that is checked where it is used (a zero
+    // determinant there is a singular chain, as it is for the LU).
+    if (m.task == TaskSpace::Spatial)
+      for (int j = 0; j + 2 < N && c.wrist < 0; ++j)
+        if (c.joints[j].type == JointType::Revolute && c.joints[j + 1].type == JointType::Revolute &&
+            c.joints[j + 2].type == JointType::Revolute && c.joints[j + 1].t0_zero && c.joints[j + 2].t0_zero)
+          c.wrist = j;
     c.R_end = cd.platform_frame.R;
     c.t_end = cd.platform_frame.p;
     c.attach_P = -(c.R_end.transpose() * c.t_end);

@@ -51,6 +51,11 @@ struct ChainModel {
   int n_bodies = 0;
   int n_massive = 0;   // joints 0..n_massive-1 carry mass; the rest of rI*, rC is zero
   int actuated = 0;    // index k_r of the actuated joint in the chain
+  // First of three consecutive revolute joints whose axes meet at one point
+  // (a spherical joint: the second and third joint frames have no offset, so
+  // all three axes pass through the first one's origin), or -1. Spatial
+  // mechanisms only; chain_inverse.hpp then inverts [rG_phi^u] by 3 x 3 blocks.
+  int wrist = -1;
 };
 
 template <int N>

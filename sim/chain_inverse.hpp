@@ -1,0 +1,102 @@
+// Inverse of a chain Jacobian [rG_u^phi] = [rG_phi^u]^-1 (paper eq 34).
+//
+// A chain that ends in a spherical joint (ChainModel::wrist >= 0: three
+// revolutes whose axes meet at the point p_c) has a Jacobian with block
+// structure. With u_dot = (v_o, w) at the platform origin o and d = o - p_c,
+// a wrist column is (w_j x d; w_j) = (-[d]x w_j; w_j), so the row operation
+// T = [1 [d]x; 0 1] (the twist moved to p_c) zeroes the wrist's linear rows:
+//   T J = [P 0; C_o C_s] in the columns (other joints o, wrist s), with
+//   P = A_o + [d]x C_o  (A_o, C_o: linear and angular rows of the o columns).
+// Hence, with Q = P^-1 and W = C_s^-1 (3 x 3, by cofactors, no pivoting):
+//   rows o of J^-1:  [Q, Q [d]x]
+//   rows s of J^-1:  [-K Q, W - K Q [d]x],  K = W C_o.
+// 177 mults, 112 adds and 2 divisions against 210 / 150 / 6 for the 6 x 6
+// Gauss-Jordan inverse, and no pivot search. Every other chain, and the
+// tests that compare both, use SmallLU::invert.
+//
+// Both return the exact reciprocal 1-norm condition number of the Jacobian,
+// 1 / (|J|_1 |J^-1|_1), and 0 when it is singular.
+#pragma once
+
+#include "sim/chain_kinematics.hpp"
+#include "sim/small_lu.hpp"
+
+namespace loopsim {
+
+namespace detail {
+inline double abs_value(double x) { return std::abs(x); }
+template <class S> double abs_value(const S& x) { return std::abs(static_cast<double>(x)); }
+
+template <class S, int n>
+double norm1(const Eigen::Matrix<S, n, n>& A) {
+  double worst = 0.0;
+  for (int j = 0; j < n; ++j) {
+    double c = 0.0;
+    for (int i = 0; i < n; ++i) c += abs_value(A(i, j));
+    worst = c > worst ? c : worst;
+  }
+  return worst;
+}
+
+// inv = A^-1 by cofactors: row i of the inverse is (col i+1 x col i+2) / det.
+// 30 mults, 11 adds, 1 division; false when det is 0 or not finite.
+template <class S>
+bool invert3(const Mat3<S>& A, Mat3<S>& inv) {
+  const Vec3<S> a = A.col(0), b = A.col(1), c = A.col(2);
+  const Vec3<S> r0 = cross<S>(b, c), r1 = cross<S>(c, a), r2 = cross<S>(a, b);
+  const S det = a.x() * r0.x() + a.y() * r0.y() + a.z() * r0.z();
+  const double dv = static_cast<double>(det);
+  if (!(abs_value(det) > 0.0) || dv - dv != 0.0) return false;
+  const S s = S(1.0) / det;
+  inv.row(0) = (r0 * s).transpose();
+  inv.row(1) = (r1 * s).transpose();
+  inv.row(2) = (r2 * s).transpose();
+  return true;
+}
+}  // namespace detail
+
+// Block inverse of a Jacobian whose columns w..w+2 are a spherical joint's,
+// centred at p_c, the task point o (see above). Returns the reciprocal 1-norm
+// condition number (0 when singular).
+template <class S>
+double wrist_block_invert(const Eigen::Matrix<S, 6, 6>& J, int w, const Vec3<S>& d, Eigen::Matrix<S, 6, 6>& inv) {
+  int o[3], n_o = 0;
+  for (int j = 0; j < 6; ++j)
+    if (j < w || j > w + 2) o[n_o++] = j;
+  Mat3<S> P, Co, Cs, Q, W;
+  for (int i = 0; i < 3; ++i) {
+    const Vec3<S> a = J.template block<3, 1>(0, o[i]);
+    Co.col(i) = J.template block<3, 1>(3, o[i]);
+    P.col(i) = a + cross<S>(d, Vec3<S>(Co.col(i)));
+    Cs.col(i) = J.template block<3, 1>(3, w + i);
+  }
+  if (!detail::invert3<S>(P, Q) || !detail::invert3<S>(Cs, W)) return 0.0;
+  Mat3<S> E;  // Q [d]x: row i is (row i of Q) x d
+  for (int i = 0; i < 3; ++i) E.row(i) = cross<S>(Vec3<S>(Q.row(i).transpose()), d).transpose();
+  const Mat3<S> K = W.lazyProduct(Co);
+  const Mat3<S> KQ = K.lazyProduct(Q);
+  Mat3<S> WKE = W;
+  WKE.noalias() -= K.lazyProduct(E);
+  for (int i = 0; i < 3; ++i) {
+    inv.template block<1, 3>(o[i], 0) = Q.row(i);
+    inv.template block<1, 3>(o[i], 3) = E.row(i);
+    inv.template block<1, 3>(w + i, 0) = -KQ.row(i);
+    inv.template block<1, 3>(w + i, 3) = WKE.row(i);
+  }
+  const double r = 1.0 / (detail::norm1<S, 6>(J) * detail::norm1<S, 6>(inv));
+  return r == r ? r : 0.0;
+}
+
+// [rG_u^phi] of chain c at its frames f: by blocks when the chain ends in a
+// spherical joint, else by SmallLU's Gauss-Jordan. Returns the reciprocal
+// 1-norm condition number (0 when singular).
+template <class S, int N>
+double chain_jacobian_inverse(const ChainModel<N>& c, const ChainFrames<S, N>& f, const Eigen::Matrix<S, N, N>& J,
+                              Eigen::Matrix<S, N, N>& inv) {
+  if constexpr (N == 6) {
+    if (c.wrist >= 0) return wrist_block_invert<S>(J, c.wrist, Vec3<S>(f.o_P - f.p[c.wrist]), inv);
+  }
+  return SmallLU<S, N>::invert(J, inv);
+}
+
+}  // namespace loopsim
