@@ -68,22 +68,30 @@ add_library(loopsim_ode STATIC
   sim/ode_world.cpp)
 target_link_libraries(loopsim_ode PUBLIC loopsim_sim PRIVATE PkgConfig::ODE)
 
-# --- render: headless frames (OSMesa, Dear ImGui, PNG, ffmpeg) ----------------
+# --- draw: the drawing shared by every front end -------------------------------
+# The scene, the overlay and the frame writers, compiled once and linked against
+# no OpenGL library: each executable links the one whose context it makes
+# current. Why two executables (loopsim with OSMesa, loopsim-view with GLFW and
+# libGL) rather than one: both libraries export the same gl* symbols, and a
+# process that links both sends every call to whichever the linker met first
+# (../shared/guides/render-notes.md: shaders then "fail" with garbage logs).
+# Resolving every entry point at run time (OSMesaGetProcAddress or
+# glfwGetProcAddress into a table) would also work, but needs a loader for each
+# gl* call of render/ and of ImGui's backend; linking the same static library
+# twice keeps the drawing code free of it. `loopsim view` executes loopsim-view.
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
 # Debian's prebuilt ImGui OpenGL3 backend loads GL through GLX and fails under
-# OSMesa: compile the shipped source against OSMesa's GL entry points instead.
+# OSMesa: compile the shipped source against the linked library's GL entry points.
 find_file(IMGUI_OPENGL3_BACKEND imgui_impl_opengl3.cpp
   PATHS /usr/share/doc/libimgui-dev/examples/backends /usr/share/imgui/backends NO_DEFAULT_PATH REQUIRED)
 set_source_files_properties(${IMGUI_OPENGL3_BACKEND} PROPERTIES
   COMPILE_DEFINITIONS "IMGUI_IMPL_OPENGL_LOADER_CUSTOM;GL_GLEXT_PROTOTYPES"
   COMPILE_OPTIONS "-include;${CMAKE_CURRENT_SOURCE_DIR}/render/gl.hpp;-w")
-add_library(loopsim_render STATIC
+add_library(loopsim_draw STATIC
   render/camera.cpp
-  render/context_osmesa.cpp
-  render/frame_renderer.cpp
+  render/frame_draw.cpp
   render/frame_writer.cpp
   render/gl_objects.cpp
   render/image.cpp
@@ -95,29 +103,53 @@ add_library(loopsim_render STATIC
   render/scene_draw.cpp
   render/video.cpp
   ${IMGUI_OPENGL3_BACKEND})
-target_include_directories(loopsim_render PRIVATE /usr/include/imgui/backends)
-target_link_libraries(loopsim_render PUBLIC loopsim_sim
-  PRIVATE PkgConfig::IMGUI PkgConfig::OSMESA ZLIB::ZLIB Threads::Threads)
+target_include_directories(loopsim_draw PRIVATE /usr/include/imgui/backends)
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
+target_link_libraries(loopsim_draw PUBLIC loopsim_sim PkgConfig::IMGUI
+  PRIVATE ZLIB::ZLIB Threads::Threads PkgConfig::LIBDEFLATE)
+
+# --- render: headless frames (OSMesa) -------------------------------------------
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+add_library(loopsim_render STATIC
+  render/context_osmesa.cpp
+  render/frame_renderer.cpp)
+target_link_libraries(loopsim_render PUBLIC loopsim_draw PkgConfig::OSMESA)
 
 # --- app: the loopsim executable ----------------------------------------------
+add_library(loopsim_cli STATIC
+  app/cli.cpp
+  app/trajectory_csv.cpp)
+target_link_libraries(loopsim_cli PUBLIC loopsim_sim loopsim_ode)
 add_library(loopsim_app STATIC
   app/bench_opcount.cpp
   app/bench_plot.cpp
   app/bench_sweep.cpp
-  app/cli.cpp
   app/cmd_bench.cpp
   app/cmd_inspect.cpp
   app/cmd_render.cpp
   app/cmd_simulate.cpp
-  app/trajectory_csv.cpp)
-target_link_libraries(loopsim_app PUBLIC loopsim_sim loopsim_ode loopsim_render
-  PRIVATE PkgConfig::IMGUI PkgConfig::OSMESA)
+  app/cmd_view.cpp)
+target_link_libraries(loopsim_app PUBLIC loopsim_cli loopsim_sim loopsim_ode loopsim_render)
 target_include_directories(loopsim_app PRIVATE /usr/include/imgui/backends)
 set_source_files_properties(app/cmd_bench.cpp PROPERTIES
   COMPILE_DEFINITIONS "LOOPSIM_ASSETS_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/assets\"")
 
 add_executable(loopsim app/main.cpp)
 target_link_libraries(loopsim PRIVATE loopsim_app)
+
+# --- view: the interactive window (GLFW, libGL through GLX) --------------------
+pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
+pkg_check_modules(LIBGL REQUIRED IMPORTED_TARGET gl)
+add_library(loopsim_window STATIC
+  render/context_glfw.cpp)
+target_link_libraries(loopsim_window PUBLIC loopsim_draw PkgConfig::GLFW PkgConfig::LIBGL)
+add_executable(loopsim-view
+  app/view/main.cpp
+  app/view/viewer.cpp
+  app/view/view_panel.cpp
+  app/view/view_script.cpp)
+target_include_directories(loopsim-view PRIVATE /usr/include/imgui/backends)
+target_link_libraries(loopsim-view PRIVATE loopsim_cli loopsim_window loopsim_draw)
 
 # --- tests and benchmarks -------------------------------------------------------
 option(LOOPSIM_BUILD_TESTS "Build the tests" ON)

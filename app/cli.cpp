@@ -203,3 +203,26 @@ const char* kOdeHelp =
     "  --ode-dt SECONDS                 ODE step (default: --dt)\n";
 
 }  // namespace loopsim::cli
+std::string one_line(const std::string& msg) {
+  constexpr size_t kMax = 2000;
+  std::string out;
+  size_t n = 0;
+  for (; n < msg.size() && out.size() < kMax; ++n) {
+    const unsigned char c = static_cast<unsigned char>(msg[n]);
+    if (c == '\n') out += "\\n";
+    else if (c == '\r') out += "\\r";
+    else if (c == '\t') out += "\\t";
+    else if (c < 0x20 || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  while (n < msg.size() && (static_cast<unsigned char>(msg[n]) & 0xc0) == 0x80) out += msg[n++];  // whole UTF-8 character
+  if (n < msg.size()) out += "... (" + std::to_string(msg.size() - n) + " more characters)";
+  return out;
+}
+
+

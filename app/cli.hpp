@@ -53,4 +53,8 @@ extern const char* kOdeHelp;
 
 extern const char* kVersion;
 
+// Every message is one readable line: control characters in names and values
+// are escaped (\n, \r, \t, \xNN) and very long messages are shortened.
+std::string one_line(const std::string& msg);
+
 }  // namespace loopsim::cli

@@ -290,11 +290,21 @@ int cmd_render(int argc, char** argv) {
         t_read += seconds_since(t0);
         t0 = std::chrono::steady_clock::now();
         writer.push(std::move(f));
+      // the plots and the comparison's extremes see every step (both worlds
+      // where they meet), not only the frame instants; nothing is observed
+      // between frames when neither asks for it
+      const bool every_step = ode || !rs.plots.empty();
         t_wait += seconds_since(t0);
       }
       ++frames;
       progress.update(frames);
     }
+        if (every_step && sim->steps() < target && (!ode || ode->aligned())) {
+          sim->observe(snap);
+          if (ode) ode->world().observe(ode_snap);
+          stats.record(snap, ode ? &ode_snap : nullptr);
+          history.record(snap, ode ? &ode_snap : nullptr);
+        }
   } catch (const SimulationError&) {
     progress.clear();
     csv.flush();

@@ -9,6 +9,8 @@ int cmd_simulate(int argc, char** argv);
 int cmd_inspect(int argc, char** argv);
 int cmd_bench(int argc, char** argv);
 int cmd_render(int argc, char** argv);
+// Executes loopsim-view (app/view/), the window, with the same arguments.
+int cmd_view(int argc, char** argv);
 
 class Simulation;
 // One stderr line per check that warned (simulator.hpp: energy defect, joint ranges).

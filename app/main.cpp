@@ -11,6 +11,8 @@
 
 namespace {
 
+using loopsim::cli::one_line;
+
 const char* kUsage =
     "usage: loopsim <command> [options]\n"
     "\n"
@@ -22,30 +24,6 @@ const char* kUsage =
     "\n"
     "  loopsim <command> --help   options of a command\n"
     "  loopsim --version          version\n";
-
-// Every message is one readable line: control characters in names and values
-// are escaped (\n, \r, \t, \xNN) and very long messages are shortened.
-std::string one_line(const std::string& msg) {
-  constexpr size_t kMax = 2000;
-  std::string out;
-  size_t n = 0;
-  for (; n < msg.size() && out.size() < kMax; ++n) {
-    const unsigned char c = static_cast<unsigned char>(msg[n]);
-    if (c == '\n') out += "\\n";
-    else if (c == '\r') out += "\\r";
-    else if (c == '\t') out += "\\t";
-    else if (c < 0x20 || c == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", c);
-      out += buf;
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  while (n < msg.size() && (static_cast<unsigned char>(msg[n]) & 0xc0) == 0x80) out += msg[n++];  // whole UTF-8 character
-  if (n < msg.size()) out += "... (" + std::to_string(msg.size() - n) + " more characters)";
-  return out;
-}
 
 }  // namespace
 
@@ -64,6 +42,7 @@ int main(int argc, char** argv) {
     if (cmd == "inspect") return loopsim::cmd_inspect(argc, argv);
     if (cmd == "render") return loopsim::cmd_render(argc, argv);
     if (cmd == "bench") return loopsim::cmd_bench(argc, argv);
+    if (cmd == "view") return loopsim::cmd_view(argc, argv);
     std::fprintf(stderr, "loopsim: unknown command '%s' (see loopsim --help)\n", one_line(cmd).c_str());
     return 2;
   } catch (const loopsim::InputError& e) {

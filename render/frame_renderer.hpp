@@ -1,5 +1,7 @@
 // One frame: the mechanism at a snapshot, anti-aliased, with the overlay on
 // top, in an off-screen OSMesa context. The pixels are RGBA8, bottom row first.
+// The drawing itself is FrameDraw's (frame_draw.hpp), shared with the window of
+// `loopsim view`; this class adds the OSMesa context and the CPU FXAA.
 //
 // Anti-aliasing:
 // - fxaa (default): FXAA on the CPU when the frame is finished
@@ -18,11 +20,11 @@
 
 #include "render/camera.hpp"
 #include "render/context_osmesa.hpp"
+#include "render/frame_draw.hpp"
 #include "render/image.hpp"
 #include "render/mechanism_view.hpp"
 #include "render/overlay.hpp"
 #include "render/postprocess.hpp"
-#include "render/scene_draw.hpp"
 #include "sim/render_settings.hpp"
 
 namespace loopsim::render {
@@ -61,21 +63,14 @@ class FrameRenderer {
   Image image() const;
   int width() const { return options_.width; }
   int height() const { return options_.height; }
-  const MechanismView& view() const { return view_; }
-  Camera& camera() { return camera_; }
+  const MechanismView& view() const { return draw_->view(); }
+  Camera& camera() { return draw_->camera(); }
 
  private:
-  void make_targets();
   FrameOptions options_;
   OsmesaContext ctx_;
-  MechanismView view_;
-  Camera camera_;
-  std::unique_ptr<SceneDraw> scene_;
-  std::unique_ptr<Overlay> overlay_;
-  GLuint fbo_ = 0, colour_rb_ = 0, depth_rb_ = 0;
-  bool overlay_drawn_ = false;
-  std::vector<PixelRect> no_panels_;
-  std::vector<DrawItem> items_, ghost_scratch_;
+  std::unique_ptr<FrameDraw> draw_;
+  std::vector<DrawItem> items_;
 };
 
 }  // namespace loopsim::render

@@ -61,6 +61,10 @@ PlotHistory::PlotHistory(const Scene& scene, const std::vector<PlotSettings>& se
   }
 }
 
+void PlotHistory::set_window(double seconds) {
+  for (Plot& p : plots_) p.settings.window = seconds;
+}
+
 void PlotHistory::clear() {
   for (Plot& p : plots_) {
     p.t.clear();

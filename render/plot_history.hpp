@@ -36,6 +36,7 @@ class PlotHistory {
   PlotHistory(const Scene& scene, const std::vector<PlotSettings>& plots, bool with_ode = false);
   void record(const Snapshot& s, const Snapshot* ode = nullptr);
   void clear();
+  void set_window(double seconds);  // every plot's visible time span
   const std::vector<Plot>& plots() const { return plots_; }
 
  private:

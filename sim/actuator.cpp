@@ -16,6 +16,7 @@ double ActuatorLaw::effort(int i, double t, double q, double qd) const {
   switch (kind) {
     case Kind::None: return 0.0;
     case Kind::Pd: return kp * (reference(i, t) - q) - kd * qd;
+    case Kind::Constant: return constant[i];
     case Kind::Csv: {
       // last row with csv_t <= t (binary search; small tolerance for round-off in t_k)
       size_t lo = 0, hi = csv_t.size();

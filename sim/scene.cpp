@@ -112,6 +112,9 @@ ActuatorLaw read_actuator(JsonObject o, int n, const std::string& scene_dir, boo
       }
     }
     ref.finish();
+  } else if (law == "constant") {
+    a.kind = ActuatorLaw::Kind::Constant;
+    a.constant = o.numbers("effort", n);
   } else if (law == "csv") {
     a.kind = ActuatorLaw::Kind::Csv;
     std::filesystem::path p = o.string("file");
@@ -123,7 +126,7 @@ ActuatorLaw read_actuator(JsonObject o, int n, const std::string& scene_dir, boo
       o.fail("file", e.what());  // names the scene's field and then the file's line
     }
   } else {
-    o.fail("law", "unknown actuator law '" + law + "' (none, pd, csv)");
+    o.fail("law", "unknown actuator law '" + law + "' (none, pd, constant, csv)");
   }
   o.finish();
   return a;

@@ -29,6 +29,10 @@ json actuator_json(const Scene& s) {
   json j;
   switch (a.kind) {
     case ActuatorLaw::Kind::None: j["law"] = "none"; return j;
+    case ActuatorLaw::Kind::Constant:
+      j["law"] = "constant";
+      j["effort"] = a.constant;
+      break;
     case ActuatorLaw::Kind::Csv:
       j["law"] = "csv";
       j["file"] = std::filesystem::absolute(a.csv_file).lexically_normal().string();

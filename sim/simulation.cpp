@@ -16,6 +16,7 @@ class SimulationN final : public Simulation {
   void observe(Snapshot& s) override { sim_.observe(s); }
   long fallbacks() const override { return sim_.fallbacks(); }
   void set_platform_wrench(const PlatformWrench& w) override { sim_.set_platform_wrench(w); }
+  void set_actuator_law(const ActuatorLaw& law) override { sim_.set_actuator_law(law); }
   long partition_switches() const override { return sim_.partition_switches(); }
   long evaluations() const override { return const_cast<Simulator<N>&>(sim_).data().evaluations; }
   Warnings warnings() const override {

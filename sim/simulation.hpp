@@ -32,6 +32,8 @@ class Simulation {
   virtual long fallbacks() const = 0;     // ICTM evaluations done by HOCM
   // An external wrench on the platform from the next step on (platform_wrench.hpp).
   virtual void set_platform_wrench(const PlatformWrench& w) = 0;
+  // A new actuator law from the next control instant on (Simulator::set_actuator_law).
+  virtual void set_actuator_law(const ActuatorLaw& law) = 0;
   virtual long evaluations() const = 0;   // forward-dynamics evaluations so far
   virtual long partition_switches() const = 0;  // changes of the independent joints (partition.hpp)
   // The checks of simulator.hpp that warned instead of stopping.

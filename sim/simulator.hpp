@@ -85,6 +85,18 @@ class Simulator {
   // next step on; its work is counted in work() with the actuators'.
   void set_platform_wrench(const PlatformWrench& w) { wrench_ = w; }
   const PlatformWrench& platform_wrench() const { return wrench_; }
+  // A new actuator law (loopsim view's tuning), read from the next control
+  // instant on: at a control instant itself (t = 0, or paused after a period)
+  // the effort held from now is the new law's, as if the scene had it from the
+  // start; between instants the held effort stays until the next one. The
+  // control period stays the scene's (the grid of instants does not move).
+  void set_actuator_law(const ActuatorLaw& law) {
+    const double period = scene_.actuator.period;
+    scene_.actuator = law;
+    scene_.actuator.period = period;
+    steps_per_control_ = law.kind == ActuatorLaw::Kind::None ? 1 : std::lround(period / scene_.solver.dt);
+    if (steps_ % steps_per_control_ == 0) update_control();
+  }
 
   // Sets the state (phi consistent with closure, actuated rates); for tests.
   void set_state(const PhiVector<N>& phi, const JointVector<N>& qd_a) { phi_ = phi; qd_ = qd_a; }

@@ -1,0 +1,100 @@
+// loopsim-view: the interactive window of `loopsim view SCENE` (viewer.hpp).
+// A second executable because it draws through libGL where loopsim draws
+// through OSMesa (CMakeLists.txt says why one process cannot link both).
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "app/cli.hpp"
+#include "app/view/viewer.hpp"
+#include "sim/error.hpp"
+
+namespace {
+
+const char* kHelp =
+    "usage: loopsim view SCENE [options]\n"
+    "\n"
+    "Opens a window that runs SCENE in real time (needs a display; without one use\n"
+    "loopsim render). The scene, the joint key and the plots are drawn by the code of\n"
+    "loopsim render; a panel tunes the controller live and the solver with a restart.\n"
+    "\n"
+    "options:\n"
+    "  --method ictm|hocm|pcdm   --integrator ...   --dt SECONDS   --tol X\n"
+    "  --projection on|off   --independent adaptive|actuated   --on-defect stop|warn|ignore\n"
+    "  --size WxH                window size (default 1280x720)\n"
+    "  --camera AZ,EL,DIST[,TX,TY,TZ]  start camera (default: the scene's render camera)\n"
+    "  --paused                  start paused\n"
+    "  --speed X                 simulated seconds per wall second, 1/16 .. 16 (default 1)\n"
+    "  --aa none|msaa4           anti-aliasing (default none: msaa4 costs ~2.5x per frame here)\n"
+    "  --fps-cap N               frames per second at most (default 60; 0: no cap)\n"
+    "  --out DIR                 screenshots, saved scenes, recordings (default .)\n"
+    "  --csv FILE                one trajectory row per step, the simulate format\n"
+    "  --no-panel                start with the panel hidden (tab shows it)\n"
+    "  --script FILE.json        replay timed UI actions (README, \"Interactive viewer\")\n"
+    "\n"
+    "keys: space pause/resume, right one control period (paused), backspace reset,\n"
+    "[ ] slower/faster, r reset view, f follow the platform, tab panel, p screenshot,\n"
+    "v record, ctrl+s save scene, ctrl+q quit. Mouse: left drag orbit, right or middle\n"
+    "drag pan, wheel zoom, ctrl + left drag on the platform pulls it with a spring.\n"
+    "Exit codes: 0 closed, 2 bad input or no display, 130 interrupted.\n"
+    "\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace loopsim;
+  try {
+    cli::Args args(argc, argv, 1);
+    if (args.help()) {
+      std::fputs(kHelp, stdout);
+      std::fputs(cli::kOdeHelp, stdout);
+      return 0;
+    }
+    view::ViewOptions o;
+    std::string v;
+    if (args.value("--size", v)) cli::parse_size(v, o.width, o.height);
+    if (args.value("--camera", v)) {
+      cli::parse_camera(v, o.camera);
+      o.camera_given = true;
+    }
+    o.paused = args.flag("--paused");
+    if (args.value("--speed", v)) {
+      o.speed = cli::parse_double("--speed", v);
+      if (!(o.speed >= 1.0 / 16 && o.speed <= 16)) throw InputError("--speed: must lie in 1/16 .. 16, got '" + v + "'");
+    }
+    if (args.value("--aa", v)) {
+      if (v != "none" && v != "msaa4") throw InputError("--aa: expected none or msaa4 in the window, got '" + v + "'");
+      o.msaa4 = v == "msaa4";
+    }
+    if (args.value("--fps-cap", v)) {
+      o.fps_cap = cli::parse_double("--fps-cap", v);
+      if (!(o.fps_cap >= 0 && o.fps_cap <= 1000)) throw InputError("--fps-cap: must lie in 0..1000, got '" + v + "'");
+    }
+    args.value("--out", o.out_dir);
+    args.value("--csv", o.csv);
+    args.value("--script", o.script);
+    o.panel = !args.flag("--no-panel");
+    o.solver = cli::read_solver_flags(args);
+    o.ode = cli::read_ode_flags(args);
+    const std::vector<std::string> pos = args.positional();
+    if (pos.size() != 1) throw InputError("view: expected one SCENE file (see loopsim view --help)");
+    o.scene_file = pos[0];
+    view::Viewer viewer(o);
+    return viewer.run();
+  } catch (const render::NoDisplay& e) {
+    std::fprintf(stderr, "loopsim view: %s; for frames without a display use loopsim render SCENE --out DIR\n", e.what());
+    return 2;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "loopsim: error: %s\n", cli::one_line(e.what()).c_str());
+    return 2;
+  } catch (const SimulationError& e) {
+    std::fprintf(stderr, "loopsim: simulation stopped: %s\n", cli::one_line(e.what()).c_str());
+    return 3;
+  } catch (const WriteError& e) {
+    std::fprintf(stderr, "loopsim: error: %s\n", cli::one_line(e.what()).c_str());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "loopsim: internal error: %s\n", cli::one_line(e.what()).c_str());
+    return 1;
+  }
+}

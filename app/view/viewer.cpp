@@ -1,0 +1,616 @@
+#include "app/view/viewer.hpp"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "app/interrupt.hpp"
+#include "app/view/view_panel.hpp"
+#include "render/image.hpp"
+#include "render/postprocess.hpp"
+#include "sim/error.hpp"
+#include "sim/scene_writer.hpp"
+
+namespace loopsim::view {
+namespace {
+
+constexpr double kStepBudget = 0.040;  // wall seconds of stepping per frame at most
+
+Viewer* self(GLFWwindow* w) { return static_cast<Viewer*>(glfwGetWindowUserPointer(w)); }
+
+std::string format_dt(double dt) {
+  char buf[32];
+  if (dt >= 1e-3) std::snprintf(buf, sizeof buf, "%g ms", dt * 1e3);
+  else std::snprintf(buf, sizeof buf, "%g us", dt * 1e6);
+  return buf;
+}
+
+double total_mass(const MechanismDesc& m) {
+  double s = m.platform.mass;
+  for (const ChainDesc& c : m.chains)
+    for (const BodyDesc& b : c.bodies) s += b.mass;
+  return s;
+}
+
+std::string join(const std::string& dir, const std::string& name) {
+  return name.empty() || name[0] == '/' ? name : dir + "/" + name;
+}
+
+}  // namespace
+
+Viewer::Viewer(const ViewOptions& o) : opt_(o) {
+  loaded_ = load_scene(o.scene_file);
+  cli::apply_solver_flags(o.solver, loaded_);
+  cli::apply_ode_flags(o.ode, loaded_);
+  if (o.camera_given) {
+    loaded_.render.camera.azimuth_deg = o.camera.azimuth_deg;
+    loaded_.render.camera.elevation_deg = o.camera.elevation_deg;
+    loaded_.render.camera.distance = o.camera.distance;
+    if (o.camera.target) loaded_.render.camera.target = o.camera.target;
+  }
+  tuned = loaded_;
+  ode_on = o.ode.compare;
+  paused = o.paused;
+  speed = o.speed;
+  show_panel = o.panel;
+  if (!o.script.empty()) script_ = std::make_unique<Script>(o.script);
+  std::error_code ec;
+  std::filesystem::create_directories(opt_.out_dir, ec);
+  if (!std::filesystem::is_directory(opt_.out_dir)) throw InputError("--out: cannot create directory '" + opt_.out_dir + "'");
+  // the scene and the first state before the window: bad input is exit 2 without a flash of a window
+  sim_ = make_simulation(tuned);
+  window_ = std::make_unique<render::GlfwWindow>(o.width, o.height, "loopsim view - " + tuned.name, 0);
+  GLFWwindow* w = window_->handle();
+  glfwSetWindowUserPointer(w, this);
+  // ours first: ImGui's backend chains to them (and they skip what ImGui takes)
+  glfwSetKeyCallback(w, [](GLFWwindow* w, int key, int, int action, int mods) {
+    if (action != GLFW_RELEASE && !ImGui::GetIO().WantCaptureKeyboard) self(w)->key(key, mods);
+  });
+  glfwSetMouseButtonCallback(w, [](GLFWwindow* w, int button, int action, int mods) {
+    if (action == GLFW_PRESS && ImGui::GetIO().WantCaptureMouse) return;
+    const int b = button == GLFW_MOUSE_BUTTON_LEFT ? 0 : button == GLFW_MOUSE_BUTTON_RIGHT ? 1 : 2;
+    self(w)->mouse_button(b, action == GLFW_PRESS, mods);
+  });
+  glfwSetCursorPosCallback(w, [](GLFWwindow* w, double x, double y) { self(w)->cursor(x, y); });
+  glfwSetScrollCallback(w, [](GLFWwindow* w, double, double dy) {
+    if (!ImGui::GetIO().WantCaptureMouse) self(w)->scroll(dy);
+  });
+  IMGUI_CHECKVERSION();
+  ui_ = ImGui::CreateContext();
+  ImGui::SetCurrentContext(ui_);
+  ImGui::GetIO().IniFilename = nullptr;
+  ImGui::StyleColorsLight();
+  ImGui_ImplGlfw_InitForOpenGL(w, true);
+  ImGui_ImplOpenGL3_Init("#version 330 core");
+  wall0_ = std::chrono::steady_clock::now();
+  start();
+  home_camera_ = draw_->camera();
+}
+
+Viewer::~Viewer() {
+  if (writer_) {
+    try {
+      toggle_record("");
+    } catch (const std::exception&) {
+    }
+  }
+  window_->make_current();
+  ImGui::SetCurrentContext(ui_);
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext(ui_);
+  draw_.reset();
+}
+
+// A run from the scene's start with the tuned settings. Bad tuned settings
+// (a dt that does not divide the control period, ...) keep the old run and say why.
+void Viewer::start() {
+  std::unique_ptr<Simulation> sim;
+  std::unique_ptr<OdeComparison> ode;
+  try {
+    Scene s = tuned;
+    if (ode_on) (void)ode_step(s, "ode.dt");
+    sim = !sim_started_ && sim_ ? std::move(sim_) : make_simulation(s);
+    if (ode_on) ode = std::make_unique<OdeComparison>(*sim);
+  } catch (const std::exception& e) {
+    if (!sim_) throw;
+    message_ = std::string("restart refused: ") + e.what();
+    return;
+  }
+  sim_started_ = true;
+  ode_.reset();
+  sim_ = std::move(sim);
+  ode_ = std::move(ode);
+  running_ = sim_->scene();
+  running_ode_ = ode_on;
+  tuned.actuator = running_.actuator;  // offsets filled at assembly
+  stop_message_.clear();
+  message_.clear();
+  if (paused_by_stop_) paused = paused_by_stop_ = false;  // a start after a stop runs
+  window_->make_current();
+  render_settings_ = running_.render;
+  if (running_ode_) {
+    bool has = false;
+    for (const PlotSettings& p : render_settings_.plots) has |= p.quantity == PlotQuantity::Deviation;
+    if (!has) {
+      PlotSettings dev;
+      dev.quantity = PlotQuantity::Deviation;
+      dev.corner = PlotCorner::BottomRight;
+      dev.window = render_settings_.plots.empty() ? 5.0 : render_settings_.plots[0].window;
+      render_settings_.plots.push_back(dev);
+    }
+  }
+  if (!draw_started_) plot_window = render_settings_.plots.empty() ? 5.0 : render_settings_.plots[0].window;
+  for (PlotSettings& p : render_settings_.plots) p.window = plot_window;
+  int fw = opt_.width, fh = opt_.height;
+  window_->framebuffer_size(fw, fh);
+  const render::Camera cam = draw_ ? draw_->camera() : render::Camera{};
+  render::MechanismView probe(running_.mechanism);
+  draw_ = std::make_unique<render::FrameDraw>(running_.mechanism, render_settings_,
+                                              draw_started_ ? cam : render::make_camera(probe, running_.render.camera),
+                                              std::max(16, fw), std::max(16, fh), opt_.msaa4, true);
+  draw_started_ = true;
+  history_ = std::make_unique<render::PlotHistory>(sim_->scene(), render_settings_.plots, running_ode_);
+  spring_k_ = 100.0 * total_mass(running_.mechanism);
+  perturbing_ = false;
+  sim_->set_platform_wrench({});
+  if (!opt_.csv.empty()) {
+    csv_.reset();
+    csv_ = std::make_unique<TrajectoryCsv>(opt_.csv, sim_->dof(), sim_->body_names(), false);
+  }
+  sim_->observe(snap_);
+  if (ode_) ode_->world().observe(ode_snap_);
+  e0_ = snap_.energy - snap_.work;
+  history_->record(snap_, ode_ ? &ode_snap_ : nullptr);
+  overlay_.title = running_.name + "  -  " + running_.mechanism.name;
+  overlay_.plots = history_->plots().empty() ? nullptr : history_.get();
+  overlay_.ghost = running_ode_ ? "ODE world (ghost)" : "";
+  step_seconds_ = 0;
+  step_count_ = 0;
+  rtf_window_.clear();
+  re_anchor();
+}
+
+void Viewer::restart() { start(); }
+
+bool Viewer::restart_pending() const { return !restart_reason().empty(); }
+
+std::string Viewer::restart_reason() const {
+  const SolverSettings &a = tuned.solver, &b = running_.solver;
+  std::string r;
+  auto add = [&r](bool differs, const char* what) {
+    if (differs) r += (r.empty() ? "" : ", ") + std::string(what);
+  };
+  add(a.method != b.method, "method");
+  add(a.integrator != b.integrator, "integrator");
+  add(a.dt != b.dt, "dt");
+  add(a.projection != b.projection, "projection");
+  add(a.adaptive_partition != b.adaptive_partition, "independent coordinates");
+  add(tuned.gravity != running_.gravity, "gravity");
+  add(ode_on != running_ode_, "ODE world");
+  const OdeSettings &p = tuned.ode, &q = running_.ode;
+  add(running_ode_ && (p.stepper != q.stepper || p.erp != q.erp || p.cfm != q.cfm || p.dt != q.dt ||
+                       p.iterations != q.iterations), "ODE settings");
+  return r;
+}
+
+void Viewer::law_changed() {
+  if (stopped()) return;  // the next start takes the tuned law
+  try {
+    sim_->set_actuator_law(tuned.actuator);  // at a control instant the effort is the new law's at once
+  } catch (const SimulationError& e) {
+    on_stop(e.what());
+    return;
+  }
+  sim_->observe(snap_);  // the effort held from now
+  running_.actuator = sim_->scene().actuator;
+  // the ODE world runs its own copy of the law (drive "law"): it starts again
+  // beside the minimal model at the current state
+  if (ode_ && running_.ode.drive == OdeDrive::Law) {
+    ode_ = std::make_unique<OdeComparison>(*sim_);
+    message_ = "law changed: the ODE world starts again at the current state";
+  }
+}
+
+void Viewer::set_speed(double s) {
+  if (!(s >= 1.0 / 16 - 1e-12 && s <= 16 + 1e-12)) throw InputError("speed: must lie in 1/16 .. 16");
+  speed = s;
+  re_anchor();
+}
+
+void Viewer::reset_camera() {
+  draw_->camera() = home_camera_;
+  follow = false;
+}
+
+render::Camera& Viewer::camera() { return draw_->camera(); }
+
+double Viewer::view_clock() {
+  if (script_ && script_->frame_clock()) return static_cast<double>(frame_) / script_->fps();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
+}
+
+void Viewer::re_anchor() {
+  clock_anchor_ = view_clock();
+  sim_anchor_ = sim_->time();
+  rtf_window_.clear();
+}
+
+void Viewer::on_stop(const std::string& message) {
+  stop_message_ = message;
+  paused = true;
+  paused_by_stop_ = true;
+  std::fprintf(stderr, "loopsim view: simulation stopped: %s (the window stays open; backspace starts again)\n",
+               cli::one_line(message).c_str());
+}
+
+void Viewer::step_once() {
+  // a CSV row is written when its state is left: its effort column is then the
+  // effort held from it (a law changed at that instant included)
+  if (csv_) csv_->write(snap_);
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    sim_->step();
+  } catch (const SimulationError& e) {
+    on_stop(e.what());
+    return;
+  }
+  step_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ++step_count_;
+  if (ode_) ode_->follow();
+  sim_->observe(snap_);  // the plots and the CSV see every step
+  if (ode_ && ode_->aligned()) ode_->world().observe(ode_snap_);
+  history_->record(snap_, ode_ ? &ode_snap_ : nullptr);
+}
+
+void Viewer::step_one_period() {
+  if (stopped()) return;
+  const double period = running_.actuator.kind == ActuatorLaw::Kind::None ? running_.solver.dt : running_.actuator.period;
+  const long n = std::max(1L, std::lround(period / running_.solver.dt));
+  for (long i = 0; i < n && !stopped(); ++i) step_once();
+  re_anchor();
+}
+
+void Viewer::advance(double now) {
+  if (paused || stopped()) {
+    re_anchor();
+    return;
+  }
+  const double target = sim_anchor_ + speed * (now - clock_anchor_);
+  const double dt = running_.solver.dt;
+  const bool budget = !(script_ && script_->frame_clock());
+  const auto t0 = std::chrono::steady_clock::now();
+  while (sim_->time() < target - 0.5 * dt && !stopped()) {
+    step_once();
+    if (budget && std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > kStepBudget) {
+      behind_until_ = now + 1.0;
+      clock_anchor_ = now;
+      sim_anchor_ = sim_->time();
+      break;
+    }
+  }
+  rtf_window_.emplace_back(now, sim_->time());
+  while (rtf_window_.size() > 2 && now - rtf_window_.front().first > 1.0) rtf_window_.pop_front();
+}
+
+// The spring of a ctrl-drag: f = k (cursor point - grabbed point), held over the frame's steps.
+void Viewer::update_perturbation() {
+  if (!perturbing_) return;
+  const BodyState& p = snap_.bodies[0];
+  const Eigen::Vector3d com = running_.mechanism.platform.com;
+  const Eigen::Vector3d world = p.x + p.q * (anchor_body_ - com);
+  Eigen::Vector3d f = spring_k_ * (grab_target_ - world);
+  if (draw_->view().planar()) f.z() = 0;
+  PlatformWrench w;
+  w.force = f;
+  w.point = anchor_body_;
+  sim_->set_platform_wrench(w);
+}
+
+Eigen::Vector3d Viewer::ray_dir(double x, double y) const {
+  int ww = opt_.width, wh = opt_.height;
+  glfwGetWindowSize(window_->handle(), &ww, &wh);
+  const render::Camera& c = draw_->camera();
+  const Eigen::Matrix4d vp = (c.projection(double(ww) / std::max(1, wh)) * c.view()).cast<double>();
+  const Eigen::Vector4d ndc(2 * x / ww - 1, 1 - 2 * y / wh, 1, 1);
+  Eigen::Vector4d p = vp.inverse() * ndc;
+  return (p.head<3>() / p.w() - c.eye()).normalized();
+}
+
+Eigen::Vector2d Viewer::project(const Eigen::Vector3d& p) const {
+  int ww = opt_.width, wh = opt_.height;
+  glfwGetWindowSize(window_->handle(), &ww, &wh);
+  const render::Camera& c = draw_->camera();
+  const Eigen::Vector4d q =
+      (c.projection(double(ww) / std::max(1, wh)) * c.view()).cast<double>() * Eigen::Vector4d(p.x(), p.y(), p.z(), 1);
+  return {0.5 * (q.x() / q.w() + 1) * ww, 0.5 * (1 - q.y() / q.w()) * wh};
+}
+
+void Viewer::key(int k, int mods) {
+  const bool ctrl = mods & GLFW_MOD_CONTROL;
+  if (k == GLFW_KEY_SPACE) {
+    if (!stopped()) paused = !paused;
+    re_anchor();
+  } else if (k == GLFW_KEY_RIGHT) {
+    if (paused) step_one_period();
+  } else if (k == GLFW_KEY_BACKSPACE) {
+    restart();
+  } else if (k == GLFW_KEY_LEFT_BRACKET) {
+    set_speed(std::max(1.0 / 16, speed / 2));
+  } else if (k == GLFW_KEY_RIGHT_BRACKET) {
+    set_speed(std::min(16.0, speed * 2));
+  } else if (k == GLFW_KEY_R && !ctrl) {
+    reset_camera();
+  } else if (k == GLFW_KEY_F) {
+    follow = !follow;
+  } else if (k == GLFW_KEY_TAB) {
+    show_panel = !show_panel;
+  } else if (k == GLFW_KEY_P) {
+    screenshot("");
+  } else if (k == GLFW_KEY_V) {
+    toggle_record("");
+  } else if (k == GLFW_KEY_S && ctrl) {
+    save_scene("");
+  } else if (k == GLFW_KEY_Q && ctrl) {
+    quit();
+  }
+}
+
+void Viewer::mouse_button(int button, bool press, int mods) {
+  if (!press) {
+    if (perturbing_) sim_->set_platform_wrench({});
+    perturbing_ = false;
+    drag_button_ = -1;
+    return;
+  }
+  drag_button_ = button;
+  if (button != 0 || !(mods & GLFW_MOD_CONTROL)) return;
+  // ctrl + left: grab the platform where the ray meets its plane, within its extent
+  const render::Camera& c = draw_->camera();
+  const Eigen::Vector3d e = c.eye(), d = ray_dir(mouse_x_, mouse_y_);
+  const BodyState& p = snap_.bodies[0];
+  const Eigen::Vector3d n = p.q * Eigen::Vector3d::UnitZ();
+  double reach = 0.05;
+  for (const Eigen::Vector3d& end : snap_.chain_ends) reach = std::max(reach, 1.25 * (end - p.x).norm());
+  const double dn = d.dot(n);
+  const double t = std::abs(dn) > 1e-6 ? (p.x - e).dot(n) / dn : (p.x - e).dot(d);
+  const Eigen::Vector3d hit = e + t * d;
+  if (t <= 0 || (hit - p.x).norm() > reach) return;
+  anchor_body_ = p.q.conjugate() * (hit - p.x) + running_.mechanism.platform.com;
+  const Eigen::Vector3d forward = (c.target - e).normalized();
+  grab_depth_ = (hit - e).dot(forward);
+  grab_target_ = hit;
+  perturbing_ = true;
+  drag_button_ = -1;  // not a camera drag
+}
+
+void Viewer::cursor(double x, double y) {
+  const double dx = x - mouse_x_, dy = y - mouse_y_;
+  mouse_x_ = x;
+  mouse_y_ = y;
+  render::Camera& c = draw_->camera();
+  if (perturbing_) {
+    const Eigen::Vector3d e = c.eye(), d = ray_dir(x, y), forward = (c.target - e).normalized();
+    grab_target_ = e + d * (grab_depth_ / std::max(1e-6, d.dot(forward)));
+  } else if (drag_button_ == 0) {  // orbit
+    c.azimuth_deg -= 0.3 * dx;
+    c.elevation_deg = std::clamp(c.elevation_deg + 0.3 * dy, -89.0, 89.0);
+  } else if (drag_button_ == 1 || drag_button_ == 2) {  // pan in the view plane
+    const Eigen::Vector3d forward = (c.target - c.eye()).normalized();
+    const Eigen::Vector3d right = forward.cross(c.up()).normalized(), up = right.cross(forward);
+    const double k = 2.0 * c.distance * std::tan(0.5 * c.fov_deg * M_PI / 180) / std::max(1, opt_.height);
+    c.target += k * (-dx * right + dy * up);
+    follow = false;
+  }
+}
+
+void Viewer::scroll(double dy) { draw_->camera().distance *= std::pow(0.9, dy); }
+
+void Viewer::save_scene(const std::string& path) {
+  const std::string p = path.empty() ? join(opt_.out_dir, running_.name + "_tuned_" + std::to_string(save_count_++) + ".json") : path;
+  Scene s = tuned;
+  s.render.camera.target = draw_->camera().target;
+  s.render.camera.distance = draw_->camera().distance;
+  s.render.camera.azimuth_deg = draw_->camera().azimuth_deg;
+  s.render.camera.elevation_deg = draw_->camera().elevation_deg;
+  try {
+    loopsim::save_scene(s, p);
+    message_ = "saved " + p + (restart_pending() ? " (with the settings that wait for a restart)" : "");
+  } catch (const std::exception& e) {
+    message_ = std::string("save failed: ") + e.what();
+  }
+  std::fprintf(stderr, "loopsim view: %s\n", message_.c_str());
+}
+
+void Viewer::screenshot(const std::string& path) {
+  pending_shots_.push_back(path.empty() ? join(opt_.out_dir, running_.name + "_screenshot_" + std::to_string(shot_count_++) + ".png") : path);
+}
+
+void Viewer::toggle_record(const std::string& dir) {
+  if (writer_) {
+    std::string what = "recorded " + std::to_string(record_frames_) + " frames into " + record_dir_;
+    try {
+      writer_->finish();
+      if (video_) {
+        video_->finish();
+        what += " and " + record_dir_ + ".mp4";
+      }
+    } catch (const std::exception& e) {
+      what = std::string("recording failed: ") + e.what();
+    }
+    writer_.reset();
+    video_.reset();
+    message_ = what;
+    std::fprintf(stderr, "loopsim view: %s\n", what.c_str());
+    return;
+  }
+  record_dir_ = dir.empty() ? join(opt_.out_dir, running_.name + "_record_" + std::to_string(record_count_++)) : dir;
+  std::error_code ec;
+  std::filesystem::create_directories(record_dir_, ec);
+  if (!std::filesystem::is_directory(record_dir_)) {
+    message_ = "cannot record: cannot create " + record_dir_;
+    return;
+  }
+  const std::string ffmpeg = render::find_ffmpeg();
+  if (!ffmpeg.empty())
+    video_ = std::make_unique<render::VideoPipe>(ffmpeg, record_dir_ + ".mp4", draw_->width(), draw_->height(),
+                                                 opt_.fps_cap > 0 ? opt_.fps_cap : 60.0, record_dir_ + "/ffmpeg.log");
+  const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  writer_ = std::make_unique<render::FrameWriter>(record_dir_, video_.get(), threads, 2 * threads + 2);
+  record_frames_ = 0;
+  message_ = "recording into " + record_dir_ + (ffmpeg.empty() ? " (no ffmpeg on PATH: PNG only)" : "");
+}
+
+void Viewer::write_state(const std::string& path) { pending_dumps_.push_back(path); }
+
+// After the frame's steps, like a screenshot: the state the frame shows.
+void Viewer::dump_state(const std::string& path) {
+  std::ofstream f(path);
+  char buf[1024];
+  const Eigen::Vector3d& x = snap_.bodies[0].x;
+  std::snprintf(buf, sizeof buf,
+                "{\"t\": %.17g, \"steps\": %ld, \"paused\": %s, \"energy\": %.17g, \"e0\": %.17g, \"work\": %.17g, "
+                "\"platform\": [%.17g, %.17g, %.17g], \"wrench_force\": %.17g, \"speed\": %.17g, \"stopped\": %s}\n",
+                snap_.t, sim_->steps(), paused ? "true" : "false", snap_.energy, e0_, snap_.work, x.x(), x.y(), x.z(),
+                perturbing_ ? (spring_k_ * (grab_target_ - (x + snap_.bodies[0].q * (anchor_body_ - running_.mechanism.platform.com)))).norm() : 0.0,
+                speed, stopped() ? "true" : "false");
+  f << buf;
+  if (!f) message_ = "cannot write " + path;
+}
+
+void Viewer::draw_frame() {
+  int fw, fh;
+  window_->framebuffer_size(fw, fh);
+  if (fw < 16 || fh < 16) return;  // minimised
+  draw_->resize(fw, fh);
+  if (follow) draw_->camera().target = snap_.bodies[0].x;
+  history_->set_window(plot_window);
+  draw_->build(snap_, ode_ ? &ode_snap_ : nullptr, items_);
+  if (perturbing_) {  // the spring, from the grabbed point to the cursor
+    const BodyState& p = snap_.bodies[0];
+    const Eigen::Vector3d a = p.x + p.q * (anchor_body_ - running_.mechanism.platform.com);
+    const double r = 0.004 * draw_->camera().distance;
+    items_.push_back({render::Shape::Cylinder, render::Material::Actuated, render::cylinder_between(a, grab_target_, r)});
+    items_.push_back({render::Shape::Sphere, render::Material::Actuated, render::cylinder_between(grab_target_ - Eigen::Vector3d(0, 0, 2.5 * r), grab_target_ + Eigen::Vector3d(0, 0, 2.5 * r), 2.5 * r)});
+  }
+  char status[256];
+  int len = std::snprintf(status, sizeof status, "t = %.3f s   %s / %s   dt = %s   %.0f ns/step   x%.3g", snap_.t,
+                          method_name(running_.solver.method), integrator_name(running_.solver.integrator),
+                          format_dt(running_.solver.dt).c_str(), stats_.ns_per_step, speed);
+  if (paused && !stopped() && len > 0 && len < int(sizeof status)) std::snprintf(status + len, sizeof status - len, "   paused");
+  if (stopped() && len > 0 && len < int(sizeof status)) std::snprintf(status + len, sizeof status - len, "   STOPPED");
+  overlay_.status = status;
+  draw_->draw(items_, &overlay_, 0);
+}
+
+void Viewer::after_draw() {
+  const int w = draw_->width(), h = draw_->height();
+  for (const std::string& p : pending_dumps_) dump_state(p);
+  pending_dumps_.clear();
+  if (pending_shots_.empty() && !writer_) return;
+  std::vector<std::uint8_t> rgba(static_cast<size_t>(w) * h * 4);
+  window_->read_back(rgba.data(), w, h);
+  for (const std::string& p : pending_shots_) {
+    render::Image im;
+    im.width = w;
+    im.height = h;
+    im.rgb.resize(static_cast<size_t>(w) * h * 3);
+    render::finish_frame(rgba.data(), w, h, false, {}, im.rgb.data());
+    try {
+      render::write_png(p, im);
+      message_ = "screenshot " + p;
+    } catch (const std::exception& e) {
+      message_ = std::string("screenshot failed: ") + e.what();
+    }
+    std::fprintf(stderr, "loopsim view: %s\n", message_.c_str());
+  }
+  pending_shots_.clear();
+  if (writer_) {
+    std::shared_ptr<render::Frame> f = pool_.acquire(w, h);
+    f->index = record_frames_++;
+    f->fxaa = false;
+    std::memcpy(f->rgba.data(), rgba.data(), f->rgba.size());
+    try {
+      writer_->push(std::move(f));
+    } catch (const std::exception& e) {
+      message_ = std::string("recording failed: ") + e.what();
+      writer_.reset();
+      video_.reset();
+    }
+  }
+}
+
+int Viewer::run() {
+  InterruptGuard signals;
+  auto last_frame = std::chrono::steady_clock::now();
+  double fps_t0 = view_clock();
+  long fps_frames = 0;
+  while (!quit_ && !window_->should_close() && !g_interrupted) {
+    ImGui::SetCurrentContext(ui_);
+    glfwPollEvents();
+    const double now = view_clock();
+    if (script_) {
+      script_->play(*this, now);
+      if (quit_) break;
+    }
+    update_perturbation();
+    advance(now);
+    // live numbers
+    stats_.ns_per_step = step_count_ > 0 ? 1e9 * step_seconds_ / step_count_ : 0;
+    if (rtf_window_.size() >= 2) {
+      const auto &a = rtf_window_.front(), &b = rtf_window_.back();
+      stats_.rtf = b.first > a.first ? (b.second - a.second) / (b.first - a.first) : 0;
+    }
+    stats_.behind = now < behind_until_;
+    if (now - rcond_time_ > 0.25 || now < rcond_time_) {  // what inspect prints, at the current state
+      const ConditionReport r = sim_->conditioning();
+      stats_.rcond_mech = running_.solver.method == Method::Ictm ? r.rcond_G_ua : r.rcond_A;
+      stats_.rcond_chain = r.rcond_chain.empty() ? 0 : *std::min_element(r.rcond_chain.begin(), r.rcond_chain.end());
+      rcond_time_ = now;
+    }
+    stats_.fallbacks = sim_->fallbacks();
+    stats_.switches = sim_->partition_switches();
+    ++fps_frames;
+    if (now - fps_t0 >= 0.5) {
+      stats_.fps = fps_frames / (now - fps_t0);
+      fps_t0 = now;
+      fps_frames = 0;
+    }
+    window_->make_current();
+    ImGui::SetCurrentContext(ui_);
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    if (show_panel) draw_panel(*this);
+    ImGui::Render();
+    draw_frame();
+    ImGui::SetCurrentContext(ui_);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    after_draw();
+    window_->swap();
+    ++frame_;
+    // at most fps_cap frames per second (a script's frame clock runs as fast as it draws)
+    if (opt_.fps_cap > 0 && !(script_ && script_->frame_clock())) {
+      const auto next = last_frame + std::chrono::duration<double>(1.0 / opt_.fps_cap);
+      std::this_thread::sleep_until(next);
+    }
+    last_frame = std::chrono::steady_clock::now();
+  }
+  if (csv_) {
+    csv_->write(snap_);  // the last state
+    csv_->close();
+  }
+  return g_interrupted ? 130 : 0;
+}
+
+}  // namespace loopsim::view

@@ -1,0 +1,66 @@
+// The drawing of one frame, shared by every front end (render's OSMesa buffer,
+// view's window): the mechanism's items (mechanism_view.hpp), the scene
+// (scene_draw.hpp), an optional ghost and the overlay, into the framebuffer
+// that is bound when draw() is called. Holds GL objects of the context that is
+// current at construction; only the context differs between front ends.
+//
+// Anti-aliasing here is true multisampling only (msaa4: a 4x multisampled
+// framebuffer resolved by a blit into the target); FXAA is a CPU pass on the
+// finished pixels (postprocess.hpp) that the front end applies.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "render/camera.hpp"
+#include "render/gl.hpp"
+#include "render/mechanism_view.hpp"
+#include "render/overlay.hpp"
+#include "render/postprocess.hpp"
+#include "render/scene_draw.hpp"
+#include "sim/render_settings.hpp"
+
+namespace loopsim::render {
+
+class FrameDraw {
+ public:
+  FrameDraw(const MechanismDesc& mechanism, const RenderSettings& settings, const Camera& camera, int width,
+            int height, bool msaa4, bool overlay, OverlayFont font = OverlayFont::Auto);
+  ~FrameDraw();
+  FrameDraw(const FrameDraw&) = delete;
+  FrameDraw& operator=(const FrameDraw&) = delete;
+
+  // A new frame size (a resized window): the overlay is laid out anew.
+  void resize(int width, int height);
+  // The items of snapshot `s` (and of the ghost, translucent) into `items`.
+  void build(const Snapshot& s, const Snapshot* ghost, std::vector<DrawItem>& items);
+  // Draws `items` and the overlay into framebuffer `target` (0: the context's own).
+  void draw(const std::vector<DrawItem>& items, const OverlayFrame* overlay, GLuint target = 0);
+  // The panels the last draw() covered with the overlay (kept out of FXAA).
+  const std::vector<PixelRect>& overlay_panels() const;
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  bool msaa4() const { return msaa4_; }
+  const MechanismView& view() const { return view_; }
+  Camera& camera() { return camera_; }
+  const Camera& camera() const { return camera_; }
+
+ private:
+  void make_targets();
+  void free_targets();
+  int width_, height_;
+  bool msaa4_, with_overlay_;
+  OverlayFont font_;
+  RenderSettings settings_;
+  MechanismView view_;
+  Camera camera_;
+  std::unique_ptr<SceneDraw> scene_;
+  std::unique_ptr<Overlay> overlay_;
+  GLuint fbo_ = 0, colour_rb_ = 0, depth_rb_ = 0;
+  bool overlay_drawn_ = false;
+  std::vector<PixelRect> no_panels_;
+  std::vector<DrawItem> ghost_scratch_;
+};
+
+}  // namespace loopsim::render

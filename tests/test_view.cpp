@@ -1,0 +1,294 @@
+// loopsim view under a virtual display: an Xvfb started here (-displayfd: a
+// free display number, no race with other tests), scripted sessions
+// (--script, the "frames" clock: the same run on any machine), and what they
+// must show: the window draws what render draws, pause and step, live tuning
+// equals simulate with the tuned scene, the perturbation's work is in the
+// energy balance, save -> simulate reproduces the window's run, a stop keeps
+// the window, and no display is exit 2.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "render/image.hpp"
+#include "run_loopsim.hpp"
+
+namespace loopsim::test {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const int kNoShaderCache = setenv("MESA_SHADER_CACHE_DISABLE", "true", 0);
+
+// the golden tolerance of tests/test_render_golden.cpp
+constexpr int kThreshold = 24, kFineThreshold = 6;
+constexpr double kMaxFraction = 2e-4, kMaxFineFraction = 2e-3;
+
+class Xvfb : public ::testing::Environment {
+ public:
+  void SetUp() override {
+    int fd[2];
+    ASSERT_EQ(pipe(fd), 0);
+    pid_ = fork();
+    if (pid_ == 0) {
+      close(fd[0]);
+      const std::string out = std::to_string(fd[1]);
+      execlp("Xvfb", "Xvfb", "-displayfd", out.c_str(), "-screen", "0", "1280x720x24", "-nolisten", "tcp", nullptr);
+      _exit(127);
+    }
+    close(fd[1]);
+    std::string number;
+    char c;
+    while (read(fd[0], &c, 1) == 1 && c != '\n') number += c;
+    close(fd[0]);
+    ASSERT_FALSE(number.empty()) << "Xvfb did not start (Debian package xvfb; scripts/deps.sh installs it)";
+    setenv("DISPLAY", (":" + number).c_str(), 1);
+  }
+  void TearDown() override {
+    if (pid_ > 0) {
+      kill(pid_, SIGTERM);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+const auto* kXvfb = ::testing::AddGlobalTestEnvironment(new Xvfb);
+
+json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  EXPECT_TRUE(in.good()) << p;
+  return json::parse(in);
+}
+
+void write_json(const fs::path& p, const json& j) { std::ofstream(p) << j.dump(2); }
+
+// The reference scene with the status box off (its text names the frame and
+// the step time, which differ between the two front ends by design).
+fs::path scene_copy(const fs::path& dir, const std::string& name, const std::function<void(json&)>& edit = {},
+                    const std::string& as = "") {
+  json j = read_json(fs::path(LOOPSIM_ASSETS) / "scenes" / (name + ".json"));
+  if (j.contains("mechanism") && j["mechanism"].is_string()) {
+    const fs::path m = j["mechanism"].get<std::string>();
+    if (m.is_relative()) j["mechanism"] = (fs::path(LOOPSIM_ASSETS) / "scenes" / m).lexically_normal().string();
+  }
+  if (edit) edit(j);
+  const fs::path p = dir / ((as.empty() ? name : as) + ".json");
+  write_json(p, j);
+  return p;
+}
+
+RunResult view(const fs::path& dir, const fs::path& scene, const json& actions, std::vector<std::string> extra = {}) {
+  const json script = {{"clock", "frames"}, {"fps", 60}, {"actions", actions}};
+  write_json(dir / "script.json", script);
+  std::vector<std::string> args{"view", scene.string(), "--script", (dir / "script.json").string(), "--out", dir.string()};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return run_loopsim(args, dir);
+}
+
+std::vector<std::string> lines(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<std::string> out;
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+TEST(View, NoDisplayIsExitTwoWithTheMessage) {
+  ScratchDir d("view_nodisplay");
+  const RunResult r = run_loopsim({"view", (fs::path(LOOPSIM_ASSETS) / "scenes/stewart-track.json").string()}, d.path(),
+                                  nullptr, [] {
+                                    unsetenv("DISPLAY");
+                                    unsetenv("WAYLAND_DISPLAY");
+                                  });
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("no display"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("loopsim render"), std::string::npos) << r.err;
+  if (!HasFailure()) d.remove();
+}
+
+TEST(View, BadScriptAndSceneAreExitTwoNamingTheField) {
+  ScratchDir d("view_bad");
+  const fs::path scene = scene_copy(d.path(), "stewart-track");
+  RunResult r = view(d.path(), scene, json::array({{{"at", 0}, {"set", "kq"}, {"value", 1}}}));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("actions[0]"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("kq"), std::string::npos) << r.err;
+  r = view(d.path(), scene, json::array({{{"at", 0}, {"set", "kp"}, {"value", -5}}, {{"at", 1}, {"quit", true}}}));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("'kp'"), std::string::npos) << r.err;
+  r = run_loopsim({"view", scene.string(), "--speed", "40"}, d.path());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--speed"), std::string::npos) << r.err;
+  if (!HasFailure()) d.remove();
+}
+
+// The window's frame at t = 1 s against render's frame 60 at 60 fps: the same
+// drawing code in a GLX window and in OSMesa, within the golden tolerance.
+TEST(View, ScreenshotMatchesTheRenderFrameOfTheSameState) {
+  ScratchDir d("view_shot");
+  const fs::path scene = scene_copy(d.path(), "stewart-track", [](json& j) { j["render"]["info"] = false; });
+  const RunResult v = view(d.path(), scene,
+                           json::array({{{"at", 0}, {"set", "panel"}, {"value", false}},
+                                        {{"at", 1.0}, {"screenshot", "window.png"}},
+                                        {{"at", 1.05}, {"quit", true}}}));
+  ASSERT_EQ(v.code, 0) << v.err;
+  const RunResult r = run_loopsim({"render", scene.string(), "--out", (d.path() / "frames").string(), "--duration",
+                                   "1.0", "--fps", "60", "--aa", "none"},
+                                  d.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const render::Image window = render::read_png((d.path() / "window.png").string());
+  const render::Image frame = render::read_png((d.path() / "frames/frame_00060.png").string());
+  const render::ImageDiff coarse = render::compare_images(frame, window, kThreshold);
+  const render::ImageDiff fine = render::compare_images(frame, window, kFineThreshold);
+  ASSERT_TRUE(coarse.same_size) << window.width << "x" << window.height;
+  EXPECT_LE(coarse.fraction, kMaxFraction) << coarse.differing << " pixels differ by more than " << kThreshold;
+  EXPECT_LE(fine.fraction, kMaxFineFraction) << fine.differing << " pixels differ by more than " << kFineThreshold;
+  // and the comparison sees a different state: the frame 0.1 s earlier differs
+  const render::Image early = render::read_png((d.path() / "frames/frame_00054.png").string());
+  EXPECT_GT(render::compare_images(early, window, kThreshold).fraction, 10 * kMaxFraction);
+  if (!HasFailure()) d.remove();
+}
+
+TEST(View, PauseStopsTimeAndStepAdvancesOneControlPeriod) {
+  ScratchDir d("view_pause");
+  const fs::path scene = scene_copy(d.path(), "stewart-track", [](json& j) { j["actuator"]["period"] = 0.004; });
+  const RunResult v = view(d.path(), scene,
+                           json::array({{{"at", 0.5}, {"key", "space"}},
+                                        {{"at", 0.6}, {"dump", "a.json"}},
+                                        {{"at", 1.2}, {"dump", "b.json"}},
+                                        {{"at", 1.3}, {"key", "right"}},
+                                        {{"at", 1.4}, {"dump", "c.json"}},
+                                        {{"at", 1.5}, {"key", "space"}},
+                                        {{"at", 2.0}, {"dump", "d.json"}},
+                                        {{"at", 2.05}, {"quit", true}}}));
+  ASSERT_EQ(v.code, 0) << v.err;
+  const json a = read_json(d.path() / "a.json"), b = read_json(d.path() / "b.json"), c = read_json(d.path() / "c.json"),
+             e = read_json(d.path() / "d.json");
+  EXPECT_TRUE(a["paused"].get<bool>());
+  EXPECT_EQ(a["steps"], b["steps"]) << "time ran while paused";
+  EXPECT_EQ(a["t"], b["t"]);
+  EXPECT_NEAR(a["t"].get<double>(), 0.5, 0.02);
+  EXPECT_EQ(c["steps"].get<long>() - b["steps"].get<long>(), 4) << "one control period of 4 ms at dt = 1 ms";
+  EXPECT_NEAR(c["t"].get<double>() - b["t"].get<double>(), 0.004, 1e-12);
+  EXPECT_NEAR(e["t"].get<double>() - c["t"].get<double>(), 0.5, 0.02) << "resumed at speed 1";
+  if (!HasFailure()) d.remove();
+}
+
+// Rows of two trajectory CSVs at the same times must be the same text.
+void expect_same_rows(const fs::path& a, const fs::path& b, size_t at_least) {
+  const std::vector<std::string> x = lines(a), y = lines(b);
+  const size_t n = std::min(x.size(), y.size());
+  ASSERT_GE(n, at_least) << a << " " << x.size() << " rows, " << b << " " << y.size();
+  for (size_t i = 0; i < n; ++i) ASSERT_EQ(x[i], y[i]) << "row " << i;
+}
+
+TEST(View, KpTunedInTheWindowGivesSimulatesTrajectory) {
+  ScratchDir d("view_kp");
+  const fs::path scene = scene_copy(d.path(), "stewart-track");
+  const RunResult v = view(d.path(), scene,
+                           json::array({{{"at", 0}, {"set", "kp"}, {"value", 4000}},
+                                        {{"at", 0}, {"set", "kd"}, {"value", 150}},
+                                        {{"at", 0.1}, {"key", "space"}},
+                                        {{"at", 0.75}, {"quit", true}}}),
+                           {"--paused", "--csv", (d.path() / "view.csv").string()});
+  ASSERT_EQ(v.code, 0) << v.err;
+  const fs::path tuned = scene_copy(d.path(), "stewart-track", [](json& j) {
+    j["actuator"]["kp"] = 4000;
+    j["actuator"]["kd"] = 150;
+    j["duration"] = 0.5;
+  }, "tuned");
+  const RunResult s = run_loopsim({"simulate", tuned.string(), "--out", (d.path() / "sim.csv").string()}, d.path());
+  ASSERT_EQ(s.code, 0) << s.err;
+  expect_same_rows(d.path() / "view.csv", d.path() / "sim.csv", 500);
+  // and the gain matters: the scene's own Kp gives other rows
+  const RunResult o = run_loopsim({"simulate", scene.string(), "--duration", "0.5", "--out", (d.path() / "orig.csv").string()}, d.path());
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_NE(lines(d.path() / "orig.csv")[300], lines(d.path() / "sim.csv")[300]);
+  if (!HasFailure()) d.remove();
+}
+
+TEST(View, SavedSceneReproducesTheWindowsRun) {
+  ScratchDir d("view_save");
+  const fs::path scene = scene_copy(d.path(), "stewart-track");
+  const RunResult v = view(d.path(), scene,
+                           json::array({{{"at", 0}, {"set", "kp"}, {"value", 9000}},
+                                        {{"at", 0}, {"set", "amplitude[2]"}, {"value", 0.03}},
+                                        {{"at", 0}, {"set", "dt"}, {"value", 0.0005}},
+                                        {{"at", 0}, {"set", "integrator"}, {"value", "rk4"}},
+                                        {{"at", 0}, {"restart", true}},
+                                        {{"at", 0}, {"save", "tuned.json"}},
+                                        {{"at", 0.1}, {"key", "space"}},
+                                        {{"at", 0.5}, {"quit", true}}}),
+                           {"--paused", "--csv", (d.path() / "view.csv").string()});
+  ASSERT_EQ(v.code, 0) << v.err;
+  const json saved = read_json(d.path() / "tuned.json");
+  EXPECT_EQ(saved["solver"]["dt"].get<double>(), 0.0005);
+  const RunResult s = run_loopsim({"simulate", (d.path() / "tuned.json").string(), "--duration", "0.3", "--out",
+                                   (d.path() / "sim.csv").string()},
+                                  d.path());
+  ASSERT_EQ(s.code, 0) << s.err;
+  expect_same_rows(d.path() / "view.csv", d.path() / "sim.csv", 600);
+  if (!HasFailure()) d.remove();
+}
+
+// A ctrl-drag on the platform: the spring moves it, and the energy balance
+// E = E0 + W holds with the spring's work in W (without it W would be the
+// actuators' alone, and the two runs' W would not differ).
+TEST(View, PerturbationMovesThePlatformAndItsWorkIsInTheBalance) {
+  ScratchDir d("view_drag");
+  const fs::path scene = scene_copy(d.path(), "stewart-track", [](json& j) {
+    j["actuator"]["kp"] = 2000;  // a soft hold, so that a pull shows
+    j["actuator"]["kd"] = 100;
+  });
+  auto run = [&](bool drag, const std::string& tag) {
+    json acts = json::array({{{"at", 0}, {"set", "panel"}, {"value", false}}});
+    if (drag)
+      acts.push_back({{"at", 0.3}, {"drag", {{"from_world", {0.0, 0.0, 1.0}}, {"by", {0, -140}}, {"ctrl", true}, {"duration", 0.6}}}});
+    acts.push_back({{"at", 0.8}, {"dump", tag + ".json"}});
+    acts.push_back({{"at", 0.85}, {"quit", true}});
+    const RunResult r = view(d.path(), scene, acts);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return read_json(d.path() / (tag + ".json"));
+  };
+  const json still = run(false, "still"), pulled = run(true, "pulled");
+  EXPECT_GT(pulled["wrench_force"].get<double>(), 1.0) << "the spring pulls during the drag";
+  const double dz = pulled["platform"][2].get<double>() - still["platform"][2].get<double>();
+  EXPECT_GT(std::abs(dz), 2e-3) << "the platform moved by the pull";
+  for (const json* j : {&still, &pulled}) {
+    const double balance = (*j)["energy"].get<double>() - (*j)["e0"].get<double>() - (*j)["work"].get<double>();
+    EXPECT_LT(std::abs(balance), 1e-4) << j->dump();
+  }
+  EXPECT_GT(std::abs(pulled["work"].get<double>() - still["work"].get<double>()), 0.05);
+  if (!HasFailure()) d.remove();
+}
+
+TEST(View, DivergenceStopsTheSimulationNotTheWindow) {
+  ScratchDir d("view_stop");
+  const fs::path scene = scene_copy(d.path(), "stewart-track");
+  const RunResult v = view(d.path(), scene,
+                           json::array({{{"at", 0.2}, {"set", "kp"}, {"value", 1e17}},
+                                        {{"at", 0.4}, {"dump", "stopped.json"}},
+                                        {{"at", 0.5}, {"set", "kp"}, {"value", 20000}},
+                                        {{"at", 0.5}, {"key", "backspace"}},
+                                        {{"at", 0.9}, {"dump", "again.json"}},
+                                        {{"at", 0.95}, {"quit", true}}}));
+  EXPECT_EQ(v.code, 0) << v.err;
+  EXPECT_NE(v.err.find("simulation stopped"), std::string::npos) << v.err;
+  const json s = read_json(d.path() / "stopped.json"), a = read_json(d.path() / "again.json");
+  EXPECT_TRUE(s["stopped"].get<bool>());
+  EXPECT_LT(s["t"].get<double>(), 0.25);
+  EXPECT_FALSE(a["stopped"].get<bool>());
+  EXPECT_NEAR(a["t"].get<double>(), 0.4, 0.02) << "reset starts again at t = 0";
+  if (!HasFailure()) d.remove();
+}
+
+}  // namespace
+}  // namespace loopsim::test
