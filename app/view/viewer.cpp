@@ -480,10 +480,12 @@ void Viewer::dump_state(const std::string& path) {
   const Eigen::Vector3d& x = snap_.bodies[0].x;
   std::snprintf(buf, sizeof buf,
                 "{\"t\": %.17g, \"steps\": %ld, \"paused\": %s, \"energy\": %.17g, \"e0\": %.17g, \"work\": %.17g, "
-                "\"platform\": [%.17g, %.17g, %.17g], \"wrench_force\": %.17g, \"speed\": %.17g, \"stopped\": %s}\n",
+                "\"platform\": [%.17g, %.17g, %.17g], \"wrench_force\": %.17g, \"speed\": %.17g, \"stopped\": %s, "
+                "\"fps\": %.4g, \"rtf\": %.4g, \"ns_per_step\": %.4g, \"behind\": %s}\n",
                 snap_.t, sim_->steps(), paused ? "true" : "false", snap_.energy, e0_, snap_.work, x.x(), x.y(), x.z(),
                 perturbing_ ? (spring_k_ * (grab_target_ - (x + snap_.bodies[0].q * (anchor_body_ - running_.mechanism.platform.com)))).norm() : 0.0,
-                speed, stopped() ? "true" : "false");
+                speed, stopped() ? "true" : "false", stats_.fps, stats_.rtf, stats_.ns_per_step,
+                stats_.behind ? "true" : "false");
   f << buf;
   if (!f) message_ = "cannot write " + path;
 }
