@@ -52,14 +52,51 @@ int decimals_for(double step) { return std::max(0, static_cast<int>(-std::floor(
 
 // [SECTION] plot ----------------------------------------------------------------
 
+// The y range of a linear plot: the samples inside its time window, where the
+// newer half of the window rules. Older samples (a start-up transient) that
+// would stretch the axis beyond 4x the newer half's span are clipped at the
+// edge (the title says so) instead of squashing the rest. Hysteresis: the last
+// axis stays while the data fills more than 40% of it and stays inside it.
+struct LinearRange {
+  double lo, hi;
+  bool clipped;
+};
+
+LinearRange linear_range(const Plot& p, size_t i0, double t_half, AxisState& axis) {
+  double lo = DBL_MAX, hi = -DBL_MAX, rlo = DBL_MAX, rhi = -DBL_MAX;
+  for (const PlotSeries& se : p.series)
+    for (size_t i = i0; i < se.y.size(); ++i) {
+      const double y = se.y[i];
+      lo = std::min(lo, y);
+      hi = std::max(hi, y);
+      if (p.t[i] >= t_half) {
+        rlo = std::min(rlo, y);
+        rhi = std::max(rhi, y);
+      }
+    }
+  if (!(lo <= hi)) lo = hi = 0;
+  if (!(rlo <= rhi)) rlo = lo, rhi = hi;
+  const double span = std::max(rhi - rlo, 1e-4 * std::max(std::abs(rlo), std::abs(rhi)) + 1e-9);
+  bool clipped = false;
+  if (hi - lo > 4 * span) {
+    clipped = lo < rlo - span || hi > rhi + span;
+    lo = std::max(lo, rlo - span);
+    hi = std::min(hi, rhi + span);
+  }
+  if (axis.valid && lo >= axis.lo && hi <= axis.hi && (hi - lo) > 0.4 * (axis.hi - axis.lo)) return {axis.lo, axis.hi, clipped};
+  axis = {true, lo, hi};
+  return {lo, hi, clipped};
+}
+
 template <class Fonts>
-void draw_plot(ImDrawList* dl, const Plot& p, ImVec2 a, ImVec2 b, float s, const Fonts& F) {
+void draw_plot(ImDrawList* dl, const Plot& p, ImVec2 a, ImVec2 b, float s, const Fonts& F, AxisState& axis) {
   dl->AddRectFilled(a, b, kPanel, 6 * s);
   dl->AddRect(a, b, kBorder, 6 * s, 0, 1.0f);
   const float pad = 8 * s;
   char buf[96];
   std::snprintf(buf, sizeof buf, "%s  [%s]", p.title.c_str(), p.unit.c_str());
   text(dl, F.bold, F.bold_px, ImVec2(a.x + pad, a.y + 0.6f * pad), kText, buf);
+  const float title_end = a.x + pad + text_size(F.bold, F.bold_px, buf).x;
 
   // the legend: swatch, label, current value (room for about 9 characters)
   float label_max = 0;
@@ -80,13 +117,23 @@ void draw_plot(ImDrawList* dl, const Plot& p, ImVec2 a, ImVec2 b, float s, const
   const size_t i0 = static_cast<size_t>(std::lower_bound(p.t.begin(), p.t.end(), t0) - p.t.begin());
   auto tr = [&](float y) { return p.log_axis ? std::log10(std::max(double(y), 1e-18)) : double(y); };
   double lo = DBL_MAX, hi = -DBL_MAX;
-  for (const PlotSeries& se : p.series)
-    for (size_t i = i0; i < se.y.size(); ++i) {
-      if (p.log_axis && !(se.y[i] > 1.5e-18f)) continue;  // exact zeros (clamped to 1e-18) do not stretch the axis
-      lo = std::min(lo, tr(se.y[i]));
-      hi = std::max(hi, tr(se.y[i]));
-    }
-  if (!(lo <= hi)) lo = hi = 0;
+  bool clipped = false;
+  if (p.log_axis) {
+    for (const PlotSeries& se : p.series)
+      for (size_t i = i0; i < se.y.size(); ++i) {
+        if (!(se.y[i] > 1.5e-18f)) continue;  // exact zeros (clamped to 1e-18) do not stretch the axis
+        lo = std::min(lo, tr(se.y[i]));
+        hi = std::max(hi, tr(se.y[i]));
+      }
+    if (!(lo <= hi)) lo = hi = 0;
+  } else {
+    const LinearRange r = linear_range(p, i0, t1 - 0.5 * window, axis);
+    lo = r.lo;
+    hi = r.hi;
+    clipped = r.clipped;
+  }
+  if (clipped) text(dl, F.small, F.small_px, ImVec2(title_end + 8 * s, a.y + 0.6f * pad + 0.5f * (F.bold_px - F.small_px)),
+                    kDim, "(older peaks clipped)");
   double step;
   if (p.log_axis) {
     lo = std::floor(lo);
@@ -333,7 +380,9 @@ void Overlay::draw(const OverlayFrame& fr) {
       const float x = right ? float(width_) - margin - w : margin;
       const float y = bottom ? stack[c] - h : stack[c];
       panel(ImVec2(x, y), ImVec2(x + w, y + h));
-      draw_plot(dl, p, ImVec2(x, y), ImVec2(x + w, y + h), s, F);
+      const size_t k = static_cast<size_t>(&p - fr.plots->plots().data());
+      if (axes_.size() < fr.plots->plots().size()) axes_.resize(fr.plots->plots().size());
+      draw_plot(dl, p, ImVec2(x, y), ImVec2(x + w, y + h), s, F, axes_[k]);
       stack[c] += bottom ? -(h + gap) : (h + gap);
     }
   }

@@ -24,7 +24,13 @@ struct OverlayFrame {
   std::string ghost;                 // joint key entry of the ghost (render --compare-ode); empty: none
 };
 
-enum class OverlayFont { Auto, Embedded };  // Auto: DejaVu Sans if installed, else ImGui's own font
+enum class OverlayFont { Auto, Embedded };
+
+// The y axis a plot showed last (hysteresis of the linear axes, overlay.cpp).
+struct AxisState {
+  bool valid = false;
+  double lo = 0, hi = 0;
+};  // Auto: DejaVu Sans if installed, else ImGui's own font
 
 class Overlay {
  public:
@@ -54,6 +60,7 @@ class Overlay {
   Fonts fonts_;
   std::string font_name_;
   std::vector<PixelRect> panels_;
+  std::vector<AxisState> axes_;  // one per plot
 };
 
 }  // namespace loopsim::render

@@ -13,24 +13,33 @@ constexpr int kOdeColour = 5, kOdeColour2 = 6;  // purple and yellow of the pale
 PlotHistory::PlotHistory(const Scene& scene, const std::vector<PlotSettings>& settings, bool with_ode)
     : scene_(scene), with_ode_(with_ode) {
   const MechanismDesc& m = scene.mechanism;
-  const ChainDesc& c0 = m.chains[0];
-  const bool prismatic = c0.joints[c0.actuated_index()].type == JointType::Prismatic;
+  // units follow each actuated joint: N and mm for a slider, N m and deg for a
+  // revolute; a plot whose actuators mix both names the unit in each label
+  std::vector<bool> prismatic;
+  for (const ChainDesc& c : m.chains) prismatic.push_back(c.joints[c.actuated_index()].type == JointType::Prismatic);
+  const bool mixed = std::find(prismatic.begin(), prismatic.end(), !prismatic[0]) != prismatic.end();
+  for (bool pr : prismatic) track_scale_.push_back(pr ? 1e3 : 180.0 / kPi);
+  auto per_actuator = [&](Plot& p, const char* linear, const char* rotary) {
+    p.unit = mixed ? std::string(linear) + ", " + rotary : prismatic[0] ? linear : rotary;
+    for (size_t i = 0; i < m.chains.size(); ++i)
+      p.series.push_back({mixed ? m.chains[i].name + " [" + (prismatic[i] ? linear : rotary) + "]" : m.chains[i].name, {}});
+  };
   for (const PlotSettings& ps : settings) {
     Plot p;
     p.settings = ps;
     switch (ps.quantity) {
       case PlotQuantity::Effort:
         p.title = "Actuator effort";
-        p.unit = prismatic ? "N" : "N m";
-        for (const ChainDesc& c : m.chains) p.series.push_back({c.name, {}});
+        per_actuator(p, "N", "N m");
         break;
       case PlotQuantity::TrackingError:
         p.title = "Tracking error q - r";
-        p.unit = prismatic ? "mm" : "deg";
-        if (scene.actuator.kind == ActuatorLaw::Kind::Pd)
-          for (const ChainDesc& c : m.chains) p.series.push_back({c.name, {}});
-        else
+        if (scene.actuator.kind == ActuatorLaw::Kind::Pd) {
+          per_actuator(p, "mm", "deg");
+        } else {
+          p.unit = prismatic[0] ? "mm" : "deg";
           p.note = "no reference: the actuator law is not pd";
+        }
         break;
       case PlotQuantity::Closure:
         p.title = "Loop-closure residual";
@@ -80,9 +89,6 @@ void PlotHistory::record(const Snapshot& s, const Snapshot* ode) {
     if (ode) ode_e0_ = ode->energy - ode->work;
     have_e0_ = true;
   }
-  const MechanismDesc& m = scene_.mechanism;
-  const ChainDesc& c0 = m.chains[0];
-  const bool prismatic = c0.joints[c0.actuated_index()].type == JointType::Prismatic;
   for (Plot& p : plots_) {
     if (p.series.empty()) continue;
     // keep a little more than the visible window
@@ -96,12 +102,11 @@ void PlotHistory::record(const Snapshot& s, const Snapshot* ode) {
       case PlotQuantity::Effort:
         for (size_t i = 0; i < p.series.size(); ++i) p.series[i].y.push_back(static_cast<float>(s.tau_a[i]));
         break;
-      case PlotQuantity::TrackingError: {
-        const double k = prismatic ? 1e3 : 180.0 / kPi;
+      case PlotQuantity::TrackingError:
         for (size_t i = 0; i < p.series.size(); ++i)
-          p.series[i].y.push_back(static_cast<float>(k * (s.q_a[i] - scene_.actuator.reference(int(i), s.t))));
+          p.series[i].y.push_back(
+              static_cast<float>(track_scale_[i] * (s.q_a[i] - scene_.actuator.reference(int(i), s.t))));
         break;
-      }
       case PlotQuantity::Closure:
         p.series[0].y.push_back(static_cast<float>(std::max(s.closure_pos, 1e-18)));
         if (ode) p.series[1].y.push_back(static_cast<float>(std::max(ode->closure_pos, 1e-18)));

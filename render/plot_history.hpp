@@ -42,6 +42,7 @@ class PlotHistory {
  private:
   const Scene& scene_;
   std::vector<Plot> plots_;
+  std::vector<double> track_scale_;  // per actuator: m -> mm or rad -> deg
   bool with_ode_ = false;
   bool have_e0_ = false;
   double e0_ = 0.0, ode_e0_ = 0.0;
