@@ -53,17 +53,16 @@ int decimals_for(double step) { return std::max(0, static_cast<int>(-std::floor(
 // [SECTION] plot ----------------------------------------------------------------
 
 // The y range of a linear plot: the samples inside its time window, where the
-// newer half of the window rules. Older samples (a start-up transient) that
-// would stretch the axis beyond 4x the newer half's span are clipped at the
-// edge (the title says so) instead of squashing the rest. Hysteresis: the last
-// axis stays while the data fills more than 40% of it and stays inside it.
-struct LinearRange {
-  double lo, hi;
-  bool clipped;
-};
+// newer half of the samples shown rules. Older samples that would stretch the
+// axis beyond 3x the newer half's span (a start-up transient) are clipped one
+// span beyond it, and the title says so, instead of squashing the rest; a
+// recent spike shows in full. Hysteresis: the last axis stays while the range
+// fills more than 40% of it and stays inside it.
+}  // namespace
 
-LinearRange linear_range(const Plot& p, size_t i0, double t_half, AxisState& axis) {
+LinearRange linear_range(const Plot& p, size_t i0, AxisState& axis) {
   double lo = DBL_MAX, hi = -DBL_MAX, rlo = DBL_MAX, rhi = -DBL_MAX;
+  const double t_half = i0 < p.t.size() ? 0.5 * (p.t[i0] + p.t.back()) : 0.0;
   for (const PlotSeries& se : p.series)
     for (size_t i = i0; i < se.y.size(); ++i) {
       const double y = se.y[i];
@@ -78,7 +77,7 @@ LinearRange linear_range(const Plot& p, size_t i0, double t_half, AxisState& axi
   if (!(rlo <= rhi)) rlo = lo, rhi = hi;
   const double span = std::max(rhi - rlo, 1e-4 * std::max(std::abs(rlo), std::abs(rhi)) + 1e-9);
   bool clipped = false;
-  if (hi - lo > 4 * span) {
+  if (hi - lo > 3 * span) {
     clipped = lo < rlo - span || hi > rhi + span;
     lo = std::max(lo, rlo - span);
     hi = std::min(hi, rhi + span);
@@ -87,6 +86,8 @@ LinearRange linear_range(const Plot& p, size_t i0, double t_half, AxisState& axi
   axis = {true, lo, hi};
   return {lo, hi, clipped};
 }
+
+namespace {
 
 template <class Fonts>
 void draw_plot(ImDrawList* dl, const Plot& p, ImVec2 a, ImVec2 b, float s, const Fonts& F, AxisState& axis) {
@@ -127,7 +128,7 @@ void draw_plot(ImDrawList* dl, const Plot& p, ImVec2 a, ImVec2 b, float s, const
       }
     if (!(lo <= hi)) lo = hi = 0;
   } else {
-    const LinearRange r = linear_range(p, i0, t1 - 0.5 * window, axis);
+    const LinearRange r = linear_range(p, i0, axis);
     lo = r.lo;
     hi = r.hi;
     clipped = r.clipped;

@@ -30,7 +30,15 @@ enum class OverlayFont { Auto, Embedded };
 struct AxisState {
   bool valid = false;
   double lo = 0, hi = 0;
-};  // Auto: DejaVu Sans if installed, else ImGui's own font
+};
+
+// The data range of a linear plot from sample i0 on (its time window), robust
+// to spikes (overlay.cpp); `axis` carries the hysteresis from frame to frame.
+struct LinearRange {
+  double lo, hi;
+  bool clipped;
+};
+LinearRange linear_range(const Plot& p, size_t i0, AxisState& axis);  // Auto: DejaVu Sans if installed, else ImGui's own font
 
 class Overlay {
  public:
