@@ -110,7 +110,9 @@ void parse_camera(const std::string& v, CameraSettings& c) {
     if (b == std::string::npos) break;
     a = b + 1;
   }
-  if (f.size() != 3) throw InputError("--camera: expected AZ,EL,DIST (degrees, degrees, metres), got '" + v + "'");
+  if (f.size() != 3 && f.size() != 6)
+    throw InputError("--camera: expected AZ,EL,DIST or AZ,EL,DIST,TX,TY,TZ (degrees, degrees, metres; the target in "
+                     "metres), got '" + v + "'");
   const double az = parse_double("--camera", f[0]), el = parse_double("--camera", f[1]), d = parse_double("--camera", f[2]);
   if (const char* why = camera_azimuth_problem(az)) throw InputError(std::string("--camera: azimuth ") + why);
   if (const char* why = camera_elevation_problem(el)) throw InputError(std::string("--camera: elevation ") + why);
@@ -118,6 +120,12 @@ void parse_camera(const std::string& v, CameraSettings& c) {
   c.azimuth_deg = az;
   c.elevation_deg = el;
   c.distance = d;
+  if (f.size() == 6) {
+    Eigen::Vector3d t;
+    for (int i = 0; i < 3; ++i) t[i] = parse_double("--camera", f[3 + i]);
+    if (const char* why = camera_target_problem(t)) throw InputError(std::string("--camera: target ") + why);
+    c.target = t;
+  }
 }
 
 bool parse_on_off(const std::string& flag, const std::string& v) {
@@ -202,7 +210,6 @@ const char* kOdeHelp =
     "  --ode-erp X --ode-cfm X          error reduction / constraint force mixing\n"
     "  --ode-dt SECONDS                 ODE step (default: --dt)\n";
 
-}  // namespace loopsim::cli
 std::string one_line(const std::string& msg) {
   constexpr size_t kMax = 2000;
   std::string out;
@@ -226,3 +233,4 @@ std::string one_line(const std::string& msg) {
 }
 
 
+}  // namespace loopsim::cli

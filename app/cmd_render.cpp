@@ -45,7 +45,8 @@ const char* kHelp =
     "  --method ictm|hocm|pcdm   --integrator euler|symplectic-euler|rk4   --dt SECONDS\n"
     "  --integrator rk45 --tol X   --on-defect stop|warn|ignore\n"
     "  --projection on|off   --independent adaptive|actuated   as for simulate\n"
-    "  --camera AZ,EL,DIST       orbit camera: azimuth and elevation in degrees, distance in m\n"
+    "  --camera AZ,EL,DIST[,TX,TY,TZ]  orbit camera: azimuth and elevation in degrees, distance\n"
+    "                            and target in m (default: the whole motion framed beside the plots)\n"
     "  --aa fxaa|msaa4|none      anti-aliasing (default fxaa; msaa4 is ~3x slower here)\n"
     "  --video FILE.mp4          also pipe the frames into ffmpeg (H.264, yuv420p)\n"
     "  --no-png                  write no PNG files (with --video: the video only)\n"
@@ -129,6 +130,33 @@ void check_frame_instants(const Scene& s, double fps, const std::string& what) {
       throw InputError(what + buf);
     }
   }
+}
+
+// The box the mechanism fills over the whole motion, for the default camera
+// (in the axes of `basis`: render::view_basis):
+// a second simulation of the scene run ahead of the frames, looked at on at
+// most 400 frame instants, stopped early by a failure (the real run reports
+// it) or after 3 s of wall time (a long scene: the box of its first part).
+Eigen::AlignedBox3d motion_bounds(const Scene& scene, const render::MechanismView& view, double fps, long n_frames,
+                                  const Eigen::Matrix3d& basis) {
+  Eigen::AlignedBox3d box;
+  std::vector<render::DrawItem> items;
+  Snapshot s;
+  try {
+    std::unique_ptr<Simulation> sim = make_simulation(scene);
+    const auto t0 = std::chrono::steady_clock::now();
+    const long stride = std::max(1L, n_frames / 400);
+    for (long k = 0; k < n_frames && !g_interrupted; k += stride) {
+      const long target = frame_step(k, fps, scene.solver.dt);
+      while (sim->steps() < target) sim->step();
+      sim->observe(s);
+      view.build(s, items);
+      render::extend_bounds(view, items, box, basis);
+      if (seconds_since(t0) > 3.0) break;
+    }
+  } catch (const SimulationError&) {
+  }
+  return box;
 }
 
 // With the ODE world the deviation is worth seeing: a plot of it in the free
@@ -218,11 +246,21 @@ int cmd_render(int argc, char** argv) {
     cs.azimuth_deg = camera_flag.azimuth_deg;
     cs.elevation_deg = camera_flag.elevation_deg;
     cs.distance = camera_flag.distance;
+    if (camera_flag.target) cs.target = camera_flag.target;
   }
   std::unique_ptr<OdeComparison> ode;
   if (ode_flags.compare) ode = std::make_unique<OdeComparison>(*sim);
   const RenderSettings rs = settings_for(sc, ode != nullptr);
-  render::FrameRenderer renderer(sc.mechanism, rs, render::make_camera(probe, cs), opt);
+  const long n_frames = static_cast<long>(std::floor(sc.duration * fps + 1e-9)) + 1;
+  render::Camera camera = render::make_camera(probe, cs);
+  double t_prepass = 0;
+  if (!cs.target || !cs.distance) {  // frame the whole motion
+    const auto t0 = std::chrono::steady_clock::now();
+    camera = render::frame_bounds(probe, cs, motion_bounds(scene, probe, fps, n_frames, render::view_basis(camera)),
+                                  render::free_area(rs, opt.width, opt.height, opt.overlay), opt.width, opt.height);
+    t_prepass = seconds_since(t0);
+  }
+  render::FrameRenderer renderer(sc.mechanism, rs, camera, opt);
   render::PlotHistory history(sc, rs.plots, ode != nullptr);
   TrajectoryCsv csv(out + "/trajectory.csv", sim->dof(), sim->body_names(), ode != nullptr);
   render::FramePool pool;
@@ -235,7 +273,6 @@ int cmd_render(int argc, char** argv) {
   render::FrameWriter writer(no_png ? "" : out, vid.get(), threads, 2 * threads + 2);
 
   const double dt = sc.solver.dt;
-  const long n_frames = static_cast<long>(std::floor(sc.duration * fps + 1e-9)) + 1;
   Progress progress(n_frames);
   InterruptGuard signals;  // a second Ctrl-C ends the process at once (frames on disk stay valid)
   double t_sim = 0, t_step = 0, t_draw = 0, t_read = 0, t_wait = 0;
@@ -253,11 +290,21 @@ int cmd_render(int argc, char** argv) {
       // simulate up to the step nearest to t_k = k / fps
       const long target = frame_step(k, fps, dt);
       auto t0 = std::chrono::steady_clock::now();
+      // the plots and the comparison's extremes see every step (both worlds
+      // where they meet), not only the frame instants; nothing is observed
+      // between frames when neither asks for it
+      const bool every_step = ode || !rs.plots.empty();
       while (sim->steps() < target && !g_interrupted) {
         const auto ts = std::chrono::steady_clock::now();
         sim->step();
         t_step += seconds_since(ts);
         if (ode) ode->follow();
+        if (every_step && sim->steps() < target && (!ode || ode->aligned())) {
+          sim->observe(snap);
+          if (ode) ode->world().observe(ode_snap);
+          stats.record(snap, ode ? &ode_snap : nullptr);
+          history.record(snap, ode ? &ode_snap : nullptr);
+        }
       }
       if (g_interrupted) break;
       sim->observe(snap);
@@ -290,21 +337,11 @@ int cmd_render(int argc, char** argv) {
         t_read += seconds_since(t0);
         t0 = std::chrono::steady_clock::now();
         writer.push(std::move(f));
-      // the plots and the comparison's extremes see every step (both worlds
-      // where they meet), not only the frame instants; nothing is observed
-      // between frames when neither asks for it
-      const bool every_step = ode || !rs.plots.empty();
         t_wait += seconds_since(t0);
       }
       ++frames;
       progress.update(frames);
     }
-        if (every_step && sim->steps() < target && (!ode || ode->aligned())) {
-          sim->observe(snap);
-          if (ode) ode->world().observe(ode_snap);
-          stats.record(snap, ode ? &ode_snap : nullptr);
-          history.record(snap, ode ? &ode_snap : nullptr);
-        }
   } catch (const SimulationError&) {
     progress.clear();
     csv.flush();
@@ -346,6 +383,12 @@ int cmd_render(int argc, char** argv) {
   if (!no_png && frames > 0)
     where = out + "/frame_00000.png .. " + render::FrameWriter::file_name(frames - 1) + ", " + where;
   if (vid) where += ", " + video;
+  std::string prepass;  // before the frames, not in their time
+  if (t_prepass > 0) {
+    char buf[80];
+    std::snprintf(buf, sizeof buf, "; camera framed by a %.2f s pre-pass", t_prepass);
+    prepass = buf;
+  }
   std::string compare;
   if (ode) {
     char buf[320];
@@ -362,12 +405,12 @@ int cmd_render(int argc, char** argv) {
   std::printf(
       "render %s: %s%ld frames %dx%d (%s%s) in %.2f s = %.1f fps; per frame: main thread sim %.1f ms, draw %.1f ms, "
       "read-back %.1f ms, writer wait %.1f ms; CPU %.1f ms in all: main %.1f, llvmpipe %.1f, FXAA %.1f, PNG %.1f, "
-      "files %.1f (%d writer threads)%s -> %s\n",
+      "files %.1f (%d writer threads)%s%s -> %s\n",
       sc.name.c_str(), g_interrupted ? "interrupted after " : "", frames, opt.width, opt.height,
       render::antialias_name(opt.antialias), opt.overlay ? ", overlay" : "", wall, frames / std::max(wall, 1e-9),
       t_sim * per, t_draw * per, t_read * per, (t_wait + t_finish) * per, cpu_all * per, cpu_main * per,
       (cpu_all - cpu_main - wt.finish - wt.encode - wt.write) * per, wt.finish * per, wt.encode * per, wt.write * per,
-      threads, compare.c_str(), where.c_str());
+      threads, prepass.c_str(), compare.c_str(), where.c_str());
   print_warnings(*sim);
   return g_interrupted ? 130 : 0;
 }

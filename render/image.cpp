@@ -1,6 +1,6 @@
 #include "render/image.hpp"
 
-#include <zlib.h>
+#include <libdeflate.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -11,12 +11,23 @@
 
 #include <stb_image.h>
 
-// stb's own deflate costs ~50 ms per 720p frame: route it to zlib at level 1.
+// stb's own deflate costs ~50 ms per 720p frame, zlib's at level 1 ~11 ms:
+// route it to libdeflate, one compressor per thread (the writer threads encode
+// at the same time). libdeflate's output depends only on the input and the
+// level, so the PNG bytes stay the same from run to run.
+static constexpr int kDeflateLevel = 2;
 static unsigned char* loopsim_zlib_compress(unsigned char* data, int data_len, int* out_len, int /*quality*/) {
-  uLongf n = compressBound(static_cast<uLong>(data_len));
-  auto* out = static_cast<unsigned char*>(std::malloc(n));
+  struct Compressor {
+    libdeflate_compressor* c = libdeflate_alloc_compressor(kDeflateLevel);
+    ~Compressor() { libdeflate_free_compressor(c); }
+  };
+  thread_local Compressor z;
+  if (!z.c) return nullptr;
+  const size_t bound = libdeflate_zlib_compress_bound(z.c, static_cast<size_t>(data_len));
+  auto* out = static_cast<unsigned char*>(std::malloc(bound));
   if (!out) return nullptr;
-  if (compress2(out, &n, data, static_cast<uLong>(data_len), 1) != Z_OK) {
+  const size_t n = libdeflate_zlib_compress(z.c, data, static_cast<size_t>(data_len), out, bound);
+  if (n == 0) {
     std::free(out);
     return nullptr;
   }
@@ -39,7 +50,11 @@ static unsigned char* loopsim_zlib_compress(unsigned char* data, int data_len, i
 namespace loopsim::render {
 
 std::vector<std::uint8_t> encode_png(const std::uint8_t* rgb, int w, int h) {
-  static const int filter = (stbi_write_force_png_filter = 1);  // "sub": one pass per row, not all five
+  // no row filter ("none"): with libdeflate, the frames' flat areas compress
+  // as long matches of raw rows; measured on 960x540 frames, "none" gives
+  // 4-10% smaller files than "sub" in 65% of its time (stb's five-way trial
+  // costs more still)
+  static const int filter = (stbi_write_force_png_filter = 0);
   (void)filter;
   int len = 0;
   unsigned char* png = stbi_write_png_to_mem(rgb, w * 3, w, h, 3, &len);

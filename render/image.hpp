@@ -13,8 +13,9 @@ struct Image {
   std::vector<std::uint8_t> rgb;  // top row first, 3 bytes per pixel
 };
 
-// PNG, 8-bit RGB, one filter for every row ("sub": the best single filter
-// for these frames) and zlib level 1: 10-15 ms for a 1280x720 frame here.
+// PNG, 8-bit RGB, no row filter and libdeflate's level 1 (render/image.cpp):
+// about 5 ms of one core for a 1280x720 frame here (zlib level 1 with the
+// "sub" filter: 13-14 ms).
 std::vector<std::uint8_t> encode_png(const std::uint8_t* rgb_top_down, int width, int height);
 // Writes `path` atomically: PATH.tmp first, then renamed. Throws std::runtime_error.
 void write_png(const std::string& path, const Image& image);

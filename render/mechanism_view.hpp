@@ -2,15 +2,23 @@
 // mechanism description and a snapshot (no GL): a list of unit primitives
 // under model matrices, each with a material.
 //
-// Geometry comes from the mechanism itself:
+// Geometry comes from the mechanism itself, unless its file gives a "visual"
+// (sim/mechanism.hpp: a shape, its size and colour per body and joint, in the
+// spirit of URDF's <visual>):
 // - a link body is a rod from its link frame origin through its centre of
 //   mass, twice as long as the origin-to-COM distance (uniform rod), with the
 //   radius of a solid cylinder of its axial inertia, r = sqrt(2 I_axial / m):
 //   the shoulder's 0.30 m links, the Stewart legs' 0.70 m lower cylinders
-//   (r = 3 cm) and upper rods (r = 2 cm) come out at their real sizes;
+//   (r = 3 cm) and upper rods (r = 2 cm) come out at their real sizes. A body
+//   with its COM at the link origin runs to the next joint instead. No link
+//   is thinner than min_link_radius() (a few pixels at the default camera);
 // - consecutive revolutes of a chain at one point form a universal joint (two)
 //   or a spherical joint (three); a lone revolute is a pin, a prismatic joint
-//   a collar at the end of the body before it;
+//   a collar at the end of the body before it (a carriage, for a prismatic
+//   joint fixed to the base, on a rail over its stroke). A symbol is sized
+//   from its neighbouring links: the thicker one's radius, at most a fixed
+//   share of the shorter one's length (and of the platform's radius), so
+//   that pins never hide short links or a small platform;
 // - the platform is a plate through the chains' attachment points, the base a
 //   plate (spatial) or a ground frame (planar) under the chains' first joints.
 #pragma once
@@ -34,6 +42,8 @@ struct DrawItem {
   Eigen::Matrix4f model;  // unit primitive -> world
   bool fixed = false;     // never moves (base, ground blocks, world frame): drawn once into the background
   bool ghost = false;     // translucent, no shadow: the comparison world (scene_draw.hpp)
+  Eigen::Vector3f colour = Eigen::Vector3f::Constant(-1.0f);  // sRGB from a "visual"; negative: the material's
+  bool has_colour() const { return colour.x() >= 0.0f; }
 };
 
 // A joint as drawn: `count` consecutive joints of one chain starting at `first`.
@@ -64,6 +74,8 @@ class MechanismView {
   const Eigen::Vector3d& centre() const { return centre_; }  // of the base joints
   double extent() const { return extent_; }  // base radius about centre(), m
   double home_height() const { return home_height_; }  // platform above the base along up(), m
+  double size() const { return size_; }  // the mechanism's span: base diameter or a chain's reach, m
+  double min_link_radius() const { return 0.004 * size_; }  // ~2 px at the default camera, 720 lines
   const std::vector<JointSymbol>& joints() const { return symbols_; }
   bool has_kind(JointKind k) const;
 
@@ -76,26 +88,53 @@ class MechanismView {
   double corner_round() const { return round_; }
 
  private:
+  // A body as drawn, in its link frame: a rod a -> b of some radius, or a
+  // box / sphere in a frame of its own.
   struct Body {
     int chain;
     int link;
-    Eigen::Vector3d com;  // link frame
+    Eigen::Vector3d com;  // the mechanism's (not the visual's): locates the link frame
+    VisualShape shape;    // Default: a rod
+    Eigen::Vector3d a, b; // rod (cylinder, capsule) ends
     double radius;
+    Pose frame;           // box, sphere: the shape's frame
+    Eigen::Vector3d half; // box half extents
+    double length;        // its longest extent (sizes the joint symbols next to it)
     bool rod;             // carried after a prismatic joint (piston rod)
+    bool carriage;        // the moving part of an actuated slider on the base: drawn as actuated
+    Eigen::Vector3f colour;
   };
+  struct Symbol {
+    double r;             // reference radius
+    double pin_half;      // half length of a pin or collar
+    const Visual* visual; // the joint's visual (shape, colour)
+  };
+  struct Rail {
+    Eigen::Vector3d a, b; // ends, world
+    double half_width;
+    Eigen::Vector3f colour;
+  };
+  void add_body(const Body& b, const Eigen::Matrix3d& R, const Eigen::Vector3d& o, std::vector<DrawItem>& out,
+                Eigen::Vector3d& end) const;
+  void add_shape(const Visual& v, Material m, const Eigen::Matrix3d& R, const Eigen::Vector3d& c, double r,
+                 double half_length, std::vector<DrawItem>& out) const;
+
   const MechanismDesc& desc_;
   bool planar_;
   int n_;
   Eigen::Vector3d up_, ground_n_, centre_;
-  double ground_d_ = 0, extent_ = 1, home_height_ = 0;
+  double ground_d_ = 0, extent_ = 1, home_height_ = 0, size_ = 1;
   Eigen::Vector3d platform_com_;
   std::vector<Body> bodies_;     // snapshot order without the platform
-  std::vector<double> chain_radius_;  // reference radius for the symbols of each chain
+  std::vector<double> chain_radius_;  // reference radius of the base mounts of each chain
   std::vector<JointSymbol> symbols_;
+  std::vector<Symbol> symbol_size_;   // per symbols_ entry
+  std::vector<Rail> rails_;
   std::vector<Eigen::Vector2d> platform_outline_, base_outline_;
   double plate_h_ = 0, base_h_ = 0, round_ = 0;
   Eigen::Matrix4f base_model_;
-  std::vector<Eigen::Vector3d> base_points_;
+  std::vector<Eigen::Vector3d> base_points_;   // each chain's first joint
+  std::vector<Eigen::Vector3d> mount_points_;  // where each chain meets the base (a rail's lower end)
 };
 
 // Model matrices of the unit primitives (meshes.hpp).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace loopsim::render {
 namespace {
@@ -42,11 +43,12 @@ void finish_frame(const std::uint8_t* rgba, int w, int h, bool fxaa, const std::
   // one pass over the source: flip, RGBA -> RGB, and (for FXAA) the luma and
   // edge flag of every pixel with a one-pixel clamped border
   const int lw = w + 2;
-  thread_local std::vector<std::uint8_t> L, F, col;  // scratch, kept between frames
+  thread_local std::vector<std::uint8_t> L, F, col, edge;  // scratch, kept between frames
   if (fxaa) {
     L.resize(static_cast<size_t>(lw) * (h + 2));
     F.resize(L.size());
     col.resize(static_cast<size_t>(lw));  // flags of 3 rows, ORed per column
+    edge.resize(static_cast<size_t>(w) + 8);  // the pixels of a row that pass the edge test
   }
   for (int y = 0; y < h; ++y) {
     const std::uint8_t* s = rgba + static_cast<size_t>(h - 1 - y) * w * 4;
@@ -59,14 +61,18 @@ void finish_frame(const std::uint8_t* rgba, int w, int h, bool fxaa, const std::
       }
       continue;
     }
-    std::uint8_t* l = &L[static_cast<size_t>(y + 1) * lw + 1];
-    std::uint8_t* f = &F[static_cast<size_t>(y + 1) * lw + 1];
+    std::uint8_t* __restrict l = &L[static_cast<size_t>(y + 1) * lw + 1];
+    std::uint8_t* __restrict f = &F[static_cast<size_t>(y + 1) * lw + 1];
+    const std::uint8_t* __restrict sr = s;
+    for (int x = 0; x < w; ++x) {  // vectorised: separate from the copy below
+      const std::uint8_t* p = sr + 4 * x;
+      l[x] = static_cast<std::uint8_t>((77 * p[0] + 150 * p[1] + 29 * p[2]) >> 8);
+      f[x] = p[3] >= kFlagAlpha;
+    }
     for (int x = 0; x < w; ++x, s += 4, d += 3) {
       d[0] = s[0];
       d[1] = s[1];
       d[2] = s[2];
-      l[x] = static_cast<std::uint8_t>((77 * s[0] + 150 * s[1] + 29 * s[2]) >> 8);
-      f[x] = s[3] >= kFlagAlpha;
     }
     l[-1] = l[0];
     l[w] = l[w - 1];
@@ -93,12 +99,30 @@ void finish_frame(const std::uint8_t* rgba, int w, int h, bool fxaa, const std::
     const std::uint8_t* up = &L[static_cast<size_t>(y) * lw + 1];
     const std::uint8_t* mid = up + lw;
     const std::uint8_t* down = mid + lw;
+    // the edge test for the whole row first, branch-free on bytes (the compiler
+    // vectorises it): most pixels fail it, and the blend below runs only where
+    // it passed (about 4% of a 720p frame)
+    std::uint8_t* __restrict e = edge.data();
+    const std::uint8_t* __restrict cl = col.data();
     for (int x = 0; x < w; ++x) {
-      if (!(col[x] | col[x + 1] | col[x + 2])) continue;
+      const std::uint8_t a = up[x - 1], b = up[x + 1], c = down[x - 1], d = down[x + 1], m = mid[x];
+      const std::uint8_t lo = std::min(std::min(std::min(a, b), std::min(c, d)), m);
+      const std::uint8_t hi = std::max(std::max(std::max(a, b), std::max(c, d)), m);
+      const std::uint8_t threshold = std::max(static_cast<std::uint8_t>(kEdgeMin), static_cast<std::uint8_t>(hi >> kEdgeRelShift));
+      const std::uint8_t near = cl[x] | cl[x + 1] | cl[x + 2];
+      e[x] = static_cast<std::uint8_t>((near != 0) & (static_cast<std::uint8_t>(hi - lo) >= threshold));
+    }
+    std::fill_n(e + w, 8, std::uint8_t{0});
+    for (int x = 0; x < w; ++x) {
+      if (!e[x]) {
+        std::uint64_t eight;  // skip 8 pixels at a time where none passed
+        std::memcpy(&eight, e + x, 8);
+        if (eight == 0) x += 7;
+        continue;
+      }
       const int lNW = up[x - 1], lNE = up[x + 1], lSW = down[x - 1], lSE = down[x + 1], lM = mid[x];
       const int lo = std::min(std::min(std::min(lM, lNW), std::min(lNE, lSW)), lSE);
       const int hi = std::max(std::max(std::max(lM, lNW), std::max(lNE, lSW)), lSE);
-      if (hi - lo < std::max(kEdgeMin, hi >> kEdgeRelShift)) continue;
       const float nw = lNW / 255.0f, ne = lNE / 255.0f, sw = lSW / 255.0f, se = lSE / 255.0f;
       // along the edge (perpendicular to the luma gradient), y downwards
       float dx = -((nw + ne) - (sw + se));

@@ -137,6 +137,8 @@ Eigen::Vector3f linear(float r, float g, float b) { return Eigen::Vector3f(r * r
 const Eigen::Vector3f kSkyTop(0.72f, 0.78f, 0.86f), kSkyBottom(0.95f, 0.96f, 0.97f);
 const Eigen::Vector3f kGround(0.90f, 0.90f, 0.88f);  // display space
 constexpr float kShadowStrength = 0.30f;
+constexpr int kLodFacets[] = {8, 12, 16, 24, 32};  // SceneDraw::kLods levels of the round meshes
+constexpr float kPiF = 3.14159265f;
 constexpr float kGhostOpacity = 0.38f;
 
 // Projects along the light direction L (towards the light) onto the plane n . x = d.
@@ -167,19 +169,23 @@ SceneDraw::SceneDraw(const MechanismView& v) : view_(v) {
   shadow_ = std::make_unique<Program>("shadow", kSolidVs, kShadowFs);
   grid_ = std::make_unique<Program>("grid", kSolidVs, kGridFs);
   sky_ = std::make_unique<Program>("sky", kSkyVs, kSkyFs);
-  meshes_[static_cast<int>(Shape::Cylinder)] = std::make_unique<GpuMesh>(cylinder_mesh(20));
-  meshes_[static_cast<int>(Shape::Sphere)] = std::make_unique<GpuMesh>(sphere_mesh(20, 12));
+  for (int l = 0; l < kLods; ++l) {
+    const int n = kLodFacets[l];
+    round_[0][l] = std::make_unique<GpuMesh>(cylinder_mesh(n));
+    round_[1][l] = std::make_unique<GpuMesh>(sphere_mesh(n, std::max(6, (n * 3) / 5)));
+    round_[2][l] = std::make_unique<GpuMesh>(cone_mesh(n));
+  }
   meshes_[static_cast<int>(Shape::Box)] = std::make_unique<GpuMesh>(box_mesh());
-  meshes_[static_cast<int>(Shape::Cone)] = std::make_unique<GpuMesh>(cone_mesh(16));
   meshes_[static_cast<int>(Shape::Platform)] =
       std::make_unique<GpuMesh>(prism_mesh(v.platform_outline(), v.corner_round(), 8));
   meshes_[static_cast<int>(Shape::Base)] =
       std::make_unique<GpuMesh>(v.planar() ? box_mesh() : prism_mesh(v.base_outline(), 0.15 * v.extent(), 8));
   ground_ = std::make_unique<GpuMesh>(ground_quad(v, 4.0 * v.extent()));
-  // coarse copies for the shadows: a shadow's outline needs few facets
-  shadow_meshes_ = {std::make_unique<GpuMesh>(cylinder_mesh(12)), std::make_unique<GpuMesh>(sphere_mesh(12, 8)),
-                    nullptr, std::make_unique<GpuMesh>(cone_mesh(10)), nullptr, nullptr};
   glGenVertexArrays(1, &empty_vao_);
+  GLint major = 0, minor = 0;
+  glGetIntegerv(GL_MAJOR_VERSION, &major);
+  glGetIntegerv(GL_MINOR_VERSION, &minor);
+  copy_image_ = major > 4 || (major == 4 && minor >= 3);
 
   // key light from above, in front and to the side: planar from the viewer's upper left
   const Eigen::Vector3d L = v.planar() ? Eigen::Vector3d(-0.35, 0.55, 1.0).normalized()
@@ -191,10 +197,33 @@ SceneDraw::SceneDraw(const MechanismView& v) : view_(v) {
 
 SceneDraw::~SceneDraw() {
   glDeleteVertexArrays(1, &empty_vao_);
-  if (cache_fbo_) {
-    glDeleteFramebuffers(1, &cache_fbo_);
-    glDeleteRenderbuffers(2, cache_rb_);
+  for (GLuint* fbo : {&cache_fbo_, &work_fbo_})
+    if (*fbo) glDeleteFramebuffers(1, fbo);
+  for (GLuint* rb : {cache_rb_, work_rb_})
+    if (rb[0]) glDeleteRenderbuffers(2, rb);
+}
+
+const GpuMesh& SceneDraw::mesh(const DrawItem& it, bool shadow) const {
+  int k = -1;
+  switch (it.shape) {
+    case Shape::Cylinder: k = 0; break;
+    case Shape::Sphere: k = 1; break;
+    case Shape::Cone: k = 2; break;
+    default: return *meshes_[static_cast<int>(it.shape)];
   }
+  // radius and centre of the unit primitive under the model matrix (meshes.hpp:
+  // cylinders and cones run along +z from 0 to 1, spheres are centred)
+  const Eigen::Vector3f x = it.model.col(0).head<3>(), y = it.model.col(1).head<3>();
+  const float r = std::max(x.norm(), y.norm());
+  Eigen::Vector3f c = it.model.col(3).head<3>();
+  if (k != 1) c += 0.5f * it.model.col(2).head<3>();
+  const float r_px = px_per_rad_ * r / std::max((c - eye_).norm() - r, 1e-6f);
+  // a polygon of n sides is within r (1 - cos(pi / n)) ~ 4.9 r / n^2 of its
+  // circle: n >= pi sqrt(2 r_px) keeps that under 1/4 px (a shadow: 1 px)
+  const float need = kPiF * std::sqrt((shadow ? 0.5f : 2.0f) * r_px);
+  int l = 0;
+  while (l + 1 < kLods && static_cast<float>(kLodFacets[l]) < need) ++l;
+  return *round_[k][l];
 }
 
 void SceneDraw::draw_items(const Program& p, const std::vector<DrawItem>& items, Pass pass) {
@@ -208,16 +237,16 @@ void SceneDraw::draw_items(const Program& p, const std::vector<DrawItem>& items,
     if (pass != Pass::Ghost && (pass == Pass::BasePlate ? !base : (base || it.fixed != fixed))) continue;
     set_uniform(u_model, it.model);
     if (shadow) {
-      shadow_mesh(it.shape).draw();
+      mesh(it, true).draw();
       continue;
     }
     const Eigen::Matrix3f nm = it.model.topLeftCorner<3, 3>().inverse().transpose();
     set_uniform(u_nm, nm);
     const MaterialDef& m = kMaterials[static_cast<int>(it.material)];
-    set_uniform(u_albedo, linear(m.r, m.g, m.b));
+    set_uniform(u_albedo, it.has_colour() ? linear(it.colour.x(), it.colour.y(), it.colour.z()) : linear(m.r, m.g, m.b));
     set_uniform(u_spec, m.specular);
     set_uniform(u_shin, m.shininess);
-    mesh(it.shape).draw();
+    mesh(it, false).draw();
   }
 }
 
@@ -227,6 +256,8 @@ void SceneDraw::draw(const std::vector<DrawItem>& items, const Camera& cam, int 
   glGetIntegerv(GL_SAMPLES, &samples);
   const Eigen::Matrix4f vp = cam.projection(double(width) / height) * cam.view();
   const Eigen::Vector3f eye = cam.eye().cast<float>(), up = cam.up().cast<float>();
+  eye_ = eye;
+  px_per_rad_ = 0.5f * static_cast<float>(height) * cam.projection(double(width) / height)(1, 1);
   glViewport(0, 0, width, height);
   glDisable(GL_CULL_FACE);
   glDisable(GL_BLEND);
@@ -242,31 +273,52 @@ void SceneDraw::draw(const std::vector<DrawItem>& items, const Camera& cam, int 
       draw_background(items, vp, eye, up, height);
       cache_vp_ = vp;
     }
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, cache_fbo_);
+    if (!copy_image_) {
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, cache_fbo_);
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target);
+      glBlitFramebuffer(0, 0, width, height, 0, 0, width, height,
+                        GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT, GL_NEAREST);
+      glBindFramebuffer(GL_FRAMEBUFFER, target);
+      draw_moving(items, vp, eye, up);
+      glBindVertexArray(0);
+      return;
+    }
+    for (int i = 0; i < 2; ++i)
+      glCopyImageSubData(cache_rb_[i], GL_RENDERBUFFER, 0, 0, 0, 0, work_rb_[i], GL_RENDERBUFFER, 0, 0, 0, 0, width,
+                         height, 1);
+    glBindFramebuffer(GL_FRAMEBUFFER, work_fbo_);
+    draw_moving(items, vp, eye, up);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, work_fbo_);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target);
-    glBlitFramebuffer(0, 0, width, height, 0, 0, width, height,
-                      GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT, GL_NEAREST);
+    glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     glBindFramebuffer(GL_FRAMEBUFFER, target);
+    glBindVertexArray(0);
+    return;
   }
   draw_moving(items, vp, eye, up);
   glBindVertexArray(0);
 }
 
-void SceneDraw::make_cache(int width, int height) {
-  if (cache_fbo_ && cache_w_ == width && cache_h_ == height) return;
-  if (!cache_fbo_) {
-    glGenFramebuffers(1, &cache_fbo_);
-    glGenRenderbuffers(2, cache_rb_);
+void SceneDraw::make_target(GLuint& fbo, GLuint rb[2], int width, int height) {
+  if (!fbo) {
+    glGenFramebuffers(1, &fbo);
+    glGenRenderbuffers(2, rb);
   }
-  glBindFramebuffer(GL_FRAMEBUFFER, cache_fbo_);
-  glBindRenderbuffer(GL_RENDERBUFFER, cache_rb_[0]);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glBindRenderbuffer(GL_RENDERBUFFER, rb[0]);
   glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, cache_rb_[0]);
-  glBindRenderbuffer(GL_RENDERBUFFER, cache_rb_[1]);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb[0]);
+  glBindRenderbuffer(GL_RENDERBUFFER, rb[1]);
   glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8, width, height);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, cache_rb_[1]);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, rb[1]);
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
     throw std::runtime_error("the background framebuffer is incomplete");
+}
+
+void SceneDraw::make_cache(int width, int height) {
+  if (cache_fbo_ && cache_w_ == width && cache_h_ == height) return;
+  make_target(cache_fbo_, cache_rb_, width, height);
+  make_target(work_fbo_, work_rb_, width, height);
   cache_w_ = width;
   cache_h_ = height;
 }

@@ -5,9 +5,13 @@
 // last the ghost items (DrawItem::ghost) as one translucent layer without shadows.
 // The background (sky, ground, base plate, the fixed parts and their shadows)
 // does not change while the camera stays: it is drawn once into a cached
-// framebuffer and copied in every frame (a blit), which saves about half of
-// llvmpipe's work per frame. Needs a current GL context with a depth and
-// stencil buffer.
+// framebuffer, which saves about half of llvmpipe's work per frame. Each frame
+// copies it (colour, depth, stencil) into a working framebuffer of the same
+// formats with glCopyImageSubData (a plain memory copy on llvmpipe), draws the
+// moving parts there and blits only the colour into the bound framebuffer: a
+// depth-stencil glBlitFramebuffer into OSMesa's buffer cost ~5 ms of llvmpipe
+// CPU per 720p frame, the copies and the colour blit ~1 ms. Needs a current
+// GL context with a depth and stencil buffer.
 #pragma once
 
 #include <array>
@@ -41,21 +45,28 @@ class SceneDraw {
   void draw_ghost(const std::vector<DrawItem>& items);
   void draw_shadows(const std::vector<DrawItem>& items, const Eigen::Matrix4f& vp, Pass pass);
   void make_cache(int width, int height);
-  const GpuMesh& mesh(Shape s) const { return *meshes_[static_cast<int>(s)]; }
-  const GpuMesh& shadow_mesh(Shape s) const {
-    const auto& m = shadow_meshes_[static_cast<int>(s)];
-    return m ? *m : mesh(s);
-  }
+  static void make_target(GLuint& fbo, GLuint rb[2], int width, int height);
+  // The mesh of an item: cylinders, cones and spheres with as many facets as
+  // their size on screen needs (a silhouette within about half a pixel of the
+  // true outline; shadows coarser), the other shapes as they are.
+  const GpuMesh& mesh(const DrawItem& it, bool shadow) const;
 
   const MechanismView& view_;
   std::unique_ptr<Program> solid_, shadow_, grid_, sky_;
-  std::array<std::unique_ptr<GpuMesh>, 6> meshes_, shadow_meshes_;
+  std::array<std::unique_ptr<GpuMesh>, 6> meshes_;
+  static constexpr int kLods = 5;  // facets around: 8, 12, 16, 24, 32
+  std::array<std::array<std::unique_ptr<GpuMesh>, kLods>, 3> round_;  // cylinder, sphere, cone
+  Eigen::Vector3f eye_ = Eigen::Vector3f::Zero();
+  float px_per_rad_ = 1.0f;  // pixels per unit of (size / distance) at the frame's centre
   std::unique_ptr<GpuMesh> ground_;
   GLuint empty_vao_ = 0;
   Eigen::Vector3f light_;  // towards the key light, world
   std::vector<Receiver> receivers_;
   // the background of the last camera (colour, depth, stencil)
   GLuint cache_fbo_ = 0, cache_rb_[2] = {0, 0};
+  // where the moving parts are drawn over a copy of the background
+  GLuint work_fbo_ = 0, work_rb_[2] = {0, 0};
+  bool copy_image_ = false;  // glCopyImageSubData (OpenGL 4.3); without it, one blit of all three buffers
   int cache_w_ = 0, cache_h_ = 0;
   Eigen::Matrix4f cache_vp_ = Eigen::Matrix4f::Zero();
 };

@@ -3,7 +3,7 @@
 # Sourced by scripts/run and scripts/test.
 set -euo pipefail
 LOOPSIM_PACKAGES=(cmake ninja-build g++ pkg-config libeigen3-dev libode-dev libosmesa6-dev libimgui-dev
-                  libstb-dev libgtest-dev libbenchmark-dev nlohmann-json3-dev zlib1g-dev ffmpeg fonts-dejavu-core
+                  libstb-dev libgtest-dev libbenchmark-dev nlohmann-json3-dev zlib1g-dev libdeflate-dev ffmpeg fonts-dejavu-core
                   libglfw3-dev xvfb xauth libgl1-mesa-dri  # loopsim view: window, test display, llvmpipe under GLX
                   clang libclang-rt-14-dev)  # clang and its libFuzzer runtime: tests/fuzz/ (a Recommends only)
 missing=()

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,28 @@ struct Pose {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
 };
 
+// How a body or a joint looks (the optional "visual" of a mechanism file, in
+// the spirit of URDF's <visual>); it does not enter the dynamics. Every field
+// is optional: what is not given takes the renderer's default
+// (render/mechanism_view.hpp).
+enum class VisualShape { Default, Cylinder, Box, Sphere, Capsule };
+struct Visual {
+  VisualShape shape = VisualShape::Default;  // Default: the rod of a body, the symbol of a joint's kind
+  std::optional<double> radius;              // cylinder, capsule, sphere, a joint symbol's size, m
+  std::optional<double> length;              // cylinder, capsule (the straight part), m
+  std::optional<Eigen::Vector3d> size;       // box: full extents along the shape's x, y, z, m
+  std::optional<Pose> origin;                // bodies: the shape's frame in the link frame (its axis: z)
+  std::optional<Eigen::Vector3d> colour;     // sRGB, each in [0, 1]
+};
+// The rail of a prismatic joint: a bar along its axis over its stroke.
+struct RailVisual {
+  std::optional<bool> shown;                 // default: shown for a prismatic joint fixed to the base
+  std::optional<double> length;              // default: the joint's range (upper - lower)
+  std::optional<double> centre;              // joint coordinate of the rail's middle (default: the range's)
+  std::optional<double> radius;
+  std::optional<Eigen::Vector3d> colour;
+};
+
 struct JointDesc {
   std::string name;
   JointType type = JointType::Revolute;
@@ -35,6 +58,8 @@ struct JointDesc {
   double seed = 0.0;                               // Newton start for the assembly solve
   double lower = -1e300, upper = 1e300;            // admissible range at assembly (stroke, branch)
   bool limits_motion = false;                      // the range also bounds the motion ("range", not "branch")
+  Visual visual;                                   // of the joint's symbol (the first joint of a U or S joint)
+  RailVisual rail;                                 // prismatic joints only
 };
 
 struct BodyDesc {
@@ -43,6 +68,7 @@ struct BodyDesc {
   double mass = 0.0;
   Eigen::Vector3d com = Eigen::Vector3d::Zero();       // in the link frame
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();   // about the COM, in the link frame
+  Visual visual;
 };
 
 struct ChainDesc {

@@ -37,6 +37,76 @@ Eigen::Matrix3d read_inertia(JsonObject& o, const std::string& key) {
   return I;
 }
 
+// A length of a visual: positive and at most 1e3 m.
+double visual_length(JsonObject& o, const std::string& key) {
+  const double v = o.number(key);
+  if (!(v > 0.0 && v <= 1e3)) o.fail(key, "must lie in (0, 1e3] m, got " + std::to_string(v));
+  return v;
+}
+
+Eigen::Vector3d visual_colour(JsonObject& o, const std::string& key) {
+  const auto c = o.numbers(key, 3);
+  for (double v : c)
+    if (!(v >= 0.0 && v <= 1.0)) o.fail(key, "expected 3 numbers (red, green, blue) in [0, 1]");
+  return Eigen::Vector3d(c[0], c[1], c[2]);
+}
+
+// "visual": {"shape": "cylinder", "radius": .., "length": .., "origin": {..}, "colour": [r, g, b]}
+// (bodies); joints take no origin. Each shape takes only its own sizes.
+Visual read_visual(JsonObject o, bool body) {
+  Visual v;
+  const std::string shape = o.string("shape", "default");
+  if (shape == "default") v.shape = VisualShape::Default;
+  else if (shape == "cylinder") v.shape = VisualShape::Cylinder;
+  else if (shape == "box") v.shape = VisualShape::Box;
+  else if (shape == "sphere") v.shape = VisualShape::Sphere;
+  else if (shape == "capsule") v.shape = VisualShape::Capsule;
+  else o.fail("shape", "unknown shape '" + shape + "' (cylinder, box, sphere, capsule, default)");
+  const bool box = v.shape == VisualShape::Box, sphere = v.shape == VisualShape::Sphere;
+  if (o.has("radius")) {
+    if (box) o.fail("radius", "a box takes \"size\" (3 full extents), not a radius");
+    v.radius = visual_length(o, "radius");
+  }
+  if (o.has("length")) {
+    if (box || sphere) o.fail("length", std::string("a ") + shape + " takes no length");
+    v.length = visual_length(o, "length");
+  }
+  if (o.has("size")) {
+    if (!box) o.fail("size", "only a box takes \"size\" (3 full extents); a " + shape + " takes radius and length");
+    const auto e = o.numbers("size", 3);
+    for (double x : e)
+      if (!(x > 0.0 && x <= 1e3)) o.fail("size", "expected 3 full extents in (0, 1e3] m");
+    v.size = Eigen::Vector3d(e[0], e[1], e[2]);
+  }
+  if (box && !v.size) o.fail("size", "a box needs \"size\": [x, y, z] (full extents, m)");
+  if (body && o.has("origin")) v.origin = read_pose(o.object("origin"), "xyz");
+  if (o.has("colour")) v.colour = visual_colour(o, "colour");
+  o.finish();
+  return v;
+}
+
+// "rail": true | false | {"length": .., "centre": .., "radius": .., "colour": [..]}
+RailVisual read_rail(JsonObject& joint, const std::string& key) {
+  RailVisual r;
+  const nlohmann::json& raw = joint.raw(key);
+  if (raw.is_boolean()) {
+    r.shown = raw.get<bool>();
+    return r;
+  }
+  if (!raw.is_object()) joint.fail(key, "expected true, false or an object {length, centre, radius, colour}");
+  JsonObject o = joint.object(key);
+  r.shown = true;
+  if (o.has("length")) r.length = visual_length(o, "length");
+  if (o.has("centre")) {
+    r.centre = o.number("centre");
+    if (!(std::abs(*r.centre) <= 1e3)) o.fail("centre", "must lie within 1e3 m");
+  }
+  if (o.has("radius")) r.radius = visual_length(o, "radius");
+  if (o.has("colour")) r.colour = visual_colour(o, "colour");
+  o.finish();
+  return r;
+}
+
 BodyDesc read_body(JsonObject o, const ChainDesc* chain) {
   BodyDesc b;
   b.name = o.name("name");
@@ -51,6 +121,7 @@ BodyDesc read_body(JsonObject o, const ChainDesc* chain) {
       if (chain->joints[j].name == link) b.link = static_cast<int>(j);
     if (b.link < 0) o.fail("link", "no joint named '" + link + "' in chain '" + chain->name + "'");
   }
+  if (o.has("visual")) b.visual = read_visual(o.object("visual"), true);
   o.finish();
   return b;
 }
@@ -82,6 +153,14 @@ JointDesc read_joint(JsonObject o) {
     j.upper = r[1];
     j.limits_motion = std::string(key) == "range";
   }
+  if (o.has("visual")) {
+    JsonObject vo = o.object("visual");
+    if (vo.has("rail")) {
+      if (j.type != JointType::Prismatic) vo.fail("rail", "only a prismatic joint has a rail");
+      j.rail = read_rail(vo, "rail");
+    }
+    j.visual = read_visual(vo, false);
+  }
   o.finish();
   return j;
 }
@@ -105,6 +184,10 @@ MechanismDesc load_mechanism(const std::string& path) {
     ChainDesc c;
     c.name = co.name("name");
     for (JsonObject& jo : co.objects("joints")) c.joints.push_back(read_joint(jo));
+    for (size_t j = 1; j < c.joints.size(); ++j)
+      if (c.joints[j].rail.shown.value_or(false))
+        co.fail("joints[" + std::to_string(j) + "].visual.rail",
+                "a rail is drawn for a prismatic joint fixed to the base (the first joint of its chain) only");
     c.platform_frame = read_pose(co.object("platform_frame"), "xyz");
     for (JsonObject& bo : co.objects("bodies")) c.bodies.push_back(read_body(bo, &c));
     co.finish();

@@ -26,6 +26,9 @@ const char* camera_elevation_problem(double deg) {
 const char* camera_distance_problem(double m) {
   return m >= 1e-3 && m <= 1e4 ? nullptr : "must lie between 1e-3 and 1e4 m";
 }
+const char* camera_target_problem(const Eigen::Vector3d& p) {
+  return p.cwiseAbs().maxCoeff() <= 1e6 ? nullptr : "must lie within 1e6 m of the origin";
+}
 const char* plot_window_problem(double s) {
   return s >= 1e-3 && s <= 1e6 ? nullptr : "must lie between 1e-3 and 1e6 s";
 }
@@ -36,7 +39,7 @@ CameraSettings read_camera(JsonObject o) {
   CameraSettings c;
   if (o.has("target")) {
     c.target = o.vec3("target");
-    if (!(c.target->cwiseAbs().maxCoeff() <= 1e6)) o.fail("target", "must lie within 1e6 m of the origin");
+    if (const char* why = camera_target_problem(*c.target)) o.fail("target", why);
   }
   if (o.has("distance")) {
     c.distance = o.number("distance");

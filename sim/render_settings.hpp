@@ -65,6 +65,7 @@ RenderSettings read_render_settings(JsonObject o);
 const char* camera_azimuth_problem(double deg);    // |azimuth| <= 360
 const char* camera_elevation_problem(double deg);  // strictly between -89 and 89
 const char* camera_distance_problem(double m);     // 1e-3 .. 1e4 m
+const char* camera_target_problem(const Eigen::Vector3d& p);  // within 1e6 m of the origin
 // 1e-3 .. 1e6 s: the time axis needs ticks that t + step can tell apart
 const char* plot_window_problem(double s);
 

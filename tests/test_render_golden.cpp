@@ -215,6 +215,36 @@ TEST(RenderGolden, OverlayPlotsMatchGolden) {
   EXPECT_TRUE(matches_golden("stewart_overlay", r->image()));
 }
 
+// The example mechanisms of assets/ (not the references: a planar 3-RPR, a
+// 6-PUS hexapod on rails, with visuals of their own in their files) at a
+// fixed state, framed by the default camera as `loopsim render` frames a
+// scene without a camera (here the box of that state, in the whole frame).
+Image example_frame(const State& st, int w, int h) {
+  FrameOptions o;
+  o.width = w;
+  o.height = h;
+  o.overlay = false;
+  const MechanismView probe(st.sim->scene().mechanism);
+  std::vector<DrawItem> items;
+  probe.build(st.snap, items);
+  Eigen::AlignedBox3d box;
+  extend_bounds(probe, items, box, view_basis(make_camera(probe, CameraSettings{})));
+  const Camera cam = frame_bounds(probe, CameraSettings{}, box, free_area(RenderSettings{}, w, h, false), w, h);
+  FrameRenderer r(st.sim->scene().mechanism, RenderSettings{}, cam, o);
+  r.render(st.snap);
+  return r.image();
+}
+
+TEST(RenderGolden, Planar3RprMatchesGolden) {
+  auto st = state("rpr-track", {0.04, -0.03, 0.05});
+  EXPECT_TRUE(matches_golden("rpr", example_frame(*st, kWidth, kHeight)));
+}
+
+TEST(RenderGolden, Hexapod6PusMatchesGolden) {
+  auto st = state("hexapod-track", {0.06, -0.04, 0.05, -0.02, 0.08, -0.05});
+  EXPECT_TRUE(matches_golden("hexapod", example_frame(*st, kWidth, kHeight)));
+}
+
 // render --compare-ode: a second state of the mechanism (standing in for the
 // ODE world, so that the golden does not depend on ODE) as the ghost.
 const std::vector<double> kGhostPose = {0.10, 0.02, -0.06, 0.08, 0.00, -0.05};  // m
@@ -326,7 +356,7 @@ void expect_shift_rejected(const std::string& name, const Image& golden, const s
 
 TEST(RenderGolden, ComparisonFailsOnColourShiftOfTheWholePicture) {
   if (regenerating()) GTEST_SKIP() << "regenerating goldens";
-  for (const char* name : {"stewart", "shoulder", "stewart_overlay"}) {
+  for (const char* name : {"stewart", "shoulder", "stewart_overlay", "rpr", "hexapod"}) {
     const Image golden = read_png(golden_path(name));
     expect_shift_rejected(name, golden, std::vector<bool>(golden.rgb.size() / 3, true));
   }
