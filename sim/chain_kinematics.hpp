@@ -27,7 +27,7 @@ struct ChainFrames {
 
 // R <- R * Rot(e_axis, q): only two columns change.
 template <class S>
-void rotate_about_local_axis(Mat3<S>& R, int axis, const S& q) {
+LOOPSIM_INLINE void rotate_about_local_axis(Mat3<S>& R, int axis, const S& q) {
   using std::cos;
   using std::sin;
   const S c = cos(q), s = sin(q);
@@ -45,7 +45,13 @@ void chain_frames_from(const ChainModel<N>& c, const QVec& q, int first, Mat3<S>
   for (int j = first; j < N; ++j) {
     const JointModel& jm = c.joints[j];
     if (!jm.t0_zero) p += R * jm.t0.template cast<S>();  // joint frame origin
-    if (!jm.R0_identity) R = (R * jm.R0.template cast<S>()).eval();  // joint frame orientation
+    if (jm.R0_permutation) {  // columns of R permuted and signed: no products
+      const Mat3<S> Rp = R;
+      for (int k = 0; k < 3; ++k)
+        R.col(k) = jm.R0_sign[k] > 0 ? Vec3<S>(Rp.col(jm.R0_column[k])) : Vec3<S>(-Rp.col(jm.R0_column[k]));
+    } else if (!jm.R0_identity) {
+      R = (R * jm.R0.template cast<S>()).eval();  // joint frame orientation
+    }
     const Vec3<S> w = jm.axis_index >= 0 ? Vec3<S>(R.col(jm.axis_index) * S(jm.axis_sign))
                                          : Vec3<S>(R * jm.axis.template cast<S>());
     if (jm.type == JointType::Revolute) {
@@ -69,7 +75,7 @@ void chain_frames(const ChainModel<N>& c, const QVec& q, ChainFrames<S, N>& f) {
 
 // Spatial motion subspace of joint j, (w; v_O) in the world frame.
 template <class S, int N>
-Vec6<S> joint_motion(const ChainModel<N>& c, const ChainFrames<S, N>& f, int j) {
+LOOPSIM_INLINE Vec6<S> joint_motion(const ChainModel<N>& c, const ChainFrames<S, N>& f, int j) {
   Vec6<S> s;
   if (c.joints[j].type == JointType::Revolute) {
     s.template head<3>() = f.axis[j];
@@ -83,7 +89,7 @@ Vec6<S> joint_motion(const ChainModel<N>& c, const ChainFrames<S, N>& f, int j) 
 
 // Task rows of the classical twist at point o of a spatial motion vector.
 template <class S, int N>
-Eigen::Matrix<S, N, 1> task_twist(const Vec6<S>& V, const Vec3<S>& o) {
+LOOPSIM_INLINE Eigen::Matrix<S, N, 1> task_twist(const Vec6<S>& V, const Vec3<S>& o) {
   Vec6<S> t;
   t.template head<3>() = V.template tail<3>() + cross<S>(V.template head<3>(), o);
   t.template tail<3>() = V.template head<3>();
@@ -117,20 +123,26 @@ void chain_jacobian(const ChainModel<N>& c, const ChainFrames<S, N>& f, ChainMot
 template <class S, int N, class QdVec>
 void chain_velocity(const ChainFrames<S, N>& f, const QdVec& qd, ChainMotion<S, N>& m,
                     Eigen::Matrix<S, N, 1>& H) {
-  Vec6<S> V = Vec6<S>::Zero(), A = Vec6<S>::Zero();
+  // V = (w; v) and A = (aw; av) accumulated joint by joint in 3-vectors:
+  // A += V x (S_j qd_j), the motion cross product written out.
+  Vec3<S> w = Vec3<S>::Zero(), v = Vec3<S>::Zero(), aw = Vec3<S>::Zero(), av = Vec3<S>::Zero();
   for (int j = 0; j < N; ++j) {
-    const Vec6<S> sq = m.Sj[j] * S(qd[j]);
-    V += sq;
-    A += motion_cross<S>(V, sq);
-    m.V[j] = V;
-    m.A[j] = A;
+    const S q = S(qd[j]);
+    const Vec3<S> sw = m.Sj[j].template head<3>() * q, sv = m.Sj[j].template tail<3>() * q;
+    w += sw;
+    v += sv;
+    aw += cross<S>(w, sw);
+    av += cross<S>(w, sv) + cross<S>(v, sw);
+    m.V[j].template head<3>() = w;
+    m.V[j].template tail<3>() = v;
+    m.A[j].template head<3>() = aw;
+    m.A[j].template tail<3>() = av;
   }
   // Classical acceleration of the platform origin: a_o = A_lin + A_ang x o + w x v_o.
-  const Vec3<S> w = V.template head<3>();
-  const Vec3<S> v_o = V.template tail<3>() + cross<S>(w, f.o_P);
+  const Vec3<S> v_o = v + cross<S>(w, f.o_P);
   Vec6<S> a;
-  a.template head<3>() = A.template tail<3>() + cross<S>(A.template head<3>(), f.o_P) + cross<S>(w, v_o);
-  a.template tail<3>() = A.template head<3>();
+  a.template head<3>() = av + cross<S>(aw, f.o_P) + cross<S>(w, v_o);
+  a.template tail<3>() = aw;
   constexpr auto rows = Model<N>::task_rows();
   for (int i = 0; i < N; ++i) H[i] = a[rows[i]];
 }

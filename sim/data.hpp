@@ -79,7 +79,6 @@ struct Data {
   // 7. closed-chain dynamics (eqs 10-14)
   Eigen::Matrix<double, N, N> I_aa;
   Eigen::Matrix<double, N, 1> C_a;
-  Eigen::LLT<Eigen::Matrix<double, N, N>> llt;
   Eigen::Matrix<double, N, 1> qdd_a;
 
   explicit Data(const Model<N>& model) {

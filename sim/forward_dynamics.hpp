@@ -115,10 +115,10 @@ void forward_dynamics(const Model<N>& model, Data<N>& d, const ConstraintSetting
                       const PlatformWrench* wrench = nullptr) {
   kinematics(model, d, s, phi, qd_a);
   dynamics_terms(model, d, gravity, qd_a);
-  d.llt.compute(d.I_aa);
   JointVector<N> T = independent_forces(model, d, tau);
   if (wrench && wrench->active()) T += wrench_forces(d, *wrench);
-  d.qdd_a = d.llt.solve(T - d.C_a);
+  const JointVector<N> rhs = T - d.C_a;
+  cholesky_solve<N>(d.I_aa, rhs, d.qdd_a);
 }
 
 // Inverse dynamics: T_a = [I_aa] phi_a_ddot + C_a (eqs 9-10), less the

@@ -24,6 +24,22 @@ Model<N> build_model(const MechanismDesc& desc) {
       JointModel& jm = c.joints[j];
       jm.R0_identity = jm.R0 == Eigen::Matrix3d::Identity();
       jm.t0_zero = jm.t0.isZero(0.0);
+      if (!jm.R0_identity) {
+        bool perm = true;
+        for (int k = 0; k < 3 && perm; ++k) {
+          int nonzero = 0;
+          for (int i = 0; i < 3; ++i) {
+            const double v = jm.R0(i, k);
+            if (v == 0.0) continue;
+            if (std::abs(v) != 1.0) perm = false;
+            jm.R0_column[k] = i;
+            jm.R0_sign[k] = v > 0 ? 1.0 : -1.0;
+            ++nonzero;
+          }
+          perm = perm && nonzero == 1;
+        }
+        jm.R0_permutation = perm;
+      }
       jm.axis_index = -1;
       for (int a = 0; a < 3; ++a)
         if (std::abs(std::abs(jm.axis[a]) - 1.0) == 0.0) {

@@ -29,6 +29,11 @@ struct JointModel {
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();   // unit axis in the joint frame
   // derived, for the fast paths of chain_frames
   bool R0_identity = true;
+  // R0 a signed permutation other than the identity: column k of R0 is
+  // R0_sign[k] e_{R0_column[k]}, so R R0 permutes and negates R's columns
+  bool R0_permutation = false;
+  std::array<int, 3> R0_column{0, 1, 2};
+  std::array<double, 3> R0_sign{1.0, 1.0, 1.0};
   bool t0_zero = true;
   int axis_index = 2;      // the axis is +-e_{axis_index}, or -1 for a general axis
   double axis_sign = 1.0;

@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Core>
 
@@ -206,5 +207,37 @@ class SmallLU {
   double norm1_ = 0.0;
   bool singular_ = false;
 };
+
+// x = A^-1 b for a symmetric positive definite A (the closed-chain [I_aa]) by
+// Cholesky, A = L L^T, written out for the same reason as SmallLU: Eigen's
+// LLT and its triangular solves cost twice this at N = 3 and 6. Only the
+// lower triangle of A is read. Not positive definite: NaN in x.
+template <int n>
+void cholesky_solve(const Eigen::Matrix<double, n, n>& A, const Eigen::Matrix<double, n, 1>& b,
+                    Eigen::Matrix<double, n, 1>& x) {
+  Eigen::Matrix<double, n, n> L;
+  Eigen::Matrix<double, n, 1> inv_diag;
+  for (int j = 0; j < n; ++j) {
+    double s = A(j, j);
+    for (int k = 0; k < j; ++k) s -= L(j, k) * L(j, k);
+    const double l = s > 0.0 ? std::sqrt(s) : std::numeric_limits<double>::quiet_NaN();
+    inv_diag[j] = 1.0 / l;
+    for (int i = j + 1; i < n; ++i) {
+      double t = A(i, j);
+      for (int k = 0; k < j; ++k) t -= L(i, k) * L(j, k);
+      L(i, j) = t * inv_diag[j];
+    }
+  }
+  for (int i = 0; i < n; ++i) {  // L y = b
+    double t = b[i];
+    for (int k = 0; k < i; ++k) t -= L(i, k) * x[k];
+    x[i] = t * inv_diag[i];
+  }
+  for (int i = n - 1; i >= 0; --i) {  // L^T x = y
+    double t = x[i];
+    for (int k = i + 1; k < n; ++k) t -= L(k, i) * x[k];
+    x[i] = t * inv_diag[i];
+  }
+}
 
 }  // namespace loopsim

@@ -11,19 +11,28 @@
 
 namespace loopsim {
 
+// The small helpers below are forced inline: called from every stage of an
+// evaluation, out-of-line copies of them cost up to 14% of the shipped
+// binary's samples (issue 11).
+#if defined(__GNUC__)
+#define LOOPSIM_INLINE inline __attribute__((always_inline))
+#else
+#define LOOPSIM_INLINE inline
+#endif
+
 template <class S> using Vec3 = Eigen::Matrix<S, 3, 1>;
 template <class S> using Mat3 = Eigen::Matrix<S, 3, 3>;
 template <class S> using Vec6 = Eigen::Matrix<S, 6, 1>;
 template <class S> using Mat6 = Eigen::Matrix<S, 6, 6>;
 
 template <class S>
-Vec3<S> cross(const Vec3<S>& a, const Vec3<S>& b) {
+LOOPSIM_INLINE Vec3<S> cross(const Vec3<S>& a, const Vec3<S>& b) {
   return Vec3<S>(a.y() * b.z() - a.z() * b.y(), a.z() * b.x() - a.x() * b.z(),
                  a.x() * b.y() - a.y() * b.x());
 }
 
 template <class S>
-Mat3<S> skew(const Vec3<S>& a) {
+LOOPSIM_INLINE Mat3<S> skew(const Vec3<S>& a) {
   Mat3<S> m;
   m << S(0.0), -a.z(), a.y(), a.z(), S(0.0), -a.x(), -a.y(), a.x(), S(0.0);
   return m;
@@ -31,7 +40,7 @@ Mat3<S> skew(const Vec3<S>& a) {
 
 // Rotation by angle q about the unit axis a (Rodrigues).
 template <class S>
-Mat3<S> axis_rotation(const Eigen::Vector3d& a, const S& q) {
+LOOPSIM_INLINE Mat3<S> axis_rotation(const Eigen::Vector3d& a, const S& q) {
   using std::cos;
   using std::sin;
   const S s = sin(q), c = cos(q), v = S(1.0) - c;
@@ -51,7 +60,7 @@ Mat3<S> axis_rotation(const Eigen::Vector3d& a, const S& q) {
 // Orientation error vex(skew(E)) with E = R_a R_b^T: zero when R_a = R_b, and
 // its rate there is w_a - w_b (world frame).
 template <class S>
-Vec3<S> rotation_error(const Mat3<S>& Ra, const Mat3<S>& Rb) {
+LOOPSIM_INLINE Vec3<S> rotation_error(const Mat3<S>& Ra, const Mat3<S>& Rb) {
   const Mat3<S> E = Ra * Rb.transpose();
   return Vec3<S>(S(0.5) * (E(2, 1) - E(1, 2)), S(0.5) * (E(0, 2) - E(2, 0)),
                  S(0.5) * (E(1, 0) - E(0, 1)));
@@ -59,7 +68,7 @@ Vec3<S> rotation_error(const Mat3<S>& Ra, const Mat3<S>& Rb) {
 
 // Spatial motion cross product (w1; v1) x (w2; v2).
 template <class S>
-Vec6<S> motion_cross(const Vec6<S>& a, const Vec6<S>& b) {
+LOOPSIM_INLINE Vec6<S> motion_cross(const Vec6<S>& a, const Vec6<S>& b) {
   Vec6<S> r;
   const Vec3<S> w1 = a.template head<3>(), v1 = a.template tail<3>();
   const Vec3<S> w2 = b.template head<3>(), v2 = b.template tail<3>();
@@ -70,7 +79,7 @@ Vec6<S> motion_cross(const Vec6<S>& a, const Vec6<S>& b) {
 
 // Spatial force cross product (w; v) x* (n; f).
 template <class S>
-Vec6<S> force_cross(const Vec6<S>& a, const Vec6<S>& f) {
+LOOPSIM_INLINE Vec6<S> force_cross(const Vec6<S>& a, const Vec6<S>& f) {
   Vec6<S> r;
   const Vec3<S> w = a.template head<3>(), v = a.template tail<3>();
   const Vec3<S> n = f.template head<3>(), ff = f.template tail<3>();
@@ -86,16 +95,16 @@ struct SpatialInertia {
   Eigen::Vector3d h = Eigen::Vector3d::Zero();
   Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
 
-  static SpatialInertia from_body(double mass, const Eigen::Vector3d& c, const Eigen::Matrix3d& Ic_world) {
+  LOOPSIM_INLINE static SpatialInertia from_body(double mass, const Eigen::Vector3d& c, const Eigen::Matrix3d& Ic_world) {
     SpatialInertia s;
     s.m = mass;
     s.h = mass * c;
     s.I = Ic_world + mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
     return s;
   }
-  SpatialInertia& operator+=(const SpatialInertia& o) { m += o.m; h += o.h; I += o.I; return *this; }
+  LOOPSIM_INLINE SpatialInertia& operator+=(const SpatialInertia& o) { m += o.m; h += o.h; I += o.I; return *this; }
   // Momentum of a motion (w; v_O): (I w + h x v; m v - h x w).
-  Vec6<double> operator*(const Vec6<double>& V) const {
+  LOOPSIM_INLINE Vec6<double> operator*(const Vec6<double>& V) const {
     const Eigen::Vector3d w = V.head<3>(), v = V.tail<3>();
     Vec6<double> f;
     f.head<3>() = I * w + h.cross(v);
