@@ -205,7 +205,13 @@ MethodOps count_one(const Model<N>& model, const PhiVector<N>& phi, const JointV
     std::snprintf(buf, sizeof buf, "one %dx%d", np, np);
     o.paper_factorizations = buf;
   } else if (m == Method::Ictm) {
-    std::snprintf(buf, sizeof buf, "%d Gauss-Jordan %dx%d", N + 1, n, n);
+    int blocks = 0;
+    for (const ChainModel<N>& ch : model.chains) blocks += ch.wrist >= 0 ? 1 : 0;
+    if (blocks > 0)
+      std::snprintf(buf, sizeof buf, "%d by 3x3 blocks (spherical wrist), %d Gauss-Jordan %dx%d", blocks,
+                    N + 1 - blocks, n, n);
+    else
+      std::snprintf(buf, sizeof buf, "%d Gauss-Jordan %dx%d", N + 1, n, n);
     o.factorizations = buf;
     o.paper_mul = N * n3 + n3 + double(np) * n * n + double(np) * n;
     o.paper_add = N * n3 / 2 + n3 / 2 + double(np) * n * (n - 1) + double(np) * n;
@@ -298,7 +304,13 @@ Why the figures differ from the paper's:
   never operates on a known 0 or 1: per pivot n - 1 scalings of the pivot
   row, and on each other row n - 1 multiply-subtracts and one product for
   the pivot column, n^3 - n mults and n (n - 1)^2 adds in all (24 / 12 for
-  3x3, 210 / 150 for 6x6). Every other ICTM step ([G_u^p][G_u^a]^-1:
+  3x3, 210 / 150 for 6x6). A Stewart leg ends in a spherical joint (three
+  revolutes meeting at one point, found from the mechanism data): moving its
+  twist to that point makes its Jacobian block triangular, and it is inverted
+  by two 3x3 cofactor inverses and four 3x3 products (sim/chain_inverse.hpp):
+  177 / 112 and 2 divisions per leg instead of 210 / 150 and 6, so the six
+  leg inversions count 1062 / 672 (was 1260 / 900) and Stewart ICTM's paper
+  steps 2532 / 1902 (was 2730 / 2130), below Table 1's 2772 / 1836 in mults. Every other ICTM step ([G_u^p][G_u^a]^-1:
   N_p N_j^2 / N_p N_j (N_j - 1); eq 46: N_p N_a / N_p N_a) matches the paper
   term for term, so our ICTM is at or below the paper's multiplications; its
   additions exceed the paper's only by the inversions', since the paper's

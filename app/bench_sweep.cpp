@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <atomic>
 #include <functional>
+#include <iterator>
 #include <thread>
 #include <chrono>
 #include <cmath>
@@ -26,6 +27,16 @@ using Positions = std::vector<Eigen::Vector3d>;
 
 const Method kMethods[] = {Method::Pcdm, Method::Hocm, Method::Ictm};
 const Integrator kIntegrators[] = {Integrator::Euler, Integrator::SymplecticEuler, Integrator::Rk4};
+// Second and third order (heun, bs3), ictm only, projection on and off at every
+// dt: the methods give the same trajectory to round-off, so their cost with
+// hocm or pcdm scales as the fixed-step runs of the other integrators show.
+const Integrator kLowOrder[] = {Integrator::Heun, Integrator::Bs3};
+int integrator_rank(const std::string& name) {
+  const char* order[] = {"euler", "symplectic-euler", "heun", "bs3", "rk4", "rk45"};
+  for (int i = 0; i < 6; ++i)
+    if (name == order[i]) return i;
+  return 6;
+}
 
 bool actuated(const Scene& s) { return s.actuator.kp != 0.0 || s.actuator.kd != 0.0; }
 
@@ -331,7 +342,7 @@ ScenarioResult run_scenario_bench(const Scene& s, const BenchConfig& c) {
   std::fprintf(stderr, "bench %s: reference rk4 dt=%g (halving check from %g: %.2e m) in %.1f s\n", s.name.c_str(),
                ref.dt, ref.dt_check, ref.halving_diff, ref.seconds);
   const size_t n_rk45 = 2 * c.rk45_dts.size() * c.rk45_tols.size();
-  const size_t n_min = 18 * c.dts.size() + n_rk45;
+  const size_t n_min = (18 + 2 * std::size(kLowOrder)) * c.dts.size() + n_rk45;
   out.rows.resize(n_min + 2 * c.dts.size());
   std::vector<std::function<void()>> tasks, ode_tasks;
   size_t k = 0;
@@ -354,6 +365,13 @@ ScenarioResult run_scenario_bench(const Scene& s, const BenchConfig& c) {
           BenchRow* row = &out.rows[k++];
           tasks.push_back([&, m, in, proj, dt, row] { run_minimal(s, m, in, proj, dt, c, &fine, c.repeats, *row); });
         }
+  for (auto dt_it = c.dts.rbegin(); dt_it != c.dts.rend(); ++dt_it)
+    for (Integrator in : kLowOrder)
+      for (bool proj : {true, false}) {
+        const double dt = *dt_it;
+        BenchRow* row = &out.rows[k++];
+        tasks.push_back([&, in, proj, dt, row] { run_minimal(s, Method::Ictm, in, proj, dt, c, &fine, c.repeats, *row); });
+      }
   for (OdeStepper st : {OdeStepper::World, OdeStepper::Quick})
     for (double dt : c.dts) {
       BenchRow* row = &out.rows[k++];
@@ -364,7 +382,7 @@ ScenarioResult run_scenario_bench(const Scene& s, const BenchConfig& c) {
   std::stable_sort(out.rows.begin(), out.rows.begin() + n_min, [](const BenchRow& a, const BenchRow& b) {
     auto key = [](const BenchRow& r) {
       const int m = r.method == "pcdm" ? 0 : r.method == "hocm" ? 1 : 2;
-      const int i = r.integrator == "euler" ? 0 : r.integrator == "symplectic-euler" ? 1 : r.integrator == "rk4" ? 2 : 3;
+      const int i = integrator_rank(r.integrator);
       return std::make_tuple(m, i, r.projection == "on" ? 0 : 1, -r.dt, -r.tol);
     };
     return key(a) < key(b);
@@ -420,6 +438,12 @@ void write_work_precision_plot(const ScenarioResult& r, const std::string& path)
         s.color = plot_color(8 + (row.projection == "on" ? 0 : 1));
         s.marker = row.dt < 5e-3 ? Marker::Diamond : Marker::Circle;
         s.thickness = row.dt < 5e-3 ? 3.0f : 2.0f;
+      } else if (row.integrator == "heun" || row.integrator == "bs3") {
+        // their own colours (projection: the line's thickness): heun squares, bs3 diamonds
+        const bool heun = row.integrator == "heun";
+        s.color = plot_color(heun ? 6 : 11);
+        s.marker = heun ? Marker::Square : Marker::Diamond;
+        s.thickness = row.projection == "on" ? 2.0f : 1.0f;
       } else {
         const int mi = row.method == "pcdm" ? 0 : row.method == "hocm" ? 1 : 2;
         s.color = plot_color(mi * 2 + (row.projection == "on" ? 0 : 1));
@@ -506,6 +530,28 @@ std::string scenario_report(const ScenarioResult& r) {
     if (rk4 && rk45) os << g(rk45->cost_per_sim_s / rk4->cost_per_sim_s) << "x";
     else os << "-";
     os << " |\n";
+  }
+  // every integrator's cheapest run per target: the front of the schemes
+  os << "\nCheapest run of each integrator per target (any method, projection, dt or tol; cost in s per "
+        "simulated s):\n\n";
+  os << "| target (m) | euler | symplectic-euler | heun | bs3 | rk4 | rk45 |\n|---|---|---|---|---|---|---|\n";
+  for (double target : targets) {
+    os << "| " << g(target) << " |";
+    for (const char* name : {"euler", "symplectic-euler", "heun", "bs3", "rk4", "rk45"}) {
+      const BenchRow* best_row = nullptr;
+      for (const BenchRow* row : ok)
+        if (row->engine == "loopsim" && row->integrator == name && row->err_pos_max <= target) {
+          best_row = row;
+          break;
+        }
+      if (!best_row) os << " none |";
+      else if (best_row->integrator == "rk45")
+        os << " dt " << g(best_row->dt) << " tol " << g(best_row->tol) << ": " << g(best_row->cost_per_sim_s) << " |";
+      else
+        os << " " << best_row->method << " dt " << g(best_row->dt) << (best_row->projection == "on" ? " proj" : "")
+           << ": " << g(best_row->cost_per_sim_s) << " |";
+    }
+    os << "\n";
   }
   os << "\nrk45 runs (dt: its output and control grid; steps: accepted adaptive steps per dt):\n\n";
   os << "| configuration | dt (s) | steps per dt | rejected | cost | err_pos_max (m) | energy_err (J) | "

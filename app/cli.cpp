@@ -151,7 +151,7 @@ void apply_solver_flags(const SolverFlags& f, Scene& s) {
   if (!f.method.empty() && !parse_method(f.method, s.solver.method))
     throw InputError("--method: unknown method '" + f.method + "' (ictm, hocm, pcdm)");
   if (!f.integrator.empty() && !parse_integrator(f.integrator, s.solver.integrator))
-    throw InputError("--integrator: unknown integrator '" + f.integrator + "' (euler, symplectic-euler, rk4, rk45)");
+    throw InputError("--integrator: unknown integrator '" + f.integrator + "' (euler, symplectic-euler, heun, bs3, rk4, rk45)");
   if (!f.dt.empty()) s.solver.dt = parse_double("--dt", f.dt);
   if (!f.duration.empty()) {
     s.duration = parse_double("--duration", f.duration);

@@ -23,6 +23,8 @@ const char* integrator_name(Integrator i) {
   switch (i) {
     case Integrator::Euler: return "euler";
     case Integrator::SymplecticEuler: return "symplectic-euler";
+    case Integrator::Heun: return "heun";
+    case Integrator::Bs3: return "bs3";
     case Integrator::Rk4: return "rk4";
     case Integrator::Rk45: return "rk45";
   }
@@ -57,6 +59,8 @@ bool parse_method(const std::string& s, Method& m) {
 bool parse_integrator(const std::string& s, Integrator& i) {
   if (s == "euler") i = Integrator::Euler;
   else if (s == "symplectic-euler") i = Integrator::SymplecticEuler;
+  else if (s == "heun") i = Integrator::Heun;
+  else if (s == "bs3") i = Integrator::Bs3;
   else if (s == "rk4") i = Integrator::Rk4;
   else if (s == "rk45") i = Integrator::Rk45;
   else return false;
@@ -137,7 +141,7 @@ SolverSettings read_solver(JsonObject o) {
   if (o.has("method") && !parse_method(o.string("method"), s.method))
     o.fail("method", "unknown method '" + o.string("method") + "' (ictm, hocm, pcdm)");
   if (o.has("integrator") && !parse_integrator(o.string("integrator"), s.integrator))
-    o.fail("integrator", "unknown integrator '" + o.string("integrator") + "' (euler, symplectic-euler, rk4, rk45)");
+    o.fail("integrator", "unknown integrator '" + o.string("integrator") + "' (euler, symplectic-euler, heun, bs3, rk4, rk45)");
   if (o.has("dt")) s.dt = o.positive("dt");
   s.projection = o.boolean("projection", s.projection);
   if (o.has("independent_joints")) {

@@ -16,7 +16,7 @@
 
 namespace loopsim {
 
-enum class Integrator { Euler, SymplecticEuler, Rk4, Rk45 };
+enum class Integrator { Euler, SymplecticEuler, Heun, Bs3, Rk4, Rk45 };
 
 // What a run does when a check fails (an energy defect, a joint outside its range).
 enum class Policy { Stop, Warn, Ignore };

@@ -105,9 +105,9 @@ void check_CsvIsCompleteAndWellFormed() {
     }
   }
   // 3 methods x 3 integrators x 2 projections + 2 ODE steppers, 3 dt each;
-  // rk45 (ictm) with 2 tolerances x 2 projections at one dt
-  for (const char* s : kScenarios) EXPECT_EQ(rows[s], (18 + 2) * 3 + 4) << s;
-  EXPECT_EQ(configs.size(), 4u * 64u);  // no duplicate runs
+  // heun and bs3 (ictm) x 2 projections; rk45 (ictm) with 2 tolerances x 2 projections at one dt
+  for (const char* s : kScenarios) EXPECT_EQ(rows[s], (18 + 4 + 2) * 3 + 4) << s;
+  EXPECT_EQ(configs.size(), 4u * 76u);  // no duplicate runs
   EXPECT_GT(ok, 4 * 30);
 }
 

@@ -83,7 +83,8 @@ void register_all() {
   RegisterBenchmark("OpenChainDynamics/shoulder", [](benchmark::State& st) { BM_OpenChainDynamics<3>(st, "shoulder-track"); });
   RegisterBenchmark("OpenChainDynamics/stewart", [](benchmark::State& st) { BM_OpenChainDynamics<6>(st, "stewart-track"); });
   const std::pair<const char*, Integrator> integs[] = {
-      {"euler", Integrator::Euler}, {"symplectic-euler", Integrator::SymplecticEuler}, {"rk4", Integrator::Rk4}};
+      {"euler", Integrator::Euler}, {"symplectic-euler", Integrator::SymplecticEuler}, {"heun", Integrator::Heun},
+      {"bs3", Integrator::Bs3},     {"rk4", Integrator::Rk4}};
   for (const auto& [tag, m] : kMethods)
     for (const auto& [itag, integ] : integs)
       for (bool proj : {false, true}) {
