@@ -79,15 +79,18 @@ void PlotHistory::clear() {
     p.t.clear();
     for (PlotSeries& s : p.series) s.y.clear();
   }
-  have_e0_ = false;
+  have_e0_ = have_ode_e0_ = false;
 }
 
 void PlotHistory::record(const Snapshot& s, const Snapshot* ode) {
   if (with_ode_ && !ode) throw std::logic_error("PlotHistory::record: the ODE world's snapshot is missing");
   if (!have_e0_) {
     e0_ = s.energy - s.work;
-    if (ode) ode_e0_ = ode->energy - ode->work;
     have_e0_ = true;
+  }
+  if (ode && !have_ode_e0_) {
+    ode_e0_ = ode->energy - ode->work;
+    have_ode_e0_ = true;
   }
   for (Plot& p : plots_) {
     if (p.series.empty()) continue;

@@ -37,6 +37,9 @@ class PlotHistory {
   void record(const Snapshot& s, const Snapshot* ode = nullptr);
   void clear();
   void set_window(double seconds);  // every plot's visible time span
+  // The ODE world was built again at the current state (its work restarts at
+  // 0): its E0 + W is taken anew from the next sample.
+  void rebase_ode() { have_ode_e0_ = false; }
   const std::vector<Plot>& plots() const { return plots_; }
 
  private:
@@ -44,7 +47,7 @@ class PlotHistory {
   std::vector<Plot> plots_;
   std::vector<double> track_scale_;  // per actuator: m -> mm or rad -> deg
   bool with_ode_ = false;
-  bool have_e0_ = false;
+  bool have_e0_ = false, have_ode_e0_ = false;
   double e0_ = 0.0, ode_e0_ = 0.0;
 };
 

@@ -149,9 +149,9 @@ void solver_section(Viewer& v) {
 void draw_panel(Viewer& v) {
   // left, under the status box: the overlay's plots keep the right side
   ImGui::SetNextWindowPos(ImVec2(12, 74), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(370, 0), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSizeConstraints(ImVec2(370, 0), ImVec2(370, std::max(200.0f, ImGui::GetIO().DisplaySize.y - 90)));
   ImGui::SetNextWindowBgAlpha(0.92f);
-  ImGui::Begin("loopsim view  (tab hides)");
+  ImGui::Begin("loopsim view  (tab hides)", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
   if (v.stopped()) {
     ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.75f, 0.05f, 0.05f, 1));
     ImGui::TextWrapped("Simulation stopped: %s", v.stop_message().c_str());

@@ -218,6 +218,8 @@ void Viewer::law_changed() {
   // beside the minimal model at the current state
   if (ode_ && running_.ode.drive == OdeDrive::Law) {
     ode_ = std::make_unique<OdeComparison>(*sim_);
+    ode_->world().observe(ode_snap_);
+    history_->rebase_ode();
     message_ = "law changed: the ODE world starts again at the current state";
   }
 }
@@ -498,12 +500,17 @@ void Viewer::draw_frame() {
   if (follow) draw_->camera().target = snap_.bodies[0].x;
   history_->set_window(plot_window);
   draw_->build(snap_, ode_ ? &ode_snap_ : nullptr, items_);
-  if (perturbing_) {  // the spring, from the grabbed point to the cursor
+  if (perturbing_) {  // the spring, from the grabbed point to the cursor, lifted towards the eye out of the plate
+    const render::Camera& c = draw_->camera();
     const BodyState& p = snap_.bodies[0];
-    const Eigen::Vector3d a = p.x + p.q * (anchor_body_ - running_.mechanism.platform.com);
-    const double r = 0.004 * draw_->camera().distance;
-    items_.push_back({render::Shape::Cylinder, render::Material::Actuated, render::cylinder_between(a, grab_target_, r)});
-    items_.push_back({render::Shape::Sphere, render::Material::Actuated, render::cylinder_between(grab_target_ - Eigen::Vector3d(0, 0, 2.5 * r), grab_target_ + Eigen::Vector3d(0, 0, 2.5 * r), 2.5 * r)});
+    const Eigen::Vector3d lift = 0.02 * c.distance * (c.eye() - c.target).normalized();
+    const Eigen::Vector3d a = p.x + p.q * (anchor_body_ - running_.mechanism.platform.com) + lift, b = grab_target_ + lift;
+    const double r = 0.004 * c.distance;
+    items_.push_back({render::Shape::Cylinder, render::Material::Actuated, render::cylinder_between(a, b, r)});
+    Eigen::Matrix4f ball = Eigen::Matrix4f::Identity();  // unit sphere (meshes.hpp) of radius 2.5 r at the cursor
+    ball.topLeftCorner<3, 3>() *= static_cast<float>(2.5 * r);
+    ball.topRightCorner<3, 1>() = b.cast<float>();
+    items_.push_back({render::Shape::Sphere, render::Material::Actuated, ball});
   }
   char status[256];
   int len = std::snprintf(status, sizeof status, "t = %.3f s   %s / %s   dt = %s   %.0f ns/step   x%.3g", snap_.t,
