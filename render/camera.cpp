@@ -113,7 +113,8 @@ FreeArea free_area(const RenderSettings& rs, int width, int height, bool overlay
   for (const PlotSettings& p : rs.plots) (static_cast<int>(p.corner) % 2 == 1 ? right : left) = true;
   if (right) a.x1 = width - margin - 440 * s - gap;
   if (left) a.x0 = margin + 440 * s + gap;
-  if (rs.info) a.y0 = margin + 50 * s + gap;  // the title and status panel
+  if (rs.info) a.y0 = margin + 50 * s + gap;               // the title and status panel, top left
+  if (rs.legend) a.y1 = height - (margin + 80 * s + gap);  // the joint key, bottom left (up to 3 kinds)
   if (a.x1 - a.x0 < 0.25 * width) a = FreeArea{0.0, a.y0, double(width), double(height)};  // too narrow: all of it
   return a;
 }

@@ -48,7 +48,8 @@ Eigen::Matrix3d view_basis(const Camera& camera);
 
 // The pixel rectangle (top-down, [x0, x1) x [y0, y1)) of a width x height frame
 // that the overlay of `settings` leaves free (render/overlay.cpp's layout:
-// the title panel at the top left, plots 440 px wide at 720 lines on their side).
+// the title panel at the top left, the joint key at the bottom left, plots
+// 440 px wide at 720 lines on their side).
 struct FreeArea {
   double x0, y0, x1, y1;
 };
