@@ -270,6 +270,23 @@ TEST(View, PerturbationMovesThePlatformAndItsWorkIsInTheBalance) {
   if (!HasFailure()) d.remove();
 }
 
+// Wall clock: 16x real time at dt = 0.1 ms asks for 160 000 Stewart steps per
+// second, several times what one core does: the viewer says so and runs slower.
+TEST(View, AMachineThatCannotKeepUpIsReported) {
+  ScratchDir d("view_behind");
+  const fs::path scene = scene_copy(d.path(), "stewart-track");
+  write_json(d.path() / "wall.json", {{"actions", json::array({{{"at", 2.0}, {"dump", "behind.json"}}, {{"at", 2.05}, {"quit", true}}})}});
+  const RunResult v = run_loopsim({"view", scene.string(), "--script", (d.path() / "wall.json").string(), "--out",
+                                   d.path().string(), "--speed", "16", "--dt", "0.0001"},
+                                  d.path());
+  ASSERT_EQ(v.code, 0) << v.err;
+  const json b = read_json(d.path() / "behind.json");
+  EXPECT_TRUE(b["behind"].get<bool>()) << b.dump();
+  EXPECT_LT(b["rtf"].get<double>(), 12.0) << b.dump();
+  EXPECT_GT(b["t"].get<double>(), 0.05) << "it still runs";
+  if (!HasFailure()) d.remove();
+}
+
 TEST(View, DivergenceStopsTheSimulationNotTheWindow) {
   ScratchDir d("view_stop");
   const fs::path scene = scene_copy(d.path(), "stewart-track");

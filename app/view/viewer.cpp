@@ -516,6 +516,8 @@ void Viewer::draw_frame() {
   int len = std::snprintf(status, sizeof status, "t = %.3f s   %s / %s   dt = %s   %.0f ns/step   x%.3g", snap_.t,
                           method_name(running_.solver.method), integrator_name(running_.solver.integrator),
                           format_dt(running_.solver.dt).c_str(), stats_.ns_per_step, speed);
+  if (!paused && stats_.behind && len > 0 && len < int(sizeof status))
+    len += std::snprintf(status + len, sizeof status - len, "   cannot keep up: x%.2g", stats_.rtf);
   if (paused && !stopped() && len > 0 && len < int(sizeof status)) std::snprintf(status + len, sizeof status - len, "   paused");
   if (stopped() && len > 0 && len < int(sizeof status)) std::snprintf(status + len, sizeof status - len, "   STOPPED");
   overlay_.status = status;
