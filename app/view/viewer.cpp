@@ -470,6 +470,8 @@ void Viewer::toggle_record(const std::string& dir) {
   const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   writer_ = std::make_unique<render::FrameWriter>(record_dir_, video_.get(), threads, 2 * threads + 2);
   record_frames_ = 0;
+  record_w_ = draw_->width();
+  record_h_ = draw_->height();
   message_ = "recording into " + record_dir_ + (ffmpeg.empty() ? " (no ffmpeg on PATH: PNG only)" : "");
 }
 
@@ -528,6 +530,10 @@ void Viewer::after_draw() {
   const int w = draw_->width(), h = draw_->height();
   for (const std::string& p : pending_dumps_) dump_state(p);
   pending_dumps_.clear();
+  if (writer_ && (w != record_w_ || h != record_h_)) {  // a video has one frame size
+    toggle_record("");
+    message_ += " (stopped: the window changed size)";
+  }
   if (pending_shots_.empty() && !writer_) return;
   std::vector<std::uint8_t> rgba(static_cast<size_t>(w) * h * 4);
   window_->read_back(rgba.data(), w, h);

@@ -162,6 +162,7 @@ class Viewer {
   std::unique_ptr<render::FrameWriter> writer_;
   render::FramePool pool_;
   long record_frames_ = 0;
+  int record_w_ = 0, record_h_ = 0;
   std::string record_dir_;
   int shot_count_ = 0, save_count_ = 0, record_count_ = 0;
 
