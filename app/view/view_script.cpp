@@ -143,6 +143,12 @@ Script::Script(const std::string& path) {
     } else if (a.has("scroll")) {
       s.what = "scroll";
       s.y = a.number("scroll");
+    } else if (a.has("resize")) {
+      s.what = "resize";
+      const std::vector<double> wh = a.numbers("resize", 2);
+      if (!(wh[0] >= 16 && wh[0] <= 8192 && wh[1] >= 16 && wh[1] <= 8192)) a.fail("resize", "expected [W, H] within 16..8192");
+      s.x = wh[0];
+      s.y = wh[1];
     } else if (a.has("restart")) {
       s.what = "restart";
       a.boolean("restart", true);
@@ -157,7 +163,7 @@ Script::Script(const std::string& path) {
           if (s.name.empty()) a.fail(f, "expected a file name");
         }
       if (s.what.empty())
-        a.fail("at", "an action needs one of set, key, mouse, drag, scroll, restart, screenshot, save, dump, record, quit");
+        a.fail("at", "an action needs one of set, key, mouse, drag, scroll, resize, restart, screenshot, save, dump, record, quit");
     }
     a.finish();
     actions_.push_back(s);
@@ -183,6 +189,7 @@ void Script::apply(Viewer& v, const ScriptAction& a) {
     if (a.name != "move") v.mouse_button(a.button, a.name == "press", mods);
   } else if (a.what == "scroll") v.scroll(a.y);
   else if (a.what == "restart") v.restart();
+  else if (a.what == "resize") v.resize(static_cast<int>(a.x), static_cast<int>(a.y));
   else if (a.what == "quit") v.quit();
   else if (a.what == "screenshot") v.screenshot(file);
   else if (a.what == "save") v.save_scene(file);

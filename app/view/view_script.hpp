@@ -15,6 +15,7 @@
 //       {"at": 1.0, "mouse": "press", "x": 640, "y": 300, "button": "left", "ctrl": true},
 //       {"at": 1.0, "scroll": -2},
 //       {"at": 2.0, "restart": true},
+//       {"at": 2.0, "resize": [960, 540]},       // the window's size in pixels
 //       {"at": 2.0, "screenshot": "shot.png"},  // relative paths: under --out
 //       {"at": 2.0, "save": "tuned.json"},
 //       {"at": 2.0, "dump": "state.json"},     // time, steps, energy, E0, work, platform position

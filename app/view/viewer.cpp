@@ -416,6 +416,16 @@ void Viewer::cursor(double x, double y) {
   }
 }
 
+void Viewer::resize(int width, int height) {
+  glfwSetWindowSize(window_->handle(), width, height);
+  for (int i = 0; i < 100; ++i) {  // the server answers asynchronously
+    int w, h;
+    window_->framebuffer_size(w, h);
+    if (w == width && h == height) return;
+    glfwWaitEventsTimeout(0.01);
+  }
+}
+
 void Viewer::scroll(double dy) { draw_->camera().distance *= std::pow(0.9, dy); }
 
 void Viewer::save_scene(const std::string& path) {

@@ -83,6 +83,7 @@ class Viewer {
   void screenshot(const std::string& path);  // after the next frame is drawn
   void toggle_record(const std::string& dir);
   void quit() { quit_ = true; }
+  void resize(int width, int height);  // the window (the script's "resize")
   void write_state(const std::string& path);  // the script's "dump": time, energy, work, platform
 
   // --- what the panel shows
