@@ -586,10 +586,7 @@ int Viewer::run() {
     ImGui::SetCurrentContext(ui_);
     glfwPollEvents();
     const double now = view_clock();
-    if (script_) {
-      script_->play(*this, now);
-      if (quit_) break;
-    }
+    if (script_) script_->play(*this, now);  // a quit ends the loop after this frame (its screenshots and dumps)
     update_perturbation();
     advance(now);
     // live numbers
