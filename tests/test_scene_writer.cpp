@@ -72,6 +72,21 @@ TEST(SceneWriter, TunedSettingsRoundTrip) {
   check_round_trip(pose, "pose");
 }
 
+// The constant law (loopsim view's manual sliders): saved, loaded, the same
+// efforts held from the first instant on.
+TEST(SceneWriter, ConstantLawRoundTrips) {
+  Scene s = test::scene("shoulder-track");
+  s.name = "manual";
+  s.actuator.kind = ActuatorLaw::Kind::Constant;
+  s.actuator.constant = {0.5, -0.25, 1.0 / 3.0};
+  check_round_trip(s, "manual");
+  std::unique_ptr<Simulation> sim = make_simulation(s);
+  sim->step();
+  Snapshot snap;
+  sim->observe(snap);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(snap.tau_a[i], s.actuator.constant[i]);
+}
+
 TEST(SceneWriter, AnUnwritablePathIsAWriteError) {
   EXPECT_THROW(save_scene(test::scene("stewart-track"), "/nonexistent-dir/x.json"), WriteError);
 }
