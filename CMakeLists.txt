@@ -146,6 +146,8 @@ target_link_libraries(loopsim_window PUBLIC loopsim_draw PkgConfig::GLFW PkgConf
 add_executable(loopsim-view
   app/view/main.cpp
   app/view/viewer.cpp
+  app/view/view_input.cpp
+  app/view/view_output.cpp
   app/view/view_panel.cpp
   app/view/view_script.cpp)
 target_include_directories(loopsim-view PRIVATE /usr/include/imgui/backends)

@@ -9,17 +9,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <thread>
 
 #include "app/interrupt.hpp"
 #include "app/view/view_panel.hpp"
-#include "render/image.hpp"
-#include "render/postprocess.hpp"
 #include "sim/error.hpp"
-#include "sim/scene_writer.hpp"
 
 namespace loopsim::view {
 namespace {
@@ -40,10 +35,6 @@ double total_mass(const MechanismDesc& m) {
   for (const ChainDesc& c : m.chains)
     for (const BodyDesc& b : c.bodies) s += b.mass;
   return s;
-}
-
-std::string join(const std::string& dir, const std::string& name) {
-  return name.empty() || name[0] == '/' ? name : dir + "/" + name;
 }
 
 }  // namespace
@@ -305,205 +296,6 @@ void Viewer::advance(double now) {
   while (rtf_window_.size() > 2 && now - rtf_window_.front().first > 1.0) rtf_window_.pop_front();
 }
 
-// The spring of a ctrl-drag: f = k (cursor point - grabbed point), held over the frame's steps.
-void Viewer::update_perturbation() {
-  if (!perturbing_) return;
-  const BodyState& p = snap_.bodies[0];
-  const Eigen::Vector3d com = running_.mechanism.platform.com;
-  const Eigen::Vector3d world = p.x + p.q * (anchor_body_ - com);
-  Eigen::Vector3d f = spring_k_ * (grab_target_ - world);
-  if (draw_->view().planar()) f.z() = 0;
-  PlatformWrench w;
-  w.force = f;
-  w.point = anchor_body_;
-  sim_->set_platform_wrench(w);
-}
-
-Eigen::Vector3d Viewer::ray_dir(double x, double y) const {
-  int ww = opt_.width, wh = opt_.height;
-  glfwGetWindowSize(window_->handle(), &ww, &wh);
-  const render::Camera& c = draw_->camera();
-  const Eigen::Matrix4d vp = (c.projection(double(ww) / std::max(1, wh)) * c.view()).cast<double>();
-  const Eigen::Vector4d ndc(2 * x / ww - 1, 1 - 2 * y / wh, 1, 1);
-  Eigen::Vector4d p = vp.inverse() * ndc;
-  return (p.head<3>() / p.w() - c.eye()).normalized();
-}
-
-Eigen::Vector2d Viewer::project(const Eigen::Vector3d& p) const {
-  int ww = opt_.width, wh = opt_.height;
-  glfwGetWindowSize(window_->handle(), &ww, &wh);
-  const render::Camera& c = draw_->camera();
-  const Eigen::Vector4d q =
-      (c.projection(double(ww) / std::max(1, wh)) * c.view()).cast<double>() * Eigen::Vector4d(p.x(), p.y(), p.z(), 1);
-  return {0.5 * (q.x() / q.w() + 1) * ww, 0.5 * (1 - q.y() / q.w()) * wh};
-}
-
-void Viewer::key(int k, int mods) {
-  const bool ctrl = mods & GLFW_MOD_CONTROL;
-  if (k == GLFW_KEY_SPACE) {
-    if (!stopped()) paused = !paused;
-    re_anchor();
-  } else if (k == GLFW_KEY_RIGHT) {
-    if (paused) step_one_period();
-  } else if (k == GLFW_KEY_BACKSPACE) {
-    restart();
-  } else if (k == GLFW_KEY_LEFT_BRACKET) {
-    set_speed(std::max(1.0 / 16, speed / 2));
-  } else if (k == GLFW_KEY_RIGHT_BRACKET) {
-    set_speed(std::min(16.0, speed * 2));
-  } else if (k == GLFW_KEY_R && !ctrl) {
-    reset_camera();
-  } else if (k == GLFW_KEY_F) {
-    follow = !follow;
-  } else if (k == GLFW_KEY_TAB) {
-    show_panel = !show_panel;
-  } else if (k == GLFW_KEY_P) {
-    screenshot("");
-  } else if (k == GLFW_KEY_V) {
-    toggle_record("");
-  } else if (k == GLFW_KEY_S && ctrl) {
-    save_scene("");
-  } else if (k == GLFW_KEY_Q && ctrl) {
-    quit();
-  }
-}
-
-void Viewer::mouse_button(int button, bool press, int mods) {
-  if (!press) {
-    if (perturbing_) sim_->set_platform_wrench({});
-    perturbing_ = false;
-    drag_button_ = -1;
-    return;
-  }
-  drag_button_ = button;
-  if (button != 0 || !(mods & GLFW_MOD_CONTROL)) return;
-  // ctrl + left: grab the platform where the ray meets its plane, within its extent
-  const render::Camera& c = draw_->camera();
-  const Eigen::Vector3d e = c.eye(), d = ray_dir(mouse_x_, mouse_y_);
-  const BodyState& p = snap_.bodies[0];
-  const Eigen::Vector3d n = p.q * Eigen::Vector3d::UnitZ();
-  double reach = 0.05;
-  for (const Eigen::Vector3d& end : snap_.chain_ends) reach = std::max(reach, 1.25 * (end - p.x).norm());
-  const double dn = d.dot(n);
-  const double t = std::abs(dn) > 1e-6 ? (p.x - e).dot(n) / dn : (p.x - e).dot(d);
-  const Eigen::Vector3d hit = e + t * d;
-  if (t <= 0 || (hit - p.x).norm() > reach) return;
-  anchor_body_ = p.q.conjugate() * (hit - p.x) + running_.mechanism.platform.com;
-  const Eigen::Vector3d forward = (c.target - e).normalized();
-  grab_depth_ = (hit - e).dot(forward);
-  grab_target_ = hit;
-  perturbing_ = true;
-  drag_button_ = -1;  // not a camera drag
-}
-
-void Viewer::cursor(double x, double y) {
-  const double dx = x - mouse_x_, dy = y - mouse_y_;
-  mouse_x_ = x;
-  mouse_y_ = y;
-  render::Camera& c = draw_->camera();
-  if (perturbing_) {
-    const Eigen::Vector3d e = c.eye(), d = ray_dir(x, y), forward = (c.target - e).normalized();
-    grab_target_ = e + d * (grab_depth_ / std::max(1e-6, d.dot(forward)));
-  } else if (drag_button_ == 0) {  // orbit
-    c.azimuth_deg -= 0.3 * dx;
-    c.elevation_deg = std::clamp(c.elevation_deg + 0.3 * dy, -89.0, 89.0);
-  } else if (drag_button_ == 1 || drag_button_ == 2) {  // pan in the view plane
-    const Eigen::Vector3d forward = (c.target - c.eye()).normalized();
-    const Eigen::Vector3d right = forward.cross(c.up()).normalized(), up = right.cross(forward);
-    const double k = 2.0 * c.distance * std::tan(0.5 * c.fov_deg * M_PI / 180) / std::max(1, opt_.height);
-    c.target += k * (-dx * right + dy * up);
-    follow = false;
-  }
-}
-
-void Viewer::resize(int width, int height) {
-  glfwSetWindowSize(window_->handle(), width, height);
-  for (int i = 0; i < 100; ++i) {  // the server answers asynchronously
-    int w, h;
-    window_->framebuffer_size(w, h);
-    if (w == width && h == height) return;
-    glfwWaitEventsTimeout(0.01);
-  }
-}
-
-void Viewer::scroll(double dy) { draw_->camera().distance *= std::pow(0.9, dy); }
-
-void Viewer::save_scene(const std::string& path) {
-  const std::string p = path.empty() ? join(opt_.out_dir, running_.name + "_tuned_" + std::to_string(save_count_++) + ".json") : path;
-  Scene s = tuned;
-  s.render.camera.target = draw_->camera().target;
-  s.render.camera.distance = draw_->camera().distance;
-  s.render.camera.azimuth_deg = draw_->camera().azimuth_deg;
-  s.render.camera.elevation_deg = draw_->camera().elevation_deg;
-  try {
-    loopsim::save_scene(s, p);
-    message_ = "saved " + p + (restart_pending() ? " (with the settings that wait for a restart)" : "");
-  } catch (const std::exception& e) {
-    message_ = std::string("save failed: ") + e.what();
-  }
-  std::fprintf(stderr, "loopsim view: %s\n", message_.c_str());
-}
-
-void Viewer::screenshot(const std::string& path) {
-  pending_shots_.push_back(path.empty() ? join(opt_.out_dir, running_.name + "_screenshot_" + std::to_string(shot_count_++) + ".png") : path);
-}
-
-void Viewer::toggle_record(const std::string& dir) {
-  if (writer_) {
-    std::string what = "recorded " + std::to_string(record_frames_) + " frames into " + record_dir_;
-    try {
-      writer_->finish();
-      if (video_) {
-        video_->finish();
-        what += " and " + record_dir_ + ".mp4";
-      }
-    } catch (const std::exception& e) {
-      what = std::string("recording failed: ") + e.what();
-    }
-    writer_.reset();
-    video_.reset();
-    message_ = what;
-    std::fprintf(stderr, "loopsim view: %s\n", what.c_str());
-    return;
-  }
-  record_dir_ = dir.empty() ? join(opt_.out_dir, running_.name + "_record_" + std::to_string(record_count_++)) : dir;
-  std::error_code ec;
-  std::filesystem::create_directories(record_dir_, ec);
-  if (!std::filesystem::is_directory(record_dir_)) {
-    message_ = "cannot record: cannot create " + record_dir_;
-    return;
-  }
-  const std::string ffmpeg = render::find_ffmpeg();
-  if (!ffmpeg.empty())
-    video_ = std::make_unique<render::VideoPipe>(ffmpeg, record_dir_ + ".mp4", draw_->width(), draw_->height(),
-                                                 opt_.fps_cap > 0 ? opt_.fps_cap : 60.0, record_dir_ + "/ffmpeg.log");
-  const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  writer_ = std::make_unique<render::FrameWriter>(record_dir_, video_.get(), threads, 2 * threads + 2);
-  record_frames_ = 0;
-  record_w_ = draw_->width();
-  record_h_ = draw_->height();
-  message_ = "recording into " + record_dir_ + (ffmpeg.empty() ? " (no ffmpeg on PATH: PNG only)" : "");
-}
-
-void Viewer::write_state(const std::string& path) { pending_dumps_.push_back(path); }
-
-// After the frame's steps, like a screenshot: the state the frame shows.
-void Viewer::dump_state(const std::string& path) {
-  std::ofstream f(path);
-  char buf[1024];
-  const Eigen::Vector3d& x = snap_.bodies[0].x;
-  std::snprintf(buf, sizeof buf,
-                "{\"t\": %.17g, \"steps\": %ld, \"paused\": %s, \"energy\": %.17g, \"e0\": %.17g, \"work\": %.17g, "
-                "\"platform\": [%.17g, %.17g, %.17g], \"wrench_force\": %.17g, \"speed\": %.17g, \"stopped\": %s, "
-                "\"fps\": %.4g, \"rtf\": %.4g, \"ns_per_step\": %.4g, \"behind\": %s}\n",
-                snap_.t, sim_->steps(), paused ? "true" : "false", snap_.energy, e0_, snap_.work, x.x(), x.y(), x.z(),
-                perturbing_ ? (spring_k_ * (grab_target_ - (x + snap_.bodies[0].q * (anchor_body_ - running_.mechanism.platform.com)))).norm() : 0.0,
-                speed, stopped() ? "true" : "false", stats_.fps, stats_.rtf, stats_.ns_per_step,
-                stats_.behind ? "true" : "false");
-  f << buf;
-  if (!f) message_ = "cannot write " + path;
-}
-
 void Viewer::draw_frame() {
   int fw, fh;
   window_->framebuffer_size(fw, fh);
@@ -534,47 +326,6 @@ void Viewer::draw_frame() {
   if (stopped() && len > 0 && len < int(sizeof status)) std::snprintf(status + len, sizeof status - len, "   STOPPED");
   overlay_.status = status;
   draw_->draw(items_, &overlay_, 0);
-}
-
-void Viewer::after_draw() {
-  const int w = draw_->width(), h = draw_->height();
-  for (const std::string& p : pending_dumps_) dump_state(p);
-  pending_dumps_.clear();
-  if (writer_ && (w != record_w_ || h != record_h_)) {  // a video has one frame size
-    toggle_record("");
-    message_ += " (stopped: the window changed size)";
-  }
-  if (pending_shots_.empty() && !writer_) return;
-  std::vector<std::uint8_t> rgba(static_cast<size_t>(w) * h * 4);
-  window_->read_back(rgba.data(), w, h);
-  for (const std::string& p : pending_shots_) {
-    render::Image im;
-    im.width = w;
-    im.height = h;
-    im.rgb.resize(static_cast<size_t>(w) * h * 3);
-    render::finish_frame(rgba.data(), w, h, false, {}, im.rgb.data());
-    try {
-      render::write_png(p, im);
-      message_ = "screenshot " + p;
-    } catch (const std::exception& e) {
-      message_ = std::string("screenshot failed: ") + e.what();
-    }
-    std::fprintf(stderr, "loopsim view: %s\n", message_.c_str());
-  }
-  pending_shots_.clear();
-  if (writer_) {
-    std::shared_ptr<render::Frame> f = pool_.acquire(w, h);
-    f->index = record_frames_++;
-    f->fxaa = false;
-    std::memcpy(f->rgba.data(), rgba.data(), f->rgba.size());
-    try {
-      writer_->push(std::move(f));
-    } catch (const std::exception& e) {
-      message_ = std::string("recording failed: ") + e.what();
-      writer_.reset();
-      video_.reset();
-    }
-  }
 }
 
 int Viewer::run() {
