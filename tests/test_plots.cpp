@@ -8,6 +8,7 @@
 #include <cmath>
 #include <regex>
 
+#include "fixtures.hpp"
 #include "render/overlay.hpp"
 #include "render/plot_history.hpp"
 #include "run_loopsim.hpp"
@@ -70,6 +71,28 @@ TEST(PlotAxis, HysteresisKeepsTheAxisUntilTheDataShrinksBelow40Percent) {
   for (float& y : p.series[0].y) y *= 10.0f;  // larger: it grows at once
   r = render::linear_range(p, first_in_window(p), axis);
   EXPECT_GE(r.hi, 25.0 * 0.8 * 0.3 * 10 - 1e-3);
+}
+
+// Units follow each actuated joint: one slider among revolutes (the
+// description only; nothing is simulated) names N / mm and N m / deg per series.
+TEST(PlotUnits, AMixedMechanismNamesTheUnitOfEachSeries) {
+  Scene s = test::scene("shoulder-track");
+  const std::vector<PlotSettings> settings = {{PlotQuantity::Effort, PlotCorner::TopRight, 5.0},
+                                              {PlotQuantity::TrackingError, PlotCorner::TopRight, 5.0}};
+  {
+    const render::PlotHistory same(s, settings);
+    EXPECT_EQ(same.plots()[0].unit, "N m");
+    EXPECT_EQ(same.plots()[1].unit, "deg");
+    EXPECT_EQ(same.plots()[0].series[1].label, s.mechanism.chains[1].name);
+  }
+  ChainDesc& c = s.mechanism.chains[1];
+  c.joints[c.actuated_index()].type = JointType::Prismatic;
+  const render::PlotHistory mixed(s, settings);
+  EXPECT_EQ(mixed.plots()[0].unit, "N, N m");
+  EXPECT_EQ(mixed.plots()[0].series[0].label, s.mechanism.chains[0].name + " [N m]");
+  EXPECT_EQ(mixed.plots()[0].series[1].label, c.name + " [N]");
+  EXPECT_EQ(mixed.plots()[1].series[1].label, c.name + " [mm]");
+  EXPECT_EQ(mixed.plots()[1].series[2].label, s.mechanism.chains[2].name + " [deg]");
 }
 
 double largest_deviation(const std::string& out) {
