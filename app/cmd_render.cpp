@@ -159,21 +159,6 @@ Eigen::AlignedBox3d motion_bounds(const Scene& scene, const render::MechanismVie
   return box;
 }
 
-// With the ODE world the deviation is worth seeing: a plot of it in the free
-// bottom-right corner when the scene has none.
-RenderSettings settings_for(const Scene& s, bool compare_ode) {
-  RenderSettings r = s.render;
-  if (!compare_ode) return r;
-  for (const PlotSettings& p : r.plots)
-    if (p.quantity == PlotQuantity::Deviation) return r;
-  PlotSettings dev;
-  dev.quantity = PlotQuantity::Deviation;
-  dev.corner = PlotCorner::BottomRight;
-  dev.window = r.plots.empty() ? 5.0 : r.plots[0].window;
-  r.plots.push_back(dev);
-  return r;
-}
-
 }  // namespace
 
 int cmd_render(int argc, char** argv) {
@@ -250,7 +235,7 @@ int cmd_render(int argc, char** argv) {
   }
   std::unique_ptr<OdeComparison> ode;
   if (ode_flags.compare) ode = std::make_unique<OdeComparison>(*sim);
-  const RenderSettings rs = settings_for(sc, ode != nullptr);
+  const RenderSettings rs = render::with_deviation_plot(sc.render, ode != nullptr);
   const long n_frames = static_cast<long>(std::floor(sc.duration * fps + 1e-9)) + 1;
   render::Camera camera = render::make_camera(probe, cs);
   double t_prepass = 0;

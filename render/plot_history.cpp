@@ -10,6 +10,19 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr int kOdeColour = 5, kOdeColour2 = 6;  // purple and yellow of the palette: the ODE world's series
 }
 
+RenderSettings with_deviation_plot(const RenderSettings& r, bool compare_ode) {
+  RenderSettings out = r;
+  if (!compare_ode) return out;
+  for (const PlotSettings& p : out.plots)
+    if (p.quantity == PlotQuantity::Deviation) return out;
+  PlotSettings dev;
+  dev.quantity = PlotQuantity::Deviation;
+  dev.corner = PlotCorner::BottomRight;
+  dev.window = out.plots.empty() ? 5.0 : out.plots[0].window;
+  out.plots.push_back(dev);
+  return out;
+}
+
 PlotHistory::PlotHistory(const Scene& scene, const std::vector<PlotSettings>& settings, bool with_ode)
     : scene_(scene), with_ode_(with_ode) {
   const MechanismDesc& m = scene.mechanism;

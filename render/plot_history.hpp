@@ -10,6 +10,11 @@
 
 namespace loopsim::render {
 
+// The plots of a run beside the ODE world (render --compare-ode, view's ODE
+// ghost): the deviation is worth seeing, so a deviation plot is added in the
+// bottom-right corner when the scene has none. Without the ODE world: `r`.
+RenderSettings with_deviation_plot(const RenderSettings& r, bool compare_ode);
+
 struct PlotSeries {
   std::string label;
   std::vector<float> y;  // in the plot's display unit, one per sample

@@ -129,18 +129,7 @@ void Viewer::start() {
   message_.clear();
   if (paused_by_stop_) paused = paused_by_stop_ = false;  // a start after a stop runs
   window_->make_current();
-  render_settings_ = running_.render;
-  if (running_ode_) {
-    bool has = false;
-    for (const PlotSettings& p : render_settings_.plots) has |= p.quantity == PlotQuantity::Deviation;
-    if (!has) {
-      PlotSettings dev;
-      dev.quantity = PlotQuantity::Deviation;
-      dev.corner = PlotCorner::BottomRight;
-      dev.window = render_settings_.plots.empty() ? 5.0 : render_settings_.plots[0].window;
-      render_settings_.plots.push_back(dev);
-    }
-  }
+  render_settings_ = render::with_deviation_plot(running_.render, running_ode_);
   if (!draw_started_) plot_window = render_settings_.plots.empty() ? 5.0 : render_settings_.plots[0].window;
   for (PlotSettings& p : render_settings_.plots) p.window = plot_window;
   int fw = opt_.width, fh = opt_.height;
