@@ -16,25 +16,41 @@
 
 namespace loopsim {
 
+// World-frame rotational inertia R I R^T of a body about its centre of mass:
+// 6 entries of the symmetric result, 27 mults for a diagonal I (the link
+// frame along the principal axes), 54 otherwise.
+inline Eigen::Matrix3d world_inertia(const Eigen::Matrix3d& R, const BodyModel& body) {
+  Eigen::Matrix3d RI;
+  if (body.inertia_diagonal) RI = R * body.inertia.diagonal().asDiagonal();
+  else RI.noalias() = R * body.inertia;
+  Eigen::Matrix3d I;
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k <= i; ++k) I(i, k) = I(k, i) = RI.row(i).dot(R.row(k));
+  return I;
+}
+
 template <int N>
 void chain_dynamics(const ChainModel<N>& c, const ChainFrames<double, N>& f, const ChainMotion<double, N>& m,
                     const Eigen::Vector3d& gravity, Eigen::Matrix<double, N, N>& M, Eigen::Matrix<double, N, 1>& C) {
   M.setZero();
   C.setZero();
-  SpatialInertia Ic;                    // composite inertia of links j..end
-  Vec6<double> F = Vec6<double>::Zero();  // net force of links j..end
-  Vec6<double> a_grav;
-  a_grav << 0, 0, 0, -gravity;          // base acceleration -g models gravity
+  SpatialInertia Ic;                      // composite inertia of links j..end
+  Vec6<double> F = Vec6<double>::Zero();  // net force of links j..end, (n_O; f)
   for (int j = c.n_massive - 1; j >= 0; --j) {
     for (int b = 0; b < c.n_bodies; ++b) {
       const BodyModel& body = c.bodies[b];
       if (body.link != j) continue;
       const Eigen::Vector3d com = f.p[j] + f.R[j] * body.com;
-      const Eigen::Matrix3d Icw = f.R[j] * body.inertia * f.R[j].transpose();
-      const SpatialInertia Ib = SpatialInertia::from_body(body.mass, com, Icw);
-      Ic += Ib;
-      const Vec6<double> h = Ib * m.V[j];
-      F += Ib * (m.A[j] + a_grav) + force_cross<double>(m.V[j], h);
+      const Eigen::Matrix3d Icw = world_inertia(f.R[j], body);  // once per body and evaluation
+      Ic += SpatialInertia::from_body(body.mass, com, Icw);
+      // Newton-Euler at the centre of mass, the base accelerated by -g:
+      // f = m a_c, n_O = Ic alpha + w x (Ic w) + c x f
+      const Eigen::Vector3d w = m.V[j].template head<3>(), alpha = m.A[j].template head<3>();
+      const Eigen::Vector3d v_c = m.V[j].template tail<3>() + cross<double>(w, com);
+      const Eigen::Vector3d a_c = m.A[j].template tail<3>() - gravity + cross<double>(alpha, com) + cross<double>(w, v_c);
+      const Eigen::Vector3d fb = body.mass * a_c;
+      F.template head<3>() += Icw * alpha + cross<double>(w, Vec3<double>(Icw * w)) + cross<double>(com, fb);
+      F.tail<3>() += fb;
     }
     C[j] = m.Sj[j].dot(F);
     const Vec6<double> Fj = Ic * m.Sj[j];

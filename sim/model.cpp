@@ -67,6 +67,7 @@ Model<N> build_model(const MechanismDesc& desc) {
       c.bodies[b].mass = cd.bodies[b].mass;
       c.bodies[b].com = cd.bodies[b].com;
       c.bodies[b].inertia = cd.bodies[b].inertia;
+      c.bodies[b].inertia_diagonal = c.bodies[b].inertia.isDiagonal(0.0);
       c.n_massive = std::max(c.n_massive, cd.bodies[b].link + 1);
     }
   }

@@ -44,6 +44,7 @@ struct BodyModel {
   double mass = 0.0;
   Eigen::Vector3d com = Eigen::Vector3d::Zero();  // link frame
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // about the COM, link frame
+  bool inertia_diagonal = false;  // principal axes along the link frame's (derived)
 };
 
 template <int N>
