@@ -78,13 +78,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-std::string format_dt(double dt) {
-  char buf[32];
-  if (dt >= 1e-3) std::snprintf(buf, sizeof buf, "%g ms", dt * 1e3);
-  else std::snprintf(buf, sizeof buf, "%g us", dt * 1e6);
-  return buf;
-}
-
 class Progress {
  public:
   explicit Progress(long total) : total_(total), on_(::isatty(STDERR_FILENO) == 1), t0_(std::chrono::steady_clock::now()) {}
@@ -300,15 +293,12 @@ int cmd_render(int argc, char** argv) {
       t_sim += seconds_since(t0);
 
       t0 = std::chrono::steady_clock::now();
-      char status[200];
-      int len = std::snprintf(status, sizeof status, "t = %.3f s   %s / %s   dt = %s   %.0f ns/step   frame %ld/%ld",
-                              snap.t, method_name(sc.solver.method), integrator_name(sc.solver.integrator),
-                              format_dt(dt).c_str(), sim->steps() > 0 ? 1e9 * t_step / sim->steps() : 0.0, k,
-                              n_frames - 1);
-      if (ode && len > 0 && len < int(sizeof status))
-        std::snprintf(status + len, sizeof status - len, "   ODE: %.0f ns/step, deviation %.2e m",
+      char more[120];
+      int len = std::snprintf(more, sizeof more, "   frame %ld/%ld", k, n_frames - 1);
+      if (ode && len > 0 && len < int(sizeof more))
+        std::snprintf(more + len, sizeof more - len, "   ODE: %.0f ns/step, deviation %.2e m",
                       1e9 * ode->ode_seconds() / std::max(1L, ode->ode_steps()), stats.last.pos);
-      ov.status = status;
+      ov.status = render::status_text(snap.t, sc.solver, sim->steps() > 0 ? 1e9 * t_step / sim->steps() : 0.0) + more;
       const std::uint8_t* px = renderer.render(snap, opt.overlay ? &ov : nullptr, ode ? &ode_snap : nullptr);
       t_draw += seconds_since(t0);
 

@@ -250,6 +250,15 @@ void draw_joint_icon(ImDrawList* dl, JointKind k, ImVec2 c, float r, ImU32 col) 
 
 }  // namespace
 
+std::string status_text(double t, const SolverSettings& solver, double ns_per_step) {
+  char dt[32], buf[160];
+  if (solver.dt >= 1e-3) std::snprintf(dt, sizeof dt, "%g ms", solver.dt * 1e3);
+  else std::snprintf(dt, sizeof dt, "%g us", solver.dt * 1e6);
+  std::snprintf(buf, sizeof buf, "t = %.3f s   %s / %s   dt = %s   %.0f ns/step", t, method_name(solver.method),
+                integrator_name(solver.integrator), dt, ns_per_step);
+  return buf;
+}
+
 Overlay::Overlay(int width, int height, const MechanismView& view, const RenderSettings& settings, OverlayFont font)
     : width_(width), height_(height), scale_(height / 720.0f), view_(view), settings_(settings) {
   ctx_ = ImGui::CreateContext();

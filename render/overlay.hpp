@@ -11,11 +11,15 @@
 #include "render/plot_history.hpp"
 #include "render/postprocess.hpp"
 #include "sim/render_settings.hpp"
+#include "sim/scene.hpp"
 
 struct ImGuiContext;
 struct ImFont;
 
 namespace loopsim::render {
+
+// The status line's common part: "t = 1.500 s   ictm / rk4   dt = 1 ms   20836 ns/step".
+std::string status_text(double t, const SolverSettings& solver, double ns_per_step);
 
 struct OverlayFrame {
   std::string title;                 // first line of the status box (scene name)

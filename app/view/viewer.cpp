@@ -23,13 +23,6 @@ constexpr double kStepBudget = 0.040;  // wall seconds of stepping per frame at 
 
 Viewer* self(GLFWwindow* w) { return static_cast<Viewer*>(glfwGetWindowUserPointer(w)); }
 
-std::string format_dt(double dt) {
-  char buf[32];
-  if (dt >= 1e-3) std::snprintf(buf, sizeof buf, "%g ms", dt * 1e3);
-  else std::snprintf(buf, sizeof buf, "%g us", dt * 1e6);
-  return buf;
-}
-
 double total_mass(const MechanismDesc& m) {
   double s = m.platform.mass;
   for (const ChainDesc& c : m.chains)
@@ -305,15 +298,13 @@ void Viewer::draw_frame() {
     ball.topRightCorner<3, 1>() = b.cast<float>();
     items_.push_back({render::Shape::Sphere, render::Material::Actuated, ball});
   }
-  char status[256];
-  int len = std::snprintf(status, sizeof status, "t = %.3f s   %s / %s   dt = %s   %.0f ns/step   x%.3g", snap_.t,
-                          method_name(running_.solver.method), integrator_name(running_.solver.integrator),
-                          format_dt(running_.solver.dt).c_str(), stats_.ns_per_step, speed);
+  char status[160];
+  int len = std::snprintf(status, sizeof status, "   x%.3g", speed);
   if (!paused && stats_.behind && len > 0 && len < int(sizeof status))
     len += std::snprintf(status + len, sizeof status - len, "   cannot keep up: x%.2g", stats_.rtf);
   if (paused && !stopped() && len > 0 && len < int(sizeof status)) std::snprintf(status + len, sizeof status - len, "   paused");
   if (stopped() && len > 0 && len < int(sizeof status)) std::snprintf(status + len, sizeof status - len, "   STOPPED");
-  overlay_.status = status;
+  overlay_.status = render::status_text(snap_.t, running_.solver, stats_.ns_per_step) + status;
   draw_->draw(items_, &overlay_, 0);
 }
 
