@@ -308,9 +308,11 @@ Why the figures differ from the paper's:
   revolutes meeting at one point, found from the mechanism data): moving its
   twist to that point makes its Jacobian block triangular, and it is inverted
   by two 3x3 cofactor inverses and four 3x3 products (sim/chain_inverse.hpp):
-  177 / 112 and 2 divisions per leg instead of 210 / 150 and 6, so the six
-  leg inversions count 1062 / 672 (was 1260 / 900) and Stewart ICTM's paper
-  steps 2532 / 1902 (was 2730 / 2130), below Table 1's 2772 / 1836 in mults. Every other ICTM step ([G_u^p][G_u^a]^-1:
+  177 / 115 and 2 divisions per leg instead of 210 / 150 and 6, so the six
+  leg inversions count 1062 / 690 (was 1260 / 900) and Stewart ICTM's paper
+  steps 2532 / 1920 (was 2730 / 2130), below Table 1's 2772 / 1836 in mults;
+  the forward kinematics also drops from 1110 / 630 to 948 / 522, joint
+  frames that are signed permutations being applied as column moves. Every other ICTM step ([G_u^p][G_u^a]^-1:
   N_p N_j^2 / N_p N_j (N_j - 1); eq 46: N_p N_a / N_p N_a) matches the paper
   term for term, so our ICTM is at or below the paper's multiplications; its
   additions exceed the paper's only by the inversions', since the paper's

@@ -10,7 +10,7 @@
 // Hence, with Q = P^-1 and W = C_s^-1 (3 x 3, by cofactors, no pivoting):
 //   rows o of J^-1:  [Q, Q [d]x]
 //   rows s of J^-1:  [-K Q, W - K Q [d]x],  K = W C_o.
-// 177 mults, 112 adds and 2 divisions against 210 / 150 / 6 for the 6 x 6
+// 177 mults, 115 adds and 2 divisions (bench --op-counts) against 210 / 150 / 6 for the 6 x 6
 // Gauss-Jordan inverse, and no pivot search. Every other chain, and the
 // tests that compare both, use SmallLU::invert.
 //
