@@ -13,7 +13,7 @@ namespace {
 constexpr double kPinRadius = 2.2, kPinHalfLength = 2.5;          // revolute: a barrel along the axis
 constexpr double kCrossRadius = 1.0, kCrossHalfLength = 2.6;      // universal: two crossed pins ...
 constexpr double kHubHalf = 1.3;                                  // ... on a cubic hub
-constexpr double kBallRadius = 2.2;                               // spherical: a ball
+constexpr double kBallRadius = 2.7;                               // spherical: a ball
 constexpr double kCollarHalfLength = 1.7, kCollarHalfWidth = 1.5; // prismatic: a square collar
 constexpr double kMountHalfWidth = 1.4;                           // base pedestals
 constexpr double kRailHalfWidth = 0.7;                            // the rail of a prismatic joint on the base

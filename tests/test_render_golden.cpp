@@ -12,10 +12,12 @@
 // the machine that made the goldens nothing differs. Measured when the
 // goldens were made (Mesa 22.3.6): Mesa's other rasteriser, softpipe
 // (GALLIUM_DRIVER=softpipe), differs from them in 4 (Stewart), 2 (shoulder)
-// and 25 of 518400 (overlay, 0.005%) pixels, which the bound admits; an
-// actuator moved by 1 cm or a base joint turned by 2 degrees changes ~1250
-// pixels, a changed joint colour ~240, and one missing spherical joint (the
-// smallest part) ~58: all at least 3x the bound (the ComparisonFailsOn* tests).
+// and 25 of 518400 (overlay, 0.005%) pixels, which the bound admits (the
+// softpipe figures are those of the goldens before the example mechanisms
+// and the tessellation from projected size were added); an actuator moved by
+// 1 cm or a base joint turned by 2 degrees changes ~1370 and ~1300 pixels, a
+// changed joint colour ~240, and one missing spherical joint (the smallest
+// part) ~52: all at least 3x the bound (the ComparisonFailsOn* tests).
 //
 // On a mismatch the actual frame and a difference image (differing pixels red)
 // are written to render_failures/ in the test's working directory and named in
