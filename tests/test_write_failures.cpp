@@ -104,9 +104,9 @@ TEST_F(WriteFailure, SimulateFailingMidwayKeepsTheRowsBeforeAndNamesTheRow) {
   ASSERT_NE(at, std::string::npos);
   const long row = std::stol(r.err.substr(at + 20));
   EXPECT_EQ(row, count_lines(cut)) << r.err;
-  // and its time is that row's time
-  const size_t line = cut.rfind('\n') + 1;
-  const double t = std::stod(cut.substr(line, cut.find(',', line) - line));
+  // and its time is that row's time: rows count from 1 at t = 0, one per 1 ms step
+  // (the partial line on disk may end inside its own t column)
+  const double t = static_cast<double>(row - 1) * 1e-3;
   char expect[64];
   std::snprintf(expect, sizeof expect, "(t = %.9g s)", t);
   EXPECT_NE(r.err.find(expect), std::string::npos) << r.err << " expected " << expect;
