@@ -28,7 +28,7 @@ double parse_double(const std::string& flag, const std::string& v);  // finite, 
 long parse_long(const std::string& flag, const std::string& v);      // fits an int
 bool parse_on_off(const std::string& flag, const std::string& v);
 void parse_size(const std::string& v, int& w, int& h);               // --size WxH, 16..8192 each
-void parse_camera(const std::string& v, CameraSettings& c);          // --camera AZ,EL,DIST
+void parse_camera(const std::string& v, CameraSettings& c);          // --camera AZ,EL,DIST[,TX,TY,TZ]
 
 // --method, --integrator, --dt, --duration, --projection: read before the
 // scene is loaded, applied after, so that flags override the scene.

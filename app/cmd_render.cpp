@@ -42,7 +42,7 @@ const char* kHelp =
     "  --size WxH                frame size in pixels (default 1280x720)\n"
     "  --fps N                   frames per second of simulated time (default 60)\n"
     "  --duration SECONDS        simulated time (default: the scene's)\n"
-    "  --method ictm|hocm|pcdm   --integrator euler|symplectic-euler|rk4   --dt SECONDS\n"
+    "  --method ictm|hocm|pcdm   --integrator euler|symplectic-euler|heun|bs3|rk4   --dt SECONDS\n"
     "  --integrator rk45 --tol X   --on-defect stop|warn|ignore\n"
     "  --projection on|off   --independent adaptive|actuated   as for simulate\n"
     "  --camera AZ,EL,DIST[,TX,TY,TZ]  orbit camera: azimuth and elevation in degrees, distance\n"

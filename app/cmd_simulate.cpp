@@ -24,7 +24,7 @@ const char* kHelp =
     "\n"
     "options (defaults from the scene's \"solver\" section):\n"
     "  --method ictm|hocm|pcdm          loop-constraint method (paper section 3)\n"
-    "  --integrator euler|symplectic-euler|rk4|rk45\n"
+    "  --integrator euler|symplectic-euler|heun|bs3|rk4|rk45\n"
     "                                   rk45: Dormand-Prince 5(4), error-controlled steps\n"
     "                                   inside every dt (dt: the output and control grid)\n"
     "  --tol X                          rk45: absolute error per step (m, rad; default 1e-9)\n"

@@ -31,7 +31,7 @@ namespace {
 
 void check_no_allocation(const std::string& name) {
   for (Method method : {Method::Hocm, Method::Ictm, Method::Pcdm}) {
-    for (Integrator integ : {Integrator::Euler, Integrator::SymplecticEuler, Integrator::Rk4}) {
+    for (Integrator integ : {Integrator::Euler, Integrator::SymplecticEuler, Integrator::Heun, Integrator::Bs3, Integrator::Rk4}) {
       Scene s = test::scene(name);
       s.solver.method = method;
       s.solver.integrator = integ;
