@@ -62,7 +62,8 @@ void numbers_section(Viewer& v) {
   const LiveStats& st = v.stats();
   const Snapshot& s = v.snapshot();
   ImGui::Text("t = %.4f s, %ld steps", s.t, v.sim().steps());
-  ImGui::Text("%.0f ns/step, real-time factor %.3f (asked %g), %.0f fps", st.ns_per_step, st.rtf, v.speed, st.fps);
+  ImGui::Text("%.0f ns/step, %.0f frames/s", st.ns_per_step, st.fps);
+  ImGui::Text("real-time factor %.3f (asked %g)", st.rtf, v.speed);
   if (st.behind) ImGui::TextColored(ImVec4(0.8f, 0.35f, 0.0f, 1), "the machine cannot keep up: time runs slower");
   ImGui::Text("closure residual %.2e m", s.closure_pos);
   ImGui::Text("energy %.6f J, E0 + W %.6f J", s.energy, v.e0() + s.work);
@@ -170,7 +171,9 @@ void draw_panel(Viewer& v) {
     if (ImGui::Button(v.recording() ? "Stop recording (v)" : "Record (v)")) v.toggle_record("");
     if (!v.last_message().empty()) ImGui::TextWrapped("%s", v.last_message().c_str());
   }
-  ImGui::TextDisabled("drag: orbit, right/middle drag: pan, wheel: zoom, ctrl+drag: pull the platform");
+  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+  ImGui::TextWrapped("drag: orbit, right/middle drag: pan, wheel: zoom, ctrl+drag: pull the platform");
+  ImGui::PopStyleColor();
   ImGui::End();
 }
 
