@@ -128,6 +128,13 @@ void parse_camera(const std::string& v, CameraSettings& c) {
   }
 }
 
+void apply_camera_flag(const CameraSettings& flag, CameraSettings& c) {
+  c.azimuth_deg = flag.azimuth_deg;
+  c.elevation_deg = flag.elevation_deg;
+  c.distance = flag.distance;
+  if (flag.target) c.target = flag.target;
+}
+
 bool parse_on_off(const std::string& flag, const std::string& v) {
   if (v == "on") return true;
   if (v == "off") return false;

@@ -29,6 +29,8 @@ long parse_long(const std::string& flag, const std::string& v);      // fits an 
 bool parse_on_off(const std::string& flag, const std::string& v);
 void parse_size(const std::string& v, int& w, int& h);               // --size WxH, 16..8192 each
 void parse_camera(const std::string& v, CameraSettings& c);          // --camera AZ,EL,DIST[,TX,TY,TZ]
+// The flag's angles and distance (and its target, when given) over the scene's camera.
+void apply_camera_flag(const CameraSettings& flag, CameraSettings& c);
 
 // --method, --integrator, --dt, --duration, --projection: read before the
 // scene is loaded, applied after, so that flags override the scene.

@@ -41,14 +41,11 @@ int cmd_inspect(int argc, char** argv) {
   std::printf("mechanism  %s (%s), task space %s\n", m.name.c_str(), m.file.c_str(),
               m.task == TaskSpace::Planar ? "planar u = (x, y, theta)" : "spatial u = platform twist (v, w)");
   std::printf("sizes      N_L = %d chains, N_j = %d joints each, N_a = %d, N_p = %d, N_o = %d\n", n, n, n, n * (n - 1), n);
-  double total = m.platform.mass;
   std::printf("bodies     %-16s %8.4f kg\n", m.platform.name.c_str(), m.platform.mass);
   for (const auto& c : m.chains)
-    for (const auto& b : c.bodies) {
+    for (const auto& b : c.bodies)
       std::printf("           %-16s %8.4f kg on joint %s\n", b.name.c_str(), b.mass, c.joints[b.link].name.c_str());
-      total += b.mass;
-    }
-  std::printf("           total %.4f kg\n", total);
+  std::printf("           total %.4f kg\n", total_mass(m));
   if (!sim) {
     std::printf("singular   yes (the conditioning is not a number)\n");
     std::fflush(stdout);

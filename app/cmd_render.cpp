@@ -220,12 +220,7 @@ int cmd_render(int argc, char** argv) {
   const Scene& sc = sim->scene();  // actuator offsets filled at assembly
   render::MechanismView probe(sc.mechanism);
   CameraSettings cs = sc.render.camera;
-  if (camera_given) {
-    cs.azimuth_deg = camera_flag.azimuth_deg;
-    cs.elevation_deg = camera_flag.elevation_deg;
-    cs.distance = camera_flag.distance;
-    if (camera_flag.target) cs.target = camera_flag.target;
-  }
+  if (camera_given) cli::apply_camera_flag(camera_flag, cs);
   std::unique_ptr<OdeComparison> ode;
   if (ode_flags.compare) ode = std::make_unique<OdeComparison>(*sim);
   const RenderSettings rs = render::with_deviation_plot(sc.render, ode != nullptr);

@@ -96,4 +96,12 @@ struct MechanismDesc {
 // (chain count, joint count, actuated joints, masses, inertia, planar axes).
 void validate(const MechanismDesc& m);
 
+// The platform's and every chain body's mass, kg.
+inline double total_mass(const MechanismDesc& m) {
+  double s = m.platform.mass;
+  for (const ChainDesc& c : m.chains)
+    for (const BodyDesc& b : c.bodies) s += b.mass;
+  return s;
+}
+
 }  // namespace loopsim

@@ -23,26 +23,14 @@ constexpr double kStepBudget = 0.040;  // wall seconds of stepping per frame at 
 
 Viewer* self(GLFWwindow* w) { return static_cast<Viewer*>(glfwGetWindowUserPointer(w)); }
 
-double total_mass(const MechanismDesc& m) {
-  double s = m.platform.mass;
-  for (const ChainDesc& c : m.chains)
-    for (const BodyDesc& b : c.bodies) s += b.mass;
-  return s;
-}
 
 }  // namespace
 
 Viewer::Viewer(const ViewOptions& o) : opt_(o) {
-  loaded_ = load_scene(o.scene_file);
-  cli::apply_solver_flags(o.solver, loaded_);
-  cli::apply_ode_flags(o.ode, loaded_);
-  if (o.camera_given) {
-    loaded_.render.camera.azimuth_deg = o.camera.azimuth_deg;
-    loaded_.render.camera.elevation_deg = o.camera.elevation_deg;
-    loaded_.render.camera.distance = o.camera.distance;
-    if (o.camera.target) loaded_.render.camera.target = o.camera.target;
-  }
-  tuned = loaded_;
+  tuned = load_scene(o.scene_file);
+  cli::apply_solver_flags(o.solver, tuned);
+  cli::apply_ode_flags(o.ode, tuned);
+  if (o.camera_given) cli::apply_camera_flag(o.camera, tuned.render.camera);
   ode_on = o.ode.compare;
   paused = o.paused;
   speed = o.speed;
@@ -365,6 +353,9 @@ int Viewer::run() {
     csv_->write(snap_);  // the last state
     csv_->close();
   }
+  if (g_interrupted)
+    std::fprintf(stderr, "loopsim view: interrupted at t = %.6f s%s\n", snap_.t,
+                 csv_ ? ("; " + opt_.csv + " holds the rows until then").c_str() : "");
   return g_interrupted ? 130 : 0;
 }
 

@@ -119,7 +119,6 @@ class Viewer {
   ViewOptions opt_;
   ImGuiContext* ui_ = nullptr;  // the panel's ImGui context (the overlay has its own)
   bool sim_started_ = false, draw_started_ = false, paused_by_stop_ = false;
-  Scene loaded_;               // the scene as loaded with the flags (the start of every run)
   std::unique_ptr<render::GlfwWindow> window_;
   std::unique_ptr<Simulation> sim_;
   std::unique_ptr<OdeComparison> ode_;
