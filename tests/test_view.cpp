@@ -124,6 +124,10 @@ TEST(View, BadScriptAndSceneAreExitTwoNamingTheField) {
   r = view(d.path(), scene, json::array({{{"at", 0}, {"set", "kp"}, {"value", -5}}, {{"at", 1}, {"quit", true}}}));
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("'kp'"), std::string::npos) << r.err;
+  // a scripted save that cannot be written: exit 1 with the file named
+  r = view(d.path(), scene, json::array({{{"at", 0}, {"save", "/proc/no/such/dir/tuned.json"}}, {{"at", 0.1}, {"quit", true}}}));
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("/proc/no/such/dir/tuned.json"), std::string::npos) << r.err;
   r = run_loopsim({"view", scene.string(), "--speed", "40"}, d.path());
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("--speed"), std::string::npos) << r.err;

@@ -37,7 +37,8 @@ const char* kHelp =
     "[ ] slower/faster, r reset view, f follow the platform, tab panel, p screenshot,\n"
     "v record, ctrl+s save scene, ctrl+q quit. Mouse: left drag orbit, right or middle\n"
     "drag pan, wheel zoom, ctrl + left drag on the platform pulls it with a spring.\n"
-    "Exit codes: 0 closed, 2 bad input or no display, 130 interrupted.\n"
+    "Exit codes: 0 closed, 1 an output a --script asked for could not be written,\n"
+    "2 bad input or no display, 130 interrupted.\n"
     "\n";
 
 }  // namespace

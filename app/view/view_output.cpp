@@ -32,6 +32,7 @@ void Viewer::save_scene(const std::string& path) {
     message_ = "saved " + p + (restart_pending() ? " (with the settings that wait for a restart)" : "");
   } catch (const std::exception& e) {
     message_ = std::string("save failed: ") + e.what();
+    write_failed_ = true;
   }
   std::fprintf(stderr, "loopsim view: %s\n", message_.c_str());
 }
@@ -51,6 +52,7 @@ void Viewer::toggle_record(const std::string& dir) {
       }
     } catch (const std::exception& e) {
       what = std::string("recording failed: ") + e.what();
+      write_failed_ = true;
     }
     writer_.reset();
     video_.reset();
@@ -63,6 +65,7 @@ void Viewer::toggle_record(const std::string& dir) {
   std::filesystem::create_directories(record_dir_, ec);
   if (!std::filesystem::is_directory(record_dir_)) {
     message_ = "cannot record: cannot create " + record_dir_;
+    write_failed_ = true;
     return;
   }
   const std::string ffmpeg = render::find_ffmpeg();
@@ -93,7 +96,11 @@ void Viewer::dump_state(const std::string& path) {
                 speed, stopped() ? "true" : "false", stats_.fps, stats_.rtf, stats_.ns_per_step,
                 stats_.behind ? "true" : "false");
   f << buf;
-  if (!f) message_ = "cannot write " + path;
+  if (!f) {
+    message_ = "cannot write " + path;
+    write_failed_ = true;
+    std::fprintf(stderr, "loopsim view: %s\n", message_.c_str());
+  }
 }
 
 void Viewer::after_draw() {
@@ -118,6 +125,7 @@ void Viewer::after_draw() {
       message_ = "screenshot " + p;
     } catch (const std::exception& e) {
       message_ = std::string("screenshot failed: ") + e.what();
+      write_failed_ = true;
     }
     std::fprintf(stderr, "loopsim view: %s\n", message_.c_str());
   }
@@ -131,6 +139,7 @@ void Viewer::after_draw() {
       writer_->push(std::move(f));
     } catch (const std::exception& e) {
       message_ = std::string("recording failed: ") + e.what();
+      write_failed_ = true;
       writer_.reset();
       video_.reset();
     }

@@ -356,7 +356,13 @@ int Viewer::run() {
   if (g_interrupted)
     std::fprintf(stderr, "loopsim view: interrupted at t = %.6f s%s\n", snap_.t,
                  csv_ ? ("; " + opt_.csv + " holds the rows until then").c_str() : "");
-  return g_interrupted ? 130 : 0;
+  if (g_interrupted) return 130;
+  // a scripted session is a batch run: an output it asked for and did not get is a failure
+  if (script_ && write_failed_) {
+    std::fprintf(stderr, "loopsim view: an output of the script could not be written (above)\n");
+    return 1;
+  }
+  return 0;
 }
 
 }  // namespace loopsim::view

@@ -165,6 +165,7 @@ class Viewer {
   int record_w_ = 0, record_h_ = 0;
   std::string record_dir_;
   int shot_count_ = 0, save_count_ = 0, record_count_ = 0;
+  bool write_failed_ = false;  // a save, screenshot, recording or dump failed (a script then exits 1)
 
   std::unique_ptr<Script> script_;
   friend class Script;
