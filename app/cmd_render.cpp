@@ -294,7 +294,7 @@ int cmd_render(int argc, char** argv) {
         std::snprintf(more + len, sizeof more - len, "   ODE: %.0f ns/step, deviation %.2e m",
                       1e9 * ode->ode_seconds() / std::max(1L, ode->ode_steps()), stats.last.pos);
       ov.status = render::status_text(snap.t, sc.solver, sim->steps() > 0 ? 1e9 * t_step / sim->steps() : 0.0) + more;
-      const std::uint8_t* px = renderer.render(snap, opt.overlay ? &ov : nullptr, ode ? &ode_snap : nullptr);
+      renderer.draw(snap, opt.overlay ? &ov : nullptr, ode ? &ode_snap : nullptr);
       t_draw += seconds_since(t0);
 
       if (!no_png || vid) {
@@ -303,7 +303,7 @@ int cmd_render(int argc, char** argv) {
         f->index = k;
         f->fxaa = renderer.post_fxaa();
         f->keep = renderer.overlay_panels();
-        std::memcpy(f->rgba.data(), px, f->rgba.size());
+        renderer.read_pixels(f->rgba.data());  // straight into the buffer the writers consume
         t_read += seconds_since(t0);
         t0 = std::chrono::steady_clock::now();
         writer.push(std::move(f));

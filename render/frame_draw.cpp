@@ -61,18 +61,21 @@ void FrameDraw::build(const Snapshot& s, const Snapshot* ghost, std::vector<Draw
   if (ghost) view_.build_ghost(*ghost, items, ghost_scratch_);
 }
 
-void FrameDraw::draw(const std::vector<DrawItem>& items, const OverlayFrame* overlay, GLuint target) {
+GLuint FrameDraw::draw(const std::vector<DrawItem>& items, const OverlayFrame* overlay, GLuint target,
+                       bool any_target) {
   const int w = width_, h = height_;
   glBindFramebuffer(GL_FRAMEBUFFER, msaa4_ ? fbo_ : target);
-  scene_->draw(items, camera_, w, h);
+  GLuint out = scene_->draw(items, camera_, w, h, any_target && !msaa4_);
   if (msaa4_) {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target);
     glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    out = target;
   }
-  glBindFramebuffer(GL_FRAMEBUFFER, target);
+  glBindFramebuffer(GL_FRAMEBUFFER, out);
   overlay_drawn_ = overlay_ && overlay;
   if (overlay_drawn_) overlay_->draw(*overlay);
+  return out;
 }
 
 const std::vector<PixelRect>& FrameDraw::overlay_panels() const {

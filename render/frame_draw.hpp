@@ -34,8 +34,12 @@ class FrameDraw {
   void resize(int width, int height);
   // The items of snapshot `s` (and of the ghost, translucent) into `items`.
   void build(const Snapshot& s, const Snapshot* ghost, std::vector<DrawItem>& items);
-  // Draws `items` and the overlay into framebuffer `target` (0: the context's own).
-  void draw(const std::vector<DrawItem>& items, const OverlayFrame* overlay, GLuint target = 0);
+  // Draws `items` and the overlay into framebuffer `target` (0: the context's
+  // own). With `any_target`, the frame may instead be finished in an internal
+  // framebuffer (SceneDraw's working one: no full-frame blit), to be read back
+  // from there. Returns the framebuffer that holds the frame (bound on return).
+  GLuint draw(const std::vector<DrawItem>& items, const OverlayFrame* overlay, GLuint target = 0,
+              bool any_target = false);
   // The panels the last draw() covered with the overlay (kept out of FXAA).
   const std::vector<PixelRect>& overlay_panels() const;
 

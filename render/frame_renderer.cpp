@@ -33,6 +33,19 @@ FrameRenderer::~FrameRenderer() {
   draw_.reset();
 }
 
+void FrameRenderer::draw(const Snapshot& s, const OverlayFrame* overlay, const Snapshot* ghost) {
+  draw_->build(s, ghost, items_);
+  ctx_.make_current();
+  frame_fbo_ = draw_->draw(items_, overlay, 0, true);
+  glFinish();
+}
+
+void FrameRenderer::read_pixels(std::uint8_t* rgba) const {
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, frame_fbo_);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glReadPixels(0, 0, options_.width, options_.height, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
+}
+
 const std::uint8_t* FrameRenderer::render(const Snapshot& s, const OverlayFrame* overlay, const Snapshot* ghost) {
   draw_->build(s, ghost, items_);
   return render_items(items_, overlay);
@@ -40,9 +53,11 @@ const std::uint8_t* FrameRenderer::render(const Snapshot& s, const OverlayFrame*
 
 const std::uint8_t* FrameRenderer::render_items(const std::vector<DrawItem>& items, const OverlayFrame* overlay) {
   ctx_.make_current();
-  draw_->draw(items, overlay, 0);  // 0: OSMesa's own buffer
+  frame_fbo_ = draw_->draw(items, overlay, 0, true);
   glFinish();
-  return ctx_.pixels();
+  pixels_.resize(static_cast<size_t>(options_.width) * options_.height * 4);
+  read_pixels(pixels_.data());
+  return pixels_.data();
 }
 
 const std::vector<PixelRect>& FrameRenderer::overlay_panels() const { return draw_->overlay_panels(); }
@@ -52,7 +67,7 @@ Image FrameRenderer::image() const {
   im.width = options_.width;
   im.height = options_.height;
   im.rgb.resize(static_cast<size_t>(im.width) * im.height * 3);
-  finish_frame(ctx_.pixels(), im.width, im.height, post_fxaa(), overlay_panels(), im.rgb.data());
+  finish_frame(pixels_.data(), im.width, im.height, post_fxaa(), overlay_panels(), im.rgb.data());
   return im;
 }
 

@@ -48,14 +48,19 @@ class FrameRenderer {
   FrameRenderer(const FrameRenderer&) = delete;
   FrameRenderer& operator=(const FrameRenderer&) = delete;
 
-  // Draws and waits for the rasteriser; the pixels (RGBA, bottom row first, not
-  // yet anti-aliased with fxaa) stay valid until the next call.
+  // Draws and waits for the rasteriser; read_pixels() then copies the frame
+  // (RGBA, bottom row first, not yet anti-aliased with fxaa) out. The frame is
+  // finished in SceneDraw's working framebuffer and read from there straight
+  // into the caller's buffer: no blit into OSMesa's buffer and no second copy.
   // With `ghost` (render --compare-ode: the ODE world), that snapshot is drawn
   // over the mechanism as a translucent ghost (MechanismView::build_ghost).
+  void draw(const Snapshot& s, const OverlayFrame* overlay = nullptr, const Snapshot* ghost = nullptr);
+  void read_pixels(std::uint8_t* rgba) const;  // width() * height() * 4 bytes
+  // draw() and read_pixels() into pixels(), which stay valid until the next call.
   const std::uint8_t* render(const Snapshot& s, const OverlayFrame* overlay = nullptr, const Snapshot* ghost = nullptr);
   // The same for a list of items made by view().build() (and possibly edited).
   const std::uint8_t* render_items(const std::vector<DrawItem>& items, const OverlayFrame* overlay = nullptr);
-  const std::uint8_t* pixels() const { return ctx_.pixels(); }
+  const std::uint8_t* pixels() const { return pixels_.data(); }
   // What finish_frame() needs besides the pixels: FXAA on or off, the overlay panels.
   bool post_fxaa() const { return options_.antialias == Antialias::Fxaa; }
   const std::vector<PixelRect>& overlay_panels() const;
@@ -71,6 +76,8 @@ class FrameRenderer {
   OsmesaContext ctx_;
   std::unique_ptr<FrameDraw> draw_;
   std::vector<DrawItem> items_;
+  unsigned frame_fbo_ = 0;  // the framebuffer the last frame was finished in
+  std::vector<std::uint8_t> pixels_;
 };
 
 }  // namespace loopsim::render

@@ -250,7 +250,8 @@ void SceneDraw::draw_items(const Program& p, const std::vector<DrawItem>& items,
   }
 }
 
-void SceneDraw::draw(const std::vector<DrawItem>& items, const Camera& cam, int width, int height) {
+GLuint SceneDraw::draw(const std::vector<DrawItem>& items, const Camera& cam, int width, int height,
+                       bool leave_in_work) {
   GLint target = 0, samples = 0;
   glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
   glGetIntegerv(GL_SAMPLES, &samples);
@@ -281,22 +282,24 @@ void SceneDraw::draw(const std::vector<DrawItem>& items, const Camera& cam, int 
       glBindFramebuffer(GL_FRAMEBUFFER, target);
       draw_moving(items, vp, eye, up);
       glBindVertexArray(0);
-      return;
+      return static_cast<GLuint>(target);
     }
     for (int i = 0; i < 2; ++i)
       glCopyImageSubData(cache_rb_[i], GL_RENDERBUFFER, 0, 0, 0, 0, work_rb_[i], GL_RENDERBUFFER, 0, 0, 0, 0, width,
                          height, 1);
     glBindFramebuffer(GL_FRAMEBUFFER, work_fbo_);
     draw_moving(items, vp, eye, up);
+    glBindVertexArray(0);
+    if (leave_in_work) return work_fbo_;  // the colour blit costs ~2 ms of llvmpipe per 720p frame
     glBindFramebuffer(GL_READ_FRAMEBUFFER, work_fbo_);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target);
     glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     glBindFramebuffer(GL_FRAMEBUFFER, target);
-    glBindVertexArray(0);
-    return;
+    return static_cast<GLuint>(target);
   }
   draw_moving(items, vp, eye, up);
   glBindVertexArray(0);
+  return static_cast<GLuint>(target);
 }
 
 void SceneDraw::make_target(GLuint& fbo, GLuint rb[2], int width, int height) {

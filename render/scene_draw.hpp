@@ -28,7 +28,12 @@ class SceneDraw {
  public:
   explicit SceneDraw(const MechanismView& view);
   ~SceneDraw();
-  void draw(const std::vector<DrawItem>& items, const Camera& camera, int width, int height);
+  // Draws into the bound framebuffer. With `leave_in_work`, the frame may
+  // instead be left in the working framebuffer (no colour blit: the caller
+  // reads it back from there); returns the framebuffer that holds the frame,
+  // which is bound on return.
+  GLuint draw(const std::vector<DrawItem>& items, const Camera& camera, int width, int height,
+              bool leave_in_work = false);
 
  private:
   struct Receiver {
