@@ -10,6 +10,8 @@
 #include <imgui.h>
 #include <imgui_impl_opengl3.h>
 
+#include "render/gl.hpp"
+
 namespace loopsim::render {
 namespace {
 
@@ -38,6 +40,34 @@ const char* kDejaVuBold = "/usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf"
 ImVec2 text_size(ImFont* f, float px, const char* s) { return f->CalcTextSizeA(px, FLT_MAX, 0.0f, s); }
 
 void text(ImDrawList* dl, ImFont* f, float px, ImVec2 p, ImU32 col, const char* s) { dl->AddText(f, px, p, col, s); }
+
+// An opaque rounded panel. Its interior is not drawn by ImGui: it is recorded
+// in `clears` and filled by a scissored glClear before the draw list is
+// rendered (Overlay::draw), and ImGui fills only four strips along the edges
+// (the rounded corners and the anti-aliased outline) through clip rects.
+// ImGui's fill samples its font texture and blends every fragment: ~2 ms of
+// llvmpipe per 720p frame for the panels. The clear gives the same bytes
+// (white, alpha 1) on pixels at least 1.5 px inside the outline and outside
+// the corner squares; the strips lie on whole pixels (the backend truncates
+// clip rects), overlap the cleared rect by 2 px and not each other (a fringe
+// pixel blended twice would be lighter).
+void panel_fill(ImDrawList* dl, ImVec2 a, ImVec2 b, float rounding, std::vector<PixelRect>& clears) {
+  const int x0 = static_cast<int>(std::ceil(a.x + 1.0f)), x1 = static_cast<int>(std::floor(b.x - 1.0f));
+  const int y0 = static_cast<int>(std::ceil(a.y + rounding + 1.0f)), y1 = static_cast<int>(std::floor(b.y - rounding - 1.0f));
+  if (x1 - x0 < 8 || y1 - y0 < 8) {
+    dl->AddRectFilled(a, b, kPanel, rounding);
+    return;
+  }
+  clears.push_back({x0, y0, x1, y1});
+  const float X0 = float(x0 + 2), X1 = float(x1 - 2), Y0 = float(y0 + 2), Y1 = float(y1 - 2);
+  const float L = std::floor(a.x) - 2, R = std::ceil(b.x) + 2, T = std::floor(a.y) - 2, B = std::ceil(b.y) + 2;
+  const ImVec2 strips[4][2] = {{{L, T}, {R, Y0}}, {{L, Y1}, {R, B}}, {{L, Y0}, {X0, Y1}}, {{X1, Y0}, {R, Y1}}};
+  for (const auto& c : strips) {
+    dl->PushClipRect(c[0], c[1], true);
+    dl->AddRectFilled(a, b, kPanel, rounding);
+    dl->PopClipRect();
+  }
+}
 
 // [SECTION] axes ----------------------------------------------------------------
 
@@ -90,8 +120,9 @@ LinearRange linear_range(const Plot& p, size_t i0, AxisState& axis) {
 namespace {
 
 template <class Fonts>
-void draw_plot(ImDrawList* dl, const Plot& p, ImVec2 a, ImVec2 b, float s, const Fonts& F, AxisState& axis) {
-  dl->AddRectFilled(a, b, kPanel, 6 * s);
+void draw_plot(ImDrawList* dl, const Plot& p, ImVec2 a, ImVec2 b, float s, const Fonts& F, AxisState& axis,
+               std::vector<PixelRect>& clears) {
+  panel_fill(dl, a, b, 6 * s, clears);
   dl->AddRect(a, b, kBorder, 6 * s, 0, 1.0f);
   const float pad = 8 * s;
   char buf[96];
@@ -310,6 +341,7 @@ void Overlay::draw(const OverlayFrame& fr) {
   ImGui::NewFrame();
   ImDrawList* dl = ImGui::GetBackgroundDrawList();
   panels_.clear();
+  clears_.clear();
   auto panel = [this](ImVec2 a, ImVec2 b) {
     panels_.push_back({int(std::floor(a.x)) - 1, int(std::floor(a.y)) - 1, int(std::ceil(b.x)) + 1, int(std::ceil(b.y)) + 1});
   };
@@ -323,7 +355,7 @@ void Overlay::draw(const OverlayFrame& fr) {
     const float pad = 8 * s, w = std::max(t1.x, t2.x) + 2 * pad, h = F.bold_px + F.body_px + 2 * pad + 3 * s;
     const ImVec2 a(margin, stack[0]);
     panel(a, ImVec2(a.x + w, a.y + h));
-    dl->AddRectFilled(a, ImVec2(a.x + w, a.y + h), kPanel, 6 * s);
+    panel_fill(dl, a, ImVec2(a.x + w, a.y + h), 6 * s, clears_);
     dl->AddRect(a, ImVec2(a.x + w, a.y + h), kBorder, 6 * s, 0, 1.0f);
     text(dl, F.bold, F.bold_px, ImVec2(a.x + pad, a.y + pad), kText, fr.title.c_str());
     text(dl, F.body, F.body_px, ImVec2(a.x + pad, a.y + pad + F.bold_px + 3 * s), kText, fr.status.c_str());
@@ -345,7 +377,7 @@ void Overlay::draw(const OverlayFrame& fr) {
     const float w = 232 * s, h = 2 * pad + row * (n + 1);
     const ImVec2 a(margin, stack[2] - h);
     panel(a, ImVec2(a.x + w, a.y + h));
-    dl->AddRectFilled(a, ImVec2(a.x + w, a.y + h), kPanel, 6 * s);
+    panel_fill(dl, a, ImVec2(a.x + w, a.y + h), 6 * s, clears_);
     dl->AddRect(a, ImVec2(a.x + w, a.y + h), kBorder, 6 * s, 0, 1.0f);
     float y = a.y + pad;
     text(dl, F.bold, F.bold_px, ImVec2(a.x + pad, y), kText, "Joints");
@@ -392,12 +424,26 @@ void Overlay::draw(const OverlayFrame& fr) {
       panel(ImVec2(x, y), ImVec2(x + w, y + h));
       const size_t k = static_cast<size_t>(&p - fr.plots->plots().data());
       if (axes_.size() < fr.plots->plots().size()) axes_.resize(fr.plots->plots().size());
-      draw_plot(dl, p, ImVec2(x, y), ImVec2(x + w, y + h), s, F, axes_[k]);
+      draw_plot(dl, p, ImVec2(x, y), ImVec2(x + w, y + h), s, F, axes_[k], clears_);
       stack[c] += bottom ? -(h + gap) : (h + gap);
     }
   }
 
   ImGui::Render();
+  if (!clears_.empty()) {  // the panels' interiors (panel_fill)
+    GLfloat clear_colour[4];
+    glGetFloatv(GL_COLOR_CLEAR_VALUE, clear_colour);
+    const GLboolean scissor = glIsEnabled(GL_SCISSOR_TEST);
+    glEnable(GL_SCISSOR_TEST);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glClearColor(1.0f, 1.0f, 1.0f, 1.0f);  // kPanel, and the alpha ImGui's blending leaves
+    for (const PixelRect& r : clears_) {
+      glScissor(r.x0, height_ - r.y1, r.x1 - r.x0, r.y1 - r.y0);
+      glClear(GL_COLOR_BUFFER_BIT);
+    }
+    glClearColor(clear_colour[0], clear_colour[1], clear_colour[2], clear_colour[3]);
+    if (!scissor) glDisable(GL_SCISSOR_TEST);
+  }
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 }
 

@@ -72,6 +72,7 @@ class Overlay {
   Fonts fonts_;
   std::string font_name_;
   std::vector<PixelRect> panels_;
+  std::vector<PixelRect> clears_;  // panel interiors filled by glClear (overlay.cpp: panel_fill)
   std::vector<AxisState> axes_;  // one per plot
 };
 
