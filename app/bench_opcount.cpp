@@ -96,7 +96,7 @@ void ictm_steps(Counter<N>& c) {
     }
   }
   c.mark("N_L chain inversions [rG_phi^u]^-1 (eq 34)", true, true);
-  SmallLU<C, N>::invert(d.G_ua, d.G_au);
+  small_inverse<C, N>(d.G_ua, d.G_au);
   c.mark("[G_u^a]^-1 (eq 41)", true);
   d.G_ap.noalias() = d.G_up.lazyProduct(d.G_au);
   c.mark("[G_u^p][G_u^a]^-1 (eq 45)", true);

@@ -9,8 +9,10 @@
 #pragma once
 
 #include <array>
+#include <type_traits>
 
 #include "sim/model.hpp"
+#include "sim/sincos.hpp"
 #include "sim/spatial.hpp"
 
 namespace loopsim {
@@ -25,23 +27,39 @@ struct ChainFrames {
   Vec3<S> o_P;                  // platform origin as carried by this chain
 };
 
-// R <- R * Rot(e_axis, q): only two columns change.
+// R <- R * Rot(e_axis, q) with (c, s) = (cos q, sin q): only two columns change.
 template <class S>
-LOOPSIM_INLINE void rotate_about_local_axis(Mat3<S>& R, int axis, const S& q) {
-  using std::cos;
-  using std::sin;
-  const S c = cos(q), s = sin(q);
+LOOPSIM_INLINE void rotate_about_local_axis(Mat3<S>& R, int axis, const S& c, const S& s) {
   const int a = (axis + 1) % 3, b = (axis + 2) % 3;
   const Vec3<S> ca = R.col(a), cb = R.col(b);
   R.col(a) = c * ca + s * cb;
   R.col(b) = c * cb - s * ca;
 }
 
+// sin and cos of the joint angles of one chain, computed for all of them at
+// once (open_chain_positions: every chain's in one vector loop, sincos.hpp).
+template <int N>
+struct JointTrig {
+  const double* s = nullptr;
+  const double* c = nullptr;
+};
+
+template <class S>
+LOOPSIM_INLINE void joint_sin_cos(const S& q, S& s, S& c) {
+  using std::cos;
+  using std::sin;
+  s = sin(q);
+  c = cos(q);
+}
+LOOPSIM_INLINE void joint_sin_cos(const double& q, double& s, double& c) { sin_cos(q, s, c); }
+
 // Joints first..N-1 only, from the pose (R, p) of link first-1 (the base for
 // first = 0); f.R, f.p, f.axis before `first` are left as they are. PCDM's
 // dual pass seeded at joint j starts here: nothing before joint j depends on q_j.
+// trig (double only): the joints' sin and cos, already computed.
 template <class S, int N, class QVec>
-void chain_frames_from(const ChainModel<N>& c, const QVec& q, int first, Mat3<S> R, Vec3<S> p, ChainFrames<S, N>& f) {
+void chain_frames_from(const ChainModel<N>& c, const QVec& q, int first, Mat3<S> R, Vec3<S> p, ChainFrames<S, N>& f,
+                       JointTrig<N> trig = {}) {
   for (int j = first; j < N; ++j) {
     const JointModel& jm = c.joints[j];
     if (!jm.t0_zero) p += R * jm.t0.template cast<S>();  // joint frame origin
@@ -55,8 +73,20 @@ void chain_frames_from(const ChainModel<N>& c, const QVec& q, int first, Mat3<S>
     const Vec3<S> w = jm.axis_index >= 0 ? Vec3<S>(R.col(jm.axis_index) * S(jm.axis_sign))
                                          : Vec3<S>(R * jm.axis.template cast<S>());
     if (jm.type == JointType::Revolute) {
-      if (jm.axis_index >= 0) rotate_about_local_axis<S>(R, jm.axis_index, S(q[j]) * S(jm.axis_sign));
-      else R = (R * axis_rotation<S>(jm.axis, S(q[j]))).eval();
+      S sq, cq;
+      if constexpr (std::is_same_v<S, double>) {
+        if (trig.s) {
+          sq = trig.s[j];
+          cq = trig.c[j];
+        } else {
+          joint_sin_cos(double(q[j]), sq, cq);
+        }
+      } else {
+        joint_sin_cos(S(q[j]), sq, cq);
+      }
+      // about +-e_k: sin(+-q) = +-sin q exactly
+      if (jm.axis_index >= 0) rotate_about_local_axis<S>(R, jm.axis_index, cq, sq * S(jm.axis_sign));
+      else R = (R * axis_rotation<S>(jm.axis, sq, cq)).eval();
     } else {
       p += w * S(q[j]);
     }
@@ -69,8 +99,8 @@ void chain_frames_from(const ChainModel<N>& c, const QVec& q, int first, Mat3<S>
 }
 
 template <class S, int N, class QVec>
-void chain_frames(const ChainModel<N>& c, const QVec& q, ChainFrames<S, N>& f) {
-  chain_frames_from<S, N>(c, q, 0, Mat3<S>::Identity(), Vec3<S>::Zero(), f);
+void chain_frames(const ChainModel<N>& c, const QVec& q, ChainFrames<S, N>& f, JointTrig<N> trig = {}) {
+  chain_frames_from<S, N>(c, q, 0, Mat3<S>::Identity(), Vec3<S>::Zero(), f, trig);
 }
 
 // Spatial motion subspace of joint j, (w; v_O) in the world frame.

@@ -12,28 +12,43 @@ namespace loopsim {
 
 namespace detail {
 // Adds chain r's terms of eqs 13-14, using only its first NM joints: the rows
-// and columns of [rI*] past the last massive link are zero.
+// and columns of [rI*] past the last massive link are zero. Row j of [rG_a]
+// is the row of [G_a^p] of a passive joint and the unit row e_r for the
+// independent one, whose products are taken as moves, not multiplications:
+//   [rI*][rG_a] row i = sum_{j passive} rI*_ij g_j + rI*_ik e_r
+//   [I_aa] += sum_{i passive} g_i^T ([rI*][rG_a])_i + e_r^T ([rI*][rG_a])_k
 template <int N, int NM>
 void add_chain_terms(const Model<N>& model, Data<N, double>& d, int r) {
-  Eigen::Matrix<double, NM, N> G;
+  using Rows = Eigen::Matrix<double, NM, N, Eigen::RowMajor>;
+  Rows G, MG;
   Eigen::Matrix<double, NM, 1> g;
   const int k = d.indep[r];
   for (int j = 0; j < NM; ++j) {
-    if (j == k) {
-      G.row(j).setZero();
-      G(j, r) = 1.0;
-      g[j] = 0.0;
-    } else {
-      G.row(j) = d.G_ap.row(d.passive_index(r, j));
-      g[j] = d.Gd_p[d.passive_index(r, j)];
-    }
+    if (j == k) continue;
+    G.row(j) = d.G_ap.row(d.passive_index(r, j));
+    g[j] = d.Gd_p[d.passive_index(r, j)];
   }
   (void)model;
   const Eigen::Matrix<double, NM, NM> M = d.M[r].template topLeftCorner<NM, NM>();
-  const Eigen::Matrix<double, NM, N> MG = M * G;
-  d.I_aa.noalias() += G.transpose() * MG;
-  const Eigen::Matrix<double, NM, 1> f = d.C[r].template head<NM>() + M * g;
-  d.C_a.noalias() += G.transpose() * f;
+  Eigen::Matrix<double, NM, 1> f = d.C[r].template head<NM>();
+  for (int i = 0; i < NM; ++i) {
+    MG.row(i).setZero();
+    for (int j = 0; j < NM; ++j) {
+      if (j == k) continue;
+      MG.row(i) += M(i, j) * G.row(j);
+      f[i] += M(i, j) * g[j];
+    }
+    if (k < NM) MG(i, r) += M(i, k);
+  }
+  for (int i = 0; i < NM; ++i) {
+    if (i == k) {
+      d.I_aa.row(r) += MG.row(i);
+      d.C_a[r] += f[i];
+    } else {
+      d.I_aa.noalias() += G.row(i).transpose() * MG.row(i);
+      d.C_a += f[i] * G.row(i).transpose();
+    }
+  }
 }
 
 template <int N, int NM = 1>

@@ -36,7 +36,9 @@ struct Data {
   // Index of joint j of chain r in phi_p (chain-major, the independent joint skipped).
   int passive_index(int r, int j) const { return r * (N - 1) + (j < indep[r] ? j : j - 1); }
 
-  // 1. positions: frames, motion subspaces and [rG_phi^u] of every chain (eq 2)
+  // 1. positions: sin and cos of every joint angle, frames, motion subspaces
+  //    and [rG_phi^u] of every chain (eq 2)
+  std::array<double, D::NPHI> sin_phi, cos_phi;
   std::array<ChainFrames<S, N>, N> frames;
   std::array<ChainMotion<S, N>, N> motion;
   std::array<MatN, N> J;

@@ -39,7 +39,7 @@ void ictm_first_order(const Model<N>& model, Data<N, S>& d, double ictm_rcond_mi
       else d.G_up.row(d.passive_index(r, j)) = d.Jinv[r].row(j);
     }
   }
-  d.rcond_mech = SmallLU<S, N>::invert(d.G_ua, d.G_au);  // eq 41
+  d.rcond_mech = small_inverse<S, N>(d.G_ua, d.G_au);  // eq 41
   d.G_ap.noalias() = d.G_up.lazyProduct(d.G_au);   // eq 45
 }
 

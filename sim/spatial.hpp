@@ -38,12 +38,10 @@ LOOPSIM_INLINE Mat3<S> skew(const Vec3<S>& a) {
   return m;
 }
 
-// Rotation by angle q about the unit axis a (Rodrigues).
+// Rotation about the unit axis a by the angle whose sine and cosine are s, c (Rodrigues).
 template <class S>
-LOOPSIM_INLINE Mat3<S> axis_rotation(const Eigen::Vector3d& a, const S& q) {
-  using std::cos;
-  using std::sin;
-  const S s = sin(q), c = cos(q), v = S(1.0) - c;
+LOOPSIM_INLINE Mat3<S> axis_rotation(const Eigen::Vector3d& a, const S& s, const S& c) {
+  const S v = S(1.0) - c;
   Mat3<S> R;
   R(0, 0) = c + v * a.x() * a.x();
   R(1, 1) = c + v * a.y() * a.y();
