@@ -1,6 +1,8 @@
 // A rendered frame on its way to the writers: the RGBA8 pixels as read back
 // from OpenGL (bottom row first) and, once a worker has finished it
-// (postprocess.hpp), the final top-down RGB image. Frames come from a pool so
+// (postprocess.hpp), the final top-down RGB image, laid out as PNG scanlines
+// (each row a filter byte 0, then 3 * width bytes): the deflate input itself,
+// so that the encoder copies nothing (image.hpp: encode_png_scanlines). Frames come from a pool so
 // that a long render does not allocate two new buffers per frame.
 #pragma once
 
@@ -19,7 +21,8 @@ struct Frame {
   bool fxaa = false;
   std::vector<PixelRect> keep;    // not anti-aliased (overlay panels)
   std::vector<std::uint8_t> rgba; // from OpenGL
-  std::vector<std::uint8_t> rgb;  // final
+  std::vector<std::uint8_t> rgb;  // final: height rows of stride() bytes, the pixels from byte 1 on
+  size_t stride() const { return static_cast<size_t>(width) * 3 + 1; }
 };
 
 class FramePool {
@@ -38,7 +41,7 @@ class FramePool {
     f->width = width;
     f->height = height;
     f->rgba.resize(static_cast<size_t>(width) * height * 4);
-    f->rgb.resize(static_cast<size_t>(width) * height * 3);
+    f->rgb.resize(f->stride() * height);
     std::weak_ptr<State> pool = state_;
     return std::shared_ptr<Frame>(f.release(), [pool](Frame* p) {
       if (auto s = pool.lock()) {

@@ -86,13 +86,14 @@ void FrameWriter::work() {
     const std::string tmp = path + ".tmp";
     try {
       double t0 = thread_cpu();
-      finish_frame(f->rgba.data(), f->width, f->height, f->fxaa, f->keep, f->rgb.data());
+      for (int y = 0; y < f->height; ++y) f->rgb[f->stride() * y] = 0;  // PNG filter "none"
+      finish_frame(f->rgba.data(), f->width, f->height, f->fxaa, f->keep, f->rgb.data() + 1, f->stride());
       const double t_finish = thread_cpu() - t0;
       double t_encode = 0, t_write = 0;
       std::vector<std::uint8_t> png;
       if (!path.empty()) {
         t0 = thread_cpu();
-        png = encode_png(f->rgb.data(), f->width, f->height);
+        png = encode_png_scanlines(f->rgb.data(), f->width, f->height);
         t_encode = thread_cpu() - t0;
         t0 = thread_cpu();
         std::FILE* out = std::fopen(tmp.c_str(), "wb");
@@ -102,6 +103,14 @@ void FrameWriter::work() {
         if (std::fclose(out) != 0 || !ok)
           throw std::runtime_error(tmp + ": write failed: " + std::strerror(ok ? errno : err));
         t_write = thread_cpu() - t0;
+      }
+      thread_local std::vector<std::uint8_t> packed;  // for ffmpeg: the scanlines without their filter bytes
+      if (video_) {
+        t0 = thread_cpu();
+        const size_t row = static_cast<size_t>(f->width) * 3;
+        packed.resize(row * f->height);
+        for (int y = 0; y < f->height; ++y) std::memcpy(&packed[row * y], &f->rgb[f->stride() * y + 1], row);
+        t_write += thread_cpu() - t0;
       }
       // put into place in frame order
       std::unique_lock<std::mutex> lock(mutex_);
@@ -116,7 +125,7 @@ void FrameWriter::work() {
       t0 = thread_cpu();
       if (!path.empty() && std::rename(tmp.c_str(), path.c_str()) != 0)
         throw std::runtime_error(path + ": cannot rename into place: " + std::strerror(errno));
-      if (video_) video_->write(f->rgb.data(), f->rgb.size());
+      if (video_) video_->write(packed.data(), packed.size());
       t_write += thread_cpu() - t0;
       lock.lock();
       times_.write += t_write;

@@ -11,57 +11,73 @@
 
 #include <stb_image.h>
 
-// stb's own deflate costs ~50 ms per 720p frame, zlib's at level 1 ~11 ms:
-// route it to libdeflate, one compressor per thread (the writer threads encode
-// at the same time). libdeflate's output depends only on the input and the
-// level, so the PNG bytes stay the same from run to run.
+// PNG's deflate through libdeflate (stb_image_write's own costs ~50 ms per
+// 720p frame, zlib's at level 1 ~11 ms), one compressor per thread (the
+// writer threads encode at the same time). libdeflate's output depends only
+// on the input and the level, so the PNG bytes stay the same from run to run.
 static constexpr int kDeflateLevel = 2;
-static unsigned char* loopsim_zlib_compress(unsigned char* data, int data_len, int* out_len, int /*quality*/) {
+
+namespace loopsim::render {
+
+namespace {
+void put_u32(std::uint8_t* p, std::uint32_t v) {
+  p[0] = static_cast<std::uint8_t>(v >> 24);
+  p[1] = static_cast<std::uint8_t>(v >> 16);
+  p[2] = static_cast<std::uint8_t>(v >> 8);
+  p[3] = static_cast<std::uint8_t>(v);
+}
+// A chunk whose `n` data bytes are already at p + 8: length, type, CRC.
+size_t finish_chunk(std::uint8_t* p, const char type[4], size_t n) {
+  put_u32(p, static_cast<std::uint32_t>(n));
+  std::memcpy(p + 4, type, 4);
+  put_u32(p + 8 + n, static_cast<std::uint32_t>(libdeflate_crc32(0, p + 4, n + 4)));
+  return n + 12;
+}
+}  // namespace
+
+// The same bytes as stb_image_write with libdeflate under it wrote before
+// (signature, IHDR, one IDAT, IEND), written here because stb copies every
+// row into a buffer of its own first and computes the CRC a byte at a time
+// (~1 ms per 720p frame together); libdeflate's CRC is vectorised.
+std::vector<std::uint8_t> encode_png_scanlines(const std::uint8_t* rows, int w, int h) {
   struct Compressor {
     libdeflate_compressor* c = libdeflate_alloc_compressor(kDeflateLevel);
     ~Compressor() { libdeflate_free_compressor(c); }
   };
   thread_local Compressor z;
-  if (!z.c) return nullptr;
-  const size_t bound = libdeflate_zlib_compress_bound(z.c, static_cast<size_t>(data_len));
-  auto* out = static_cast<unsigned char*>(std::malloc(bound));
-  if (!out) return nullptr;
-  const size_t n = libdeflate_zlib_compress(z.c, data, static_cast<size_t>(data_len), out, bound);
-  if (n == 0) {
-    std::free(out);
-    return nullptr;
-  }
-  *out_len = static_cast<int>(n);
-  return out;
+  if (!z.c) throw std::runtime_error("PNG encoding failed (out of memory)");
+  const size_t in = (static_cast<size_t>(w) * 3 + 1) * static_cast<size_t>(h);
+  const size_t bound = libdeflate_zlib_compress_bound(z.c, in);
+  static const std::uint8_t kSignature[8] = {137, 80, 78, 71, 13, 10, 26, 10};
+  thread_local std::vector<std::uint8_t> scratch;  // the worst case, kept: the file is ~1/10 of it
+  scratch.resize(std::max(scratch.size(), 8 + 25 + 12 + bound + 12));
+  std::uint8_t* p = scratch.data();
+  std::memcpy(p, kSignature, 8);
+  p += 8;
+  put_u32(p + 8, static_cast<std::uint32_t>(w));
+  put_u32(p + 12, static_cast<std::uint32_t>(h));
+  const std::uint8_t ihdr[5] = {8, 2, 0, 0, 0};  // 8 bits, RGB, deflate, adaptive filtering, no interlace
+  std::memcpy(p + 16, ihdr, 5);
+  p += finish_chunk(p, "IHDR", 13);
+  const size_t n = libdeflate_zlib_compress(z.c, rows, in, p + 8, bound);
+  if (n == 0) throw std::runtime_error("PNG encoding failed (compression)");
+  p += finish_chunk(p, "IDAT", n);
+  p += finish_chunk(p, "IEND", 0);
+  return std::vector<std::uint8_t>(scratch.data(), p);
 }
-#define STBIW_ZLIB_COMPRESS loopsim_zlib_compress
-#define STB_IMAGE_WRITE_STATIC
-#define STB_IMAGE_WRITE_IMPLEMENTATION
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wunused-function"
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#endif
-#include <stb_image_write.h>
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
-
-namespace loopsim::render {
 
 std::vector<std::uint8_t> encode_png(const std::uint8_t* rgb, int w, int h) {
   // no row filter ("none"): with libdeflate, the frames' flat areas compress
   // as long matches of raw rows; measured on 960x540 frames, "none" gives
   // 4-10% smaller files than "sub" in 65% of its time (stb's five-way trial
   // costs more still)
-  static const int filter = (stbi_write_force_png_filter = 0);
-  (void)filter;
-  int len = 0;
-  unsigned char* png = stbi_write_png_to_mem(rgb, w * 3, w, h, 3, &len);
-  if (!png) throw std::runtime_error("PNG encoding failed (out of memory)");
-  std::vector<std::uint8_t> out(png, png + len);
-  STBIW_FREE(png);
-  return out;
+  const size_t row = static_cast<size_t>(w) * 3;
+  std::vector<std::uint8_t> rows((row + 1) * static_cast<size_t>(h));
+  for (int y = 0; y < h; ++y) {
+    rows[y * (row + 1)] = 0;
+    std::memcpy(&rows[y * (row + 1) + 1], rgb + y * row, row);
+  }
+  return encode_png_scanlines(rows.data(), w, h);
 }
 
 void write_file_atomic(const std::string& path, const std::vector<std::uint8_t>& bytes) {

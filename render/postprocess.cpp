@@ -40,6 +40,11 @@ inline float luma_of(const float c[3]) { return 0.299f * c[0] + 0.587f * c[1] + 
 
 void finish_frame(const std::uint8_t* rgba, int w, int h, bool fxaa, const std::vector<PixelRect>& keep,
                   std::uint8_t* rgb) {
+  finish_frame(rgba, w, h, fxaa, keep, rgb, static_cast<size_t>(w) * 3);
+}
+
+void finish_frame(const std::uint8_t* rgba, int w, int h, bool fxaa, const std::vector<PixelRect>& keep,
+                  std::uint8_t* rgb, size_t stride) {
   // one pass over the source: flip, RGBA -> RGB, and (for FXAA) the luma and
   // edge flag of every pixel with a one-pixel clamped border
   const int lw = w + 2;
@@ -52,7 +57,7 @@ void finish_frame(const std::uint8_t* rgba, int w, int h, bool fxaa, const std::
   }
   for (int y = 0; y < h; ++y) {
     const std::uint8_t* s = rgba + static_cast<size_t>(h - 1 - y) * w * 4;
-    std::uint8_t* d = rgb + static_cast<size_t>(y) * w * 3;
+    std::uint8_t* d = rgb + static_cast<size_t>(y) * stride;
     if (!fxaa) {
       for (int x = 0; x < w; ++x, s += 4, d += 3) {
         d[0] = s[0];
@@ -143,7 +148,7 @@ void finish_frame(const std::uint8_t* rgba, int w, int h, bool fxaa, const std::
       }
       const float lB = luma_of(B);
       const float* out = (lB < lo || lB > hi) ? A : B;
-      std::uint8_t* d = rgb + (static_cast<size_t>(y) * w + x) * 3;
+      std::uint8_t* d = rgb + static_cast<size_t>(y) * stride + static_cast<size_t>(x) * 3;
       for (int k = 0; k < 3; ++k) d[k] = static_cast<std::uint8_t>(std::clamp(out[k], 0.0f, 255.0f) + 0.5f);
     }
   }

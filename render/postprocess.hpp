@@ -4,6 +4,7 @@
 // the same filter as a full-screen pass on llvmpipe costs ~22 ms.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -21,5 +22,8 @@ struct PixelRect {
 // ImGui).
 void finish_frame(const std::uint8_t* rgba_bottom_up, int width, int height, bool fxaa,
                   const std::vector<PixelRect>& keep, std::uint8_t* rgb_top_down);
+// The same with rows `rgb_stride` bytes apart (at least 3 * width).
+void finish_frame(const std::uint8_t* rgba_bottom_up, int width, int height, bool fxaa,
+                  const std::vector<PixelRect>& keep, std::uint8_t* rgb_top_down, std::size_t rgb_stride);
 
 }  // namespace loopsim::render
