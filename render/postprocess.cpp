@@ -34,6 +34,16 @@ struct Src {
   }
 };
 
+// RGBA -> RGB for one row (GCC vectorises this byte loop; packing words by
+// hand was 2.4x slower)
+inline void rgba_to_rgb(const std::uint8_t* __restrict s, std::uint8_t* __restrict d, int w) {
+  for (int x = 0; x < w; ++x, s += 4, d += 3) {
+    d[0] = s[0];
+    d[1] = s[1];
+    d[2] = s[2];
+  }
+}
+
 inline float luma_of(const float c[3]) { return 0.299f * c[0] + 0.587f * c[1] + 0.114f * c[2]; }  // 0-255
 
 }  // namespace
@@ -43,6 +53,14 @@ void finish_frame(const std::uint8_t* rgba, int w, int h, bool fxaa, const std::
   finish_frame(rgba, w, h, fxaa, keep, rgb, static_cast<size_t>(w) * 3);
 }
 
+// An AVX2 build of the whole pass beside the baseline one, picked at load time
+// where the CPU has it: the byte loops above and below vectorise twice as
+// wide, and the RGBA -> RGB copy at all (it needs byte shuffles): 3.05 -> 2.64 ms
+// per 720p frame in a microbenchmark, the same bytes (no FMA: the blend's
+// floats round as in the baseline build).
+#if defined(__GNUC__) && defined(__x86_64__)
+__attribute__((target_clones("avx2", "default")))
+#endif
 void finish_frame(const std::uint8_t* rgba, int w, int h, bool fxaa, const std::vector<PixelRect>& keep,
                   std::uint8_t* rgb, size_t stride) {
   // one pass over the source: flip, RGBA -> RGB, and (for FXAA) the luma and
@@ -59,11 +77,7 @@ void finish_frame(const std::uint8_t* rgba, int w, int h, bool fxaa, const std::
     const std::uint8_t* s = rgba + static_cast<size_t>(h - 1 - y) * w * 4;
     std::uint8_t* d = rgb + static_cast<size_t>(y) * stride;
     if (!fxaa) {
-      for (int x = 0; x < w; ++x, s += 4, d += 3) {
-        d[0] = s[0];
-        d[1] = s[1];
-        d[2] = s[2];
-      }
+      rgba_to_rgb(s, d, w);
       continue;
     }
     std::uint8_t* __restrict l = &L[static_cast<size_t>(y + 1) * lw + 1];
@@ -74,11 +88,7 @@ void finish_frame(const std::uint8_t* rgba, int w, int h, bool fxaa, const std::
       l[x] = static_cast<std::uint8_t>((77 * p[0] + 150 * p[1] + 29 * p[2]) >> 8);
       f[x] = p[3] >= kFlagAlpha;
     }
-    for (int x = 0; x < w; ++x, s += 4, d += 3) {
-      d[0] = s[0];
-      d[1] = s[1];
-      d[2] = s[2];
-    }
+    rgba_to_rgb(s, d, w);
     l[-1] = l[0];
     l[w] = l[w - 1];
     f[-1] = f[0];
@@ -95,8 +105,12 @@ void finish_frame(const std::uint8_t* rgba, int w, int h, bool fxaa, const std::
     const std::uint8_t* fu = &F[static_cast<size_t>(y) * lw];
     const std::uint8_t* fm = fu + lw;
     const std::uint8_t* fd = fm + lw;
-    bool any = false;
-    for (int i = 0; i < lw; ++i) any |= (col[i] = fu[i] | fm[i] | fd[i]) != 0;
+    std::uint8_t any = 0;  // an OR reduction, which vectorises (a bool does not)
+    std::uint8_t* __restrict cw = col.data();
+    for (int i = 0; i < lw; ++i) {
+      cw[i] = static_cast<std::uint8_t>(fu[i] | fm[i] | fd[i]);
+      any |= cw[i];
+    }
     if (!any) continue;
     for (const PixelRect& r : keep)
       if (y >= r.y0 && y < r.y1)
