@@ -50,6 +50,8 @@ const char* kHelp =
     "  --aa fxaa|msaa4|none      anti-aliasing (default fxaa; msaa4 is ~3x slower here)\n"
     "  --video FILE.mp4          also pipe the frames into ffmpeg (H.264, yuv420p)\n"
     "  --no-png                  write no PNG files (with --video: the video only)\n"
+    "  --png fast|small          PNG compression: fast (default; ~3 ms per 720p frame) or small\n"
+    "                            (libdeflate, ~7 ms, files ~2/3 the size)\n"
     "  --no-overlay              no plots, status line or joint key\n"
     "  --threads N               PNG encoding threads (default: the number of cores)\n"
     "\n"
@@ -181,6 +183,11 @@ int cmd_render(int argc, char** argv) {
     throw InputError("--aa: unknown anti-aliasing '" + v + "' (fxaa, msaa4, none)");
   args.value("--video", video);
   const bool no_png = args.flag("--no-png");
+  render::PngCompression png = render::PngCompression::Fast;
+  if (args.value("--png", v)) {
+    if (v == "small") png = render::PngCompression::Small;
+    else if (v != "fast") throw InputError("--png: unknown compression '" + v + "' (fast, small)");
+  }
   opt.overlay = !args.flag("--no-overlay");
   if (args.value("--threads", v)) {
     threads = static_cast<int>(cli::parse_long("--threads", v));
@@ -243,7 +250,7 @@ int cmd_render(int argc, char** argv) {
     if (vp.has_parent_path()) std::filesystem::create_directories(vp.parent_path(), ec);
     vid = std::make_unique<render::VideoPipe>(ffmpeg, video, opt.width, opt.height, fps, out + "/ffmpeg.log");
   }
-  render::FrameWriter writer(no_png ? "" : out, vid.get(), threads, 2 * threads + 2);
+  render::FrameWriter writer(no_png ? "" : out, vid.get(), threads, 2 * threads + 2, png);
 
   const double dt = sc.solver.dt;
   Progress progress(n_frames);

@@ -24,8 +24,8 @@ std::string FrameWriter::file_name(long index) {
   return buf;
 }
 
-FrameWriter::FrameWriter(std::string dir, VideoPipe* video, int threads, int capacity)
-    : dir_(std::move(dir)), video_(video), capacity_(std::max(1, capacity)) {
+FrameWriter::FrameWriter(std::string dir, VideoPipe* video, int threads, int capacity, PngCompression png)
+    : dir_(std::move(dir)), video_(video), png_(png), capacity_(std::max(1, capacity)) {
   for (int i = 0; i < std::max(1, threads); ++i) workers_.emplace_back([this] { work(); });
 }
 
@@ -93,7 +93,7 @@ void FrameWriter::work() {
       std::vector<std::uint8_t> png;
       if (!path.empty()) {
         t0 = thread_cpu();
-        png = encode_png_scanlines(f->rgb.data(), f->width, f->height);
+        png = encode_png_scanlines(f->rgb.data(), f->width, f->height, png_);
         t_encode = thread_cpu() - t0;
         t0 = thread_cpu();
         std::FILE* out = std::fopen(tmp.c_str(), "wb");

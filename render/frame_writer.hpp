@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "render/frame.hpp"
+#include "render/image.hpp"
 #include "render/video.hpp"
 
 namespace loopsim::render {
@@ -30,7 +31,8 @@ namespace loopsim::render {
 class FrameWriter {
  public:
   // png_dir empty: no PNGs; video null: no video (not owned; finish it after this).
-  FrameWriter(std::string png_dir, VideoPipe* video, int threads, int capacity);
+  FrameWriter(std::string png_dir, VideoPipe* video, int threads, int capacity,
+              PngCompression png = PngCompression::Fast);
   ~FrameWriter();
   FrameWriter(const FrameWriter&) = delete;
   FrameWriter& operator=(const FrameWriter&) = delete;
@@ -53,6 +55,7 @@ class FrameWriter {
 
   std::string dir_;
   VideoPipe* video_;
+  PngCompression png_;
   int capacity_;
   std::vector<std::thread> workers_;
   mutable std::mutex mutex_;

@@ -13,13 +13,18 @@ struct Image {
   std::vector<std::uint8_t> rgb;  // top row first, 3 bytes per pixel
 };
 
-// PNG, 8-bit RGB, no row filter and libdeflate's level 2 (render/image.cpp):
-// about 8 ms of one core for a 1280x720 frame here (zlib level 1 with the
-// "sub" filter: 13-14 ms).
+// How PNGs are compressed (render/image.cpp), both without a row filter:
+// - Small: libdeflate level 2, about 7 ms of one core for a 1280x720 frame
+//   here (zlib level 1 with the "sub" filter: 13-14 ms);
+// - Fast: an encoder for rendered frames (matches at one pixel and one row
+//   back only), about 3 ms, files ~1.5x as large.
+enum class PngCompression { Fast, Small };
+// PNG, 8-bit RGB, Small (the goldens, screenshots).
 std::vector<std::uint8_t> encode_png(const std::uint8_t* rgb_top_down, int width, int height);
 // The same from PNG scanlines: `height` rows of a filter byte (0: none) and
 // 3 * width bytes (frame.hpp), compressed as they are, with no copy.
-std::vector<std::uint8_t> encode_png_scanlines(const std::uint8_t* rows, int width, int height);
+std::vector<std::uint8_t> encode_png_scanlines(const std::uint8_t* rows, int width, int height,
+                                               PngCompression how = PngCompression::Fast);
 // Writes `path` atomically: PATH.tmp first, then renamed. Throws std::runtime_error.
 void write_png(const std::string& path, const Image& image);
 void write_file_atomic(const std::string& path, const std::vector<std::uint8_t>& bytes);
