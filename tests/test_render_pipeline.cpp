@@ -201,6 +201,40 @@ TEST(FrameWriter, ReportsAFailedWrite) {
       std::runtime_error);
 }
 
+// Both PNG compressions decode to the pixels they were given (a frame-like
+// image: flat areas, rows repeating the one above, noise) and give the same
+// bytes twice; `small` is libdeflate's stream, `fast` render/image.cpp's own.
+TEST(Png, BothCompressionsRoundTripAndAreDeterministic) {
+  for (const auto& [w, h] : std::vector<std::pair<int, int>>{{1, 1}, {3, 2}, {97, 61}, {640, 360}}) {
+    const size_t row = static_cast<size_t>(w) * 3 + 1;
+    std::vector<std::uint8_t> rows(row * h);
+    std::uint32_t seed = 12345;
+    for (int y = 0; y < h; ++y) {
+      rows[row * y] = 0;
+      for (size_t i = 1; i < row; ++i) {
+        seed = seed * 1103515245u + 12345u;
+        std::uint8_t& c = rows[row * y + i];
+        if (y % 7 == 3 && y > 0) c = rows[row * (y - 1) + i];        // the row above
+        else if ((i / 90) % 3 == 0) c = static_cast<std::uint8_t>(200 + y % 5);  // flat
+        else c = static_cast<std::uint8_t>(seed >> 16);              // noise
+      }
+    }
+    for (PngCompression how : {PngCompression::Fast, PngCompression::Small}) {
+      const std::vector<std::uint8_t> png = encode_png_scanlines(rows.data(), w, h, how);
+      EXPECT_EQ(png, encode_png_scanlines(rows.data(), w, h, how));
+      const fs::path f = fs::temp_directory_path() / ("loopsim_png_" + std::to_string(getpid()) + ".png");
+      write_file_atomic(f.string(), png);
+      const Image im = read_png(f.string());
+      fs::remove(f);
+      ASSERT_EQ(im.width, w);
+      ASSERT_EQ(im.height, h);
+      for (int y = 0; y < h; ++y)
+        ASSERT_TRUE(std::equal(im.rgb.begin() + 3 * w * y, im.rgb.begin() + 3 * w * (y + 1), rows.begin() + row * y + 1))
+            << w << "x" << h << (how == PngCompression::Fast ? " fast" : " small") << ", row " << y;
+    }
+  }
+}
+
 // [SECTION] loopsim render -----------------------------------------------------------
 
 using Result = loopsim::test::RunResult;
@@ -268,6 +302,21 @@ TEST_F(RenderCli, FramesEveryOneOverFpsOfSimulatedTimeWhateverTheStep) {
   ASSERT_EQ(t.size(), 8u);
   for (size_t k = 0; k < t.size(); ++k) EXPECT_NEAR(t[k], k / 7.0, 0.5e-3 + 1e-12);
   EXPECT_EQ(frames_in(dir / "fps7"), 0);
+}
+
+// The same run writes the same PNG files, byte for byte (no overlay: its
+// status line shows the measured ns per step).
+TEST_F(RenderCli, PngFilesAreTheSameFromRunToRun) {
+  for (const char* run_name : {"a", "b"}) {
+    const Result r = run({"render", test::scene_path(test::stewart), "--out", (dir / run_name).string(), "--size",
+                          "320x180", "--fps", "10", "--duration", "0.3", "--no-overlay"});
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  for (int k = 0; k < 4; ++k) {
+    const std::string a = slurp(dir / "a" / FrameWriter::file_name(k));
+    EXPECT_GT(a.size(), 1000u) << k;
+    EXPECT_EQ(a, slurp(dir / "b" / FrameWriter::file_name(k))) << k;
+  }
 }
 
 TEST_F(RenderCli, CtrlCLeavesEveryFinishedFrameValidAndInOrder) {
