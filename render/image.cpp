@@ -42,7 +42,7 @@ size_t finish_chunk(std::uint8_t* p, const char type[4], size_t n) {
 // the panels) and a run equal to the row above. This encoder looks at exactly
 // those two distances (3 bytes and one scanline), greedily, and codes the
 // tokens with one dynamic Huffman block: 3.2 ms instead of 6.9 ms for a 720p
-// frame, for files ~1.5x as large (491 against 311 kB; other distances or a
+// frame, for files ~1.5x as large (486 against 311 kB; other distances or a
 // PNG row filter gained under 5%). Deterministic: the output depends only on
 // the input.
 namespace fastdeflate {
@@ -185,118 +185,125 @@ inline size_t match_length(const std::uint8_t* a, const std::uint8_t* b, size_t 
   return n;
 }
 
+constexpr size_t kBlock = size_t{1} << 20;  // input bytes per block (each with its own codes)
+size_t bound(size_t n) { return 2 * n + 1024 + (n / kBlock + 1) * 320; }
+
 // A zlib stream of p[0..n) with matches at distance 3 and `row` only (row <= 32768).
-// `out` must hold 2 * n + 1024 bytes. Returns the stream's size.
+// `out` must hold bound(n) bytes. Returns the stream's size.
 size_t compress(const std::uint8_t* p, size_t n, size_t row, std::uint8_t* out) {
   static const Codes codes;
   constexpr int kMinMatch = 4;
-  // 1. tokens: a literal byte, or bit 31 | length << 16 | 1 for distance `row`, 0 for 3
-  thread_local std::vector<std::uint32_t> tok;
-  tok.resize(n + 1);
-  std::uint32_t lit_freq[286] = {}, dist_freq[30] = {};
-  size_t nt = 0, i = 0;
-  std::uint32_t far_count = 0, near_count = 0;
-  while (i < n) {
-    const size_t max = std::min<size_t>(258, n - i);
-    const size_t l3 = i >= 3 ? match_length(p + i, p + i - 3, max) : 0;
-    const size_t lr = i >= row ? match_length(p + i, p + i - row, max) : 0;
-    const size_t l = std::max(l3, lr);
-    if (l >= kMinMatch) {
-      const bool far = lr >= l3;
-      tok[nt++] = 0x80000000u | static_cast<std::uint32_t>(l) << 16 | (far ? 1u : 0u);
-      ++lit_freq[codes.len_sym[l]];
-      (far ? far_count : near_count)++;
-      i += l;
-    } else {
-      tok[nt++] = p[i];
-      ++lit_freq[p[i]];
-      ++i;
-    }
-  }
-  lit_freq[256] = 1;  // end of block
-  int near_sym, near_bits, near_extra, far_sym, far_bits, far_extra;
-  dist_code(3, near_sym, near_bits, near_extra);
-  dist_code(static_cast<int>(row), far_sym, far_bits, far_extra);
-  dist_freq[near_sym] += near_count;
-  dist_freq[far_sym] += far_count;
-  if (!near_count && !far_count) dist_freq[0] = 1;  // a distance code must exist
-  std::uint8_t lit_len[286], dist_len[30];
-  std::uint16_t lit_code[286], dist_code_[30];
-  huffman(lit_freq, 286, 15, lit_len, lit_code);
-  huffman(dist_freq, 30, 15, dist_len, dist_code_);
-
-  // 2. the block header: the code lengths, run-length coded
-  int nlit = 286, ndist = 30;
-  while (nlit > 257 && !lit_len[nlit - 1]) --nlit;
-  while (ndist > 1 && !dist_len[ndist - 1]) --ndist;
-  std::uint8_t lens[316];
-  std::memcpy(lens, lit_len, nlit);
-  std::memcpy(lens + nlit, dist_len, ndist);
-  const int nlens = nlit + ndist;
-  std::vector<std::uint16_t> rle;  // symbol | extra << 8
-  std::uint32_t cl_freq[19] = {};
-  for (int k = 0; k < nlens;) {
-    int run = 1;
-    while (k + run < nlens && lens[k + run] == lens[k]) ++run;
-    if (lens[k] == 0 && run >= 3) {
-      const int r = std::min(run, 138);
-      if (r >= 11) rle.push_back(static_cast<std::uint16_t>(18 | (r - 11) << 8)), ++cl_freq[18];
-      else rle.push_back(static_cast<std::uint16_t>(17 | (r - 3) << 8)), ++cl_freq[17];
-      k += r;
-    } else if (lens[k] != 0 && run >= 4) {
-      rle.push_back(lens[k]), ++cl_freq[lens[k]];
-      const int r = std::min(run - 1, 6);
-      rle.push_back(static_cast<std::uint16_t>(16 | (r - 3) << 8)), ++cl_freq[16];
-      k += 1 + r;
-    } else {
-      rle.push_back(lens[k]), ++cl_freq[lens[k]];
-      ++k;
-    }
-  }
-  std::uint8_t cl_len[19];
-  std::uint16_t cl_code[19];
-  huffman(cl_freq, 19, 7, cl_len, cl_code);
-  static const int kOrder[19] = {16, 17, 18, 0, 8, 7, 9, 6, 10, 5, 11, 4, 12, 3, 13, 2, 14, 1, 15};
-  int ncl = 19;
-  while (ncl > 4 && !cl_len[kOrder[ncl - 1]]) --ncl;
-
   std::uint8_t* o = out;
   *o++ = 0x78;  // zlib: deflate, 32 KiB window
   *o++ = 0x01;  // fastest, no dictionary; (0x78 * 256 + 0x01) % 31 == 0
   BitWriter bw{o};
-  bw.put(1, 1);  // the final block
-  bw.put(2, 2);  // dynamic Huffman codes
-  bw.put(static_cast<std::uint32_t>(nlit - 257), 5);
-  bw.put(static_cast<std::uint32_t>(ndist - 1), 5);
-  bw.put(static_cast<std::uint32_t>(ncl - 4), 4);
-  for (int k = 0; k < ncl; ++k) bw.put(cl_len[kOrder[k]], 3);
-  static const int kClExtra[3] = {2, 3, 7};
-  for (std::uint16_t r : rle) {
-    const int s = r & 0xff;
-    bw.put(cl_code[s], cl_len[s]);
-    if (s >= 16) bw.put(static_cast<std::uint32_t>(r >> 8), kClExtra[s - 16]);
-  }
+  thread_local std::vector<std::uint32_t> tok;
+  tok.resize(kBlock + 1);
+  size_t i = 0;
+  do {  // blocks of kBlock input bytes
+    // 1. tokens: a literal byte, or bit 31 | length << 16 | 1 for distance `row`, 0 for 3
+    const size_t end = std::min(n, i + kBlock);
+    std::uint32_t lit_freq[286] = {}, dist_freq[30] = {};
+    size_t nt = 0;
+    std::uint32_t far_count = 0, near_count = 0;
+    while (i < end) {
+      const size_t max = std::min<size_t>(258, n - i);
+      const size_t l3 = i >= 3 ? match_length(p + i, p + i - 3, max) : 0;
+      const size_t lr = i >= row ? match_length(p + i, p + i - row, max) : 0;
+      const size_t l = std::max(l3, lr);
+      if (l >= kMinMatch) {
+        const bool far = lr >= l3;
+        tok[nt++] = 0x80000000u | static_cast<std::uint32_t>(l) << 16 | (far ? 1u : 0u);
+        ++lit_freq[codes.len_sym[l]];
+        (far ? far_count : near_count)++;
+        i += l;
+      } else {
+        tok[nt++] = p[i];
+        ++lit_freq[p[i]];
+        ++i;
+      }
+    }
+    lit_freq[256] = 1;  // end of block
+    int near_sym, near_bits, near_extra, far_sym, far_bits, far_extra;
+    dist_code(3, near_sym, near_bits, near_extra);
+    dist_code(static_cast<int>(row), far_sym, far_bits, far_extra);
+    dist_freq[near_sym] += near_count;
+    dist_freq[far_sym] += far_count;
+    if (!near_count && !far_count) dist_freq[0] = 1;  // a distance code must exist
+    std::uint8_t lit_len[286], dist_len[30];
+    std::uint16_t lit_code[286], dist_code_[30];
+    huffman(lit_freq, 286, 15, lit_len, lit_code);
+    huffman(dist_freq, 30, 15, dist_len, dist_code_);
 
-  // 3. the tokens
-  const std::uint32_t near_d = dist_code_[near_sym], far_d = dist_code_[far_sym];
-  const int near_dl = dist_len[near_sym], far_dl = dist_len[far_sym];
-  for (size_t k = 0; k < nt; ++k) {
-    const std::uint32_t t = tok[k];
-    if (!(t & 0x80000000u)) {
-      bw.put(lit_code[t], lit_len[t]);
-      continue;
+    // 2. the block header: the code lengths, run-length coded
+    int nlit = 286, ndist = 30;
+    while (nlit > 257 && !lit_len[nlit - 1]) --nlit;
+    while (ndist > 1 && !dist_len[ndist - 1]) --ndist;
+    std::uint8_t lens[316];
+    std::memcpy(lens, lit_len, nlit);
+    std::memcpy(lens + nlit, dist_len, ndist);
+    const int nlens = nlit + ndist;
+    std::vector<std::uint16_t> rle;  // symbol | extra << 8
+    std::uint32_t cl_freq[19] = {};
+    for (int k = 0; k < nlens;) {
+      int run = 1;
+      while (k + run < nlens && lens[k + run] == lens[k]) ++run;
+      if (lens[k] == 0 && run >= 3) {
+        const int r = std::min(run, 138);
+        if (r >= 11) rle.push_back(static_cast<std::uint16_t>(18 | (r - 11) << 8)), ++cl_freq[18];
+        else rle.push_back(static_cast<std::uint16_t>(17 | (r - 3) << 8)), ++cl_freq[17];
+        k += r;
+      } else if (lens[k] != 0 && run >= 4) {
+        rle.push_back(lens[k]), ++cl_freq[lens[k]];
+        const int r = std::min(run - 1, 6);
+        rle.push_back(static_cast<std::uint16_t>(16 | (r - 3) << 8)), ++cl_freq[16];
+        k += 1 + r;
+      } else {
+        rle.push_back(lens[k]), ++cl_freq[lens[k]];
+        ++k;
+      }
     }
-    const int l = static_cast<int>((t >> 16) & 0x1ff), s = codes.len_sym[l];
-    bw.put(lit_code[s], lit_len[s]);
-    if (codes.len_bits[l]) bw.put(codes.len_extra[l], codes.len_bits[l]);
-    if (t & 1) {
-      bw.put(far_d, far_dl);
-      if (far_bits) bw.put(static_cast<std::uint32_t>(far_extra), far_bits);
-    } else {
-      bw.put(near_d, near_dl);
+    std::uint8_t cl_len[19];
+    std::uint16_t cl_code[19];
+    huffman(cl_freq, 19, 7, cl_len, cl_code);
+    static const int kOrder[19] = {16, 17, 18, 0, 8, 7, 9, 6, 10, 5, 11, 4, 12, 3, 13, 2, 14, 1, 15};
+    int ncl = 19;
+    while (ncl > 4 && !cl_len[kOrder[ncl - 1]]) --ncl;
+
+    bw.put(i >= n ? 1 : 0, 1);  // the final block?
+    bw.put(2, 2);  // dynamic Huffman codes
+    bw.put(static_cast<std::uint32_t>(nlit - 257), 5);
+    bw.put(static_cast<std::uint32_t>(ndist - 1), 5);
+    bw.put(static_cast<std::uint32_t>(ncl - 4), 4);
+    for (int k = 0; k < ncl; ++k) bw.put(cl_len[kOrder[k]], 3);
+    static const int kClExtra[3] = {2, 3, 7};
+    for (std::uint16_t r : rle) {
+      const int s = r & 0xff;
+      bw.put(cl_code[s], cl_len[s]);
+      if (s >= 16) bw.put(static_cast<std::uint32_t>(r >> 8), kClExtra[s - 16]);
     }
-  }
-  bw.put(lit_code[256], lit_len[256]);
+
+    // 3. the tokens
+    const std::uint32_t near_d = dist_code_[near_sym], far_d = dist_code_[far_sym];
+    const int near_dl = dist_len[near_sym], far_dl = dist_len[far_sym];
+    for (size_t k = 0; k < nt; ++k) {
+      const std::uint32_t t = tok[k];
+      if (!(t & 0x80000000u)) {
+        bw.put(lit_code[t], lit_len[t]);
+        continue;
+      }
+      const int l = static_cast<int>((t >> 16) & 0x1ff), s = codes.len_sym[l];
+      bw.put(lit_code[s], lit_len[s]);
+      if (codes.len_bits[l]) bw.put(codes.len_extra[l], codes.len_bits[l]);
+      if (t & 1) {
+        bw.put(far_d, far_dl);
+        if (far_bits) bw.put(static_cast<std::uint32_t>(far_extra), far_bits);
+      } else {
+        bw.put(near_d, near_dl);
+      }
+    }
+    bw.put(lit_code[256], lit_len[256]);
+  } while (i < n);
   bw.flush();
   o = bw.out;
   const std::uint32_t adler = libdeflate_adler32(1, p, n);
@@ -322,7 +329,7 @@ std::vector<std::uint8_t> encode_png_scanlines(const std::uint8_t* rows, int w, 
   const size_t in = (static_cast<size_t>(w) * 3 + 1) * static_cast<size_t>(h);
   const size_t row = static_cast<size_t>(w) * 3 + 1;
   const bool fast = how == PngCompression::Fast && row <= 32768;  // a deflate distance is at most 32 KiB
-  const size_t bound = fast ? 2 * in + 1024 : libdeflate_zlib_compress_bound(z.c, in);
+  const size_t bound = fast ? fastdeflate::bound(in) : libdeflate_zlib_compress_bound(z.c, in);
   static const std::uint8_t kSignature[8] = {137, 80, 78, 71, 13, 10, 26, 10};
   thread_local std::vector<std::uint8_t> scratch;  // the worst case, kept: the file is ~1/10 of it
   scratch.resize(std::max(scratch.size(), 8 + 25 + 12 + bound + 12));
