@@ -64,8 +64,12 @@ void FrameDraw::build(const Snapshot& s, const Snapshot* ghost, std::vector<Draw
 GLuint FrameDraw::draw(const std::vector<DrawItem>& items, const OverlayFrame* overlay, GLuint target,
                        bool any_target) {
   const int w = width_, h = height_;
+  // the overlay is laid out first: the background can then hold its panels' interiors
+  overlay_drawn_ = overlay_ && overlay;
+  if (overlay_drawn_) overlay_->prepare(*overlay);
+  const std::vector<PixelRect>* stamps = overlay_drawn_ && !msaa4_ ? &overlay_->stamps() : nullptr;
   glBindFramebuffer(GL_FRAMEBUFFER, msaa4_ ? fbo_ : target);
-  GLuint out = scene_->draw(items, camera_, w, h, any_target && !msaa4_);
+  GLuint out = scene_->draw(items, camera_, w, h, any_target && !msaa4_, stamps);
   if (msaa4_) {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target);
@@ -73,8 +77,7 @@ GLuint FrameDraw::draw(const std::vector<DrawItem>& items, const OverlayFrame* o
     out = target;
   }
   glBindFramebuffer(GL_FRAMEBUFFER, out);
-  overlay_drawn_ = overlay_ && overlay;
-  if (overlay_drawn_) overlay_->draw(*overlay);
+  if (overlay_drawn_) overlay_->render(stamps && scene_->stamped());
   return out;
 }
 

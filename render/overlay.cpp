@@ -332,6 +332,11 @@ Overlay::~Overlay() {
 }
 
 void Overlay::draw(const OverlayFrame& fr) {
+  prepare(fr);
+  render(false);
+}
+
+void Overlay::prepare(const OverlayFrame& fr) {
   ImGui::SetCurrentContext(ctx_);
   const Fonts& F = fonts_;
   ImGuiIO& io = ImGui::GetIO();
@@ -430,14 +435,28 @@ void Overlay::draw(const OverlayFrame& fr) {
   }
 
   ImGui::Render();
-  if (!clears_.empty()) {  // the panels' interiors (panel_fill)
+  // what the background may hold already: each interior with its width cut to
+  // a multiple of 64 px, so that a status line of another width seldom changes it
+  stamps_ = clears_;
+  for (PixelRect& r : stamps_) r.x1 = r.x0 + (r.x1 - r.x0) / 64 * 64;
+  stamps_.erase(std::remove_if(stamps_.begin(), stamps_.end(), [](const PixelRect& r) { return r.x1 <= r.x0; }),
+                stamps_.end());
+}
+
+void Overlay::render(bool stamped) {
+  ImGui::SetCurrentContext(ctx_);
+  if (!clears_.empty()) {  // the panels' interiors (panel_fill), but for what the background holds
     GLfloat clear_colour[4];
     glGetFloatv(GL_COLOR_CLEAR_VALUE, clear_colour);
     const GLboolean scissor = glIsEnabled(GL_SCISSOR_TEST);
     glEnable(GL_SCISSOR_TEST);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     glClearColor(1.0f, 1.0f, 1.0f, 1.0f);  // kPanel, and the alpha ImGui's blending leaves
-    for (const PixelRect& r : clears_) {
+    for (PixelRect r : clears_) {
+      if (stamped)
+        for (const PixelRect& t : stamps_)
+          if (t.x0 == r.x0 && t.y0 == r.y0 && t.y1 == r.y1 && t.x1 <= r.x1) r.x0 = t.x1;  // the rest right of it
+      if (r.x1 <= r.x0) continue;
       glScissor(r.x0, height_ - r.y1, r.x1 - r.x0, r.y1 - r.y0);
       glClear(GL_COLOR_BUFFER_BIT);
     }

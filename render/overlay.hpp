@@ -51,8 +51,19 @@ class Overlay {
   ~Overlay();
   Overlay(const Overlay&) = delete;
   Overlay& operator=(const Overlay&) = delete;
-  // Draws into the bound framebuffer (the GL context must be current).
+  // Draws into the bound framebuffer (the GL context must be current):
+  // prepare() and render(false).
   void draw(const OverlayFrame& f);
+  // The two halves: prepare() lays the overlay out and builds ImGui's draw
+  // lists (no drawing), so that stamps() is known before the scene is drawn;
+  // render() draws them. With `stamped`, the framebuffer holds stamps() in
+  // white already (SceneDraw: the cached background) and only the rest of
+  // each panel's interior is cleared.
+  void prepare(const OverlayFrame& f);
+  void render(bool stamped);
+  // Rects inside the panels' interiors (top-down pixels) that render() fills
+  // with opaque white: the background may hold them already.
+  const std::vector<PixelRect>& stamps() const { return stamps_; }
   const std::string& font_name() const { return font_name_; }
   // The panels the last draw() covered (kept out of FXAA).
   const std::vector<PixelRect>& panels() const { return panels_; }
@@ -73,6 +84,7 @@ class Overlay {
   std::string font_name_;
   std::vector<PixelRect> panels_;
   std::vector<PixelRect> clears_;  // panel interiors filled by glClear (overlay.cpp: panel_fill)
+  std::vector<PixelRect> stamps_;  // parts of them the background may hold
   std::vector<AxisState> axes_;  // one per plot
 };
 

@@ -251,7 +251,8 @@ void SceneDraw::draw_items(const Program& p, const std::vector<DrawItem>& items,
 }
 
 GLuint SceneDraw::draw(const std::vector<DrawItem>& items, const Camera& cam, int width, int height,
-                       bool leave_in_work) {
+                       bool leave_in_work, const std::vector<PixelRect>* stamps) {
+  stamped_ = false;
   GLint target = 0, samples = 0;
   glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
   glGetIntegerv(GL_SAMPLES, &samples);
@@ -268,12 +269,22 @@ GLuint SceneDraw::draw(const std::vector<DrawItem>& items, const Camera& cam, in
   } else {
     // the background (sky, ground, base and its shadows) is the same every frame
     // while the camera stays: draw it once, then copy it in
-    if (!cache_fbo_ || cache_w_ != width || cache_h_ != height || !(cache_vp_ == vp)) {
+    static const std::vector<PixelRect> kNone;
+    const std::vector<PixelRect>& want = stamps ? *stamps : kNone;
+    auto same = [](const std::vector<PixelRect>& a, const std::vector<PixelRect>& b) {
+      return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const PixelRect& p, const PixelRect& q) {
+        return p.x0 == q.x0 && p.y0 == q.y0 && p.x1 == q.x1 && p.y1 == q.y1;
+      });
+    };
+    if (!cache_fbo_ || cache_w_ != width || cache_h_ != height || !(cache_vp_ == vp) || !same(want, cache_stamps_)) {
       make_cache(width, height);
       glBindFramebuffer(GL_FRAMEBUFFER, cache_fbo_);
       draw_background(items, vp, eye, up, height);
+      stamp(want, height);
       cache_vp_ = vp;
+      cache_stamps_ = want;
     }
+    stamped_ = !want.empty();
     if (!copy_image_) {
       glBindFramebuffer(GL_READ_FRAMEBUFFER, cache_fbo_);
       glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target);
@@ -300,6 +311,28 @@ GLuint SceneDraw::draw(const std::vector<DrawItem>& items, const Camera& cam, in
   draw_moving(items, vp, eye, up);
   glBindVertexArray(0);
   return static_cast<GLuint>(target);
+}
+
+// Opaque white at the near plane (depth 0: every later fragment fails the
+// depth test) and stencil 0 (no shadow receiver).
+void SceneDraw::stamp(const std::vector<PixelRect>& rects, int height) {
+  if (rects.empty()) return;
+  GLfloat colour[4];
+  glGetFloatv(GL_COLOR_CLEAR_VALUE, colour);
+  glEnable(GL_SCISSOR_TEST);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glDepthMask(GL_TRUE);
+  glStencilMask(0xff);
+  glClearColor(1.0f, 1.0f, 1.0f, 1.0f);
+  glClearDepth(0.0);
+  glClearStencil(0);
+  for (const PixelRect& r : rects) {
+    glScissor(r.x0, height - r.y1, r.x1 - r.x0, r.y1 - r.y0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+  }
+  glClearDepth(1.0);
+  glClearColor(colour[0], colour[1], colour[2], colour[3]);
+  glDisable(GL_SCISSOR_TEST);
 }
 
 void SceneDraw::make_target(GLuint& fbo, GLuint rb[2], int width, int height) {

@@ -21,6 +21,7 @@
 #include "render/camera.hpp"
 #include "render/gl_objects.hpp"
 #include "render/mechanism_view.hpp"
+#include "render/postprocess.hpp"
 
 namespace loopsim::render {
 
@@ -32,8 +33,14 @@ class SceneDraw {
   // instead be left in the working framebuffer (no colour blit: the caller
   // reads it back from there); returns the framebuffer that holds the frame,
   // which is bound on return.
+  // `stamps` (top-down pixel rects, the overlay's opaque panel interiors:
+  // Overlay::stamps()) are held in the cached background as white at the
+  // near plane with no shadow receiver, so that the moving parts are neither
+  // shaded nor shadowed under them and the overlay need not fill them
+  // (stamped() says whether they were; not with multisampling).
   GLuint draw(const std::vector<DrawItem>& items, const Camera& camera, int width, int height,
-              bool leave_in_work = false);
+              bool leave_in_work = false, const std::vector<PixelRect>* stamps = nullptr);
+  bool stamped() const { return stamped_; }
 
  private:
   struct Receiver {
@@ -50,6 +57,7 @@ class SceneDraw {
   void draw_ghost(const std::vector<DrawItem>& items);
   void draw_shadows(const std::vector<DrawItem>& items, const Eigen::Matrix4f& vp, Pass pass);
   void make_cache(int width, int height);
+  void stamp(const std::vector<PixelRect>& rects, int height);
   static void make_target(GLuint& fbo, GLuint rb[2], int width, int height);
   // The mesh of an item: cylinders, cones and spheres with as many facets as
   // their size on screen needs (a silhouette within about half a pixel of the
@@ -73,6 +81,8 @@ class SceneDraw {
   GLuint work_fbo_ = 0, work_rb_[2] = {0, 0};
   bool copy_image_ = false;  // glCopyImageSubData (OpenGL 4.3); without it, one blit of all three buffers
   int cache_w_ = 0, cache_h_ = 0;
+  std::vector<PixelRect> cache_stamps_;  // what the cached background holds
+  bool stamped_ = false;
   Eigen::Matrix4f cache_vp_ = Eigen::Matrix4f::Zero();
 };
 
