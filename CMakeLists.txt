@@ -42,6 +42,15 @@ if(LOOPSIM_LTO AND NOT DEFINED CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELEASE)
   endif()
 endif()
 add_compile_options(-Wall -Wextra)
+# Eigen's small fixed-size kernels (a 3x3 copy, a 3x3 product) forced inline
+# like loopsim's own helpers (sim/spatial.hpp): GCC otherwise keeps some out
+# of line inside the larger per-chain functions (8% of a planar evaluation's
+# samples in one 3x3 copy). Measured (microbenchmark, interleaved): Stewart
+# ictm evaluation 2.90 -> 2.79 us, rk4 step 12.8 -> 12.4 us, shoulder
+# evaluation 0.74 -> 0.69 us.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  add_compile_definitions("EIGEN_STRONG_INLINE=inline __attribute__((always_inline))")
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)

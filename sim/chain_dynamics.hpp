@@ -53,7 +53,14 @@ void chain_dynamics(const ChainModel<N>& c, const ChainFrames<double, N>& f, con
       F.tail<3>() += fb;
     }
     C[j] = m.Sj[j].dot(F);
-    const Vec6<double> Fj = Ic * m.Sj[j];
+    Vec6<double> Fj;  // Ic S_j; for a prismatic S_j = (0; a): (h x a; m a)
+    if (c.joints[j].type == JointType::Prismatic) {
+      const Eigen::Vector3d a = m.Sj[j].template tail<3>();
+      Fj.head<3>() = cross<double>(Ic.h, a);
+      Fj.tail<3>() = Ic.m * a;
+    } else {
+      Fj = Ic * m.Sj[j];
+    }
     for (int i = 0; i <= j; ++i) M(i, j) = M(j, i) = m.Sj[i].dot(Fj);
   }
 }

@@ -53,10 +53,40 @@ LOOPSIM_INLINE void joint_sin_cos(const S& q, S& s, S& c) {
 }
 LOOPSIM_INLINE void joint_sin_cos(const double& q, double& s, double& c) { sin_cos(q, s, c); }
 
-// Joints first..N-1 only, from the pose (R, p) of link first-1 (the base for
-// first = 0); f.R, f.p, f.axis before `first` are left as they are. PCDM's
-// dual pass seeded at joint j starts here: nothing before joint j depends on q_j.
-// trig (double only): the joints' sin and cos, already computed.
+// Joint j's own motion, from its joint frame (R, p): the world axis, then R
+// turned by a revolute's angle or p moved along a prismatic's axis; f.R[j],
+// f.p[j], f.axis[j] stored. trig (double only): the joints' sin and cos, already computed.
+template <class S, int N, class QVec>
+LOOPSIM_INLINE void joint_step(const JointModel& jm, const QVec& q, int j, JointTrig<N> trig, Mat3<S>& R, Vec3<S>& p,
+                               ChainFrames<S, N>& f) {
+  const Vec3<S> w = jm.axis_index >= 0 ? Vec3<S>(R.col(jm.axis_index) * S(jm.axis_sign))
+                                       : Vec3<S>(R * jm.axis.template cast<S>());
+  if (jm.type == JointType::Revolute) {
+    S sq, cq;
+    if constexpr (std::is_same_v<S, double>) {
+      if (trig.s) {
+        sq = trig.s[j];
+        cq = trig.c[j];
+      } else {
+        joint_sin_cos(double(q[j]), sq, cq);
+      }
+    } else {
+      joint_sin_cos(S(q[j]), sq, cq);
+    }
+    // about +-e_k: sin(+-q) = +-sin q exactly
+    if (jm.axis_index >= 0) rotate_about_local_axis<S>(R, jm.axis_index, cq, sq * S(jm.axis_sign));
+    else R = (R * axis_rotation<S>(jm.axis, sq, cq)).eval();
+  } else {
+    p += w * S(q[j]);
+  }
+  f.R[j] = R;
+  f.p[j] = p;
+  f.axis[j] = w;
+}
+
+// Joints first..N-1 only (first >= 1), from the pose (R, p) of link first-1;
+// f.R, f.p, f.axis before `first` are left as they are. PCDM's dual pass
+// seeded at joint j starts here: nothing before joint j depends on q_j.
 template <class S, int N, class QVec>
 void chain_frames_from(const ChainModel<N>& c, const QVec& q, int first, Mat3<S> R, Vec3<S> p, ChainFrames<S, N>& f,
                        JointTrig<N> trig = {}) {
@@ -70,37 +100,20 @@ void chain_frames_from(const ChainModel<N>& c, const QVec& q, int first, Mat3<S>
     } else if (!jm.R0_identity) {
       R = (R * jm.R0.template cast<S>()).eval();  // joint frame orientation
     }
-    const Vec3<S> w = jm.axis_index >= 0 ? Vec3<S>(R.col(jm.axis_index) * S(jm.axis_sign))
-                                         : Vec3<S>(R * jm.axis.template cast<S>());
-    if (jm.type == JointType::Revolute) {
-      S sq, cq;
-      if constexpr (std::is_same_v<S, double>) {
-        if (trig.s) {
-          sq = trig.s[j];
-          cq = trig.c[j];
-        } else {
-          joint_sin_cos(double(q[j]), sq, cq);
-        }
-      } else {
-        joint_sin_cos(S(q[j]), sq, cq);
-      }
-      // about +-e_k: sin(+-q) = +-sin q exactly
-      if (jm.axis_index >= 0) rotate_about_local_axis<S>(R, jm.axis_index, cq, sq * S(jm.axis_sign));
-      else R = (R * axis_rotation<S>(jm.axis, sq, cq)).eval();
-    } else {
-      p += w * S(q[j]);
-    }
-    f.R[j] = R;
-    f.p[j] = p;
-    f.axis[j] = w;
+    joint_step<S, N>(jm, q, j, trig, R, p, f);
   }
   f.R_P = R * c.R_end.template cast<S>();
   f.o_P = p + R * c.t_end.template cast<S>();
 }
 
+// The whole chain from the base, whose frame is the world's: the first joint
+// frame is (R0, t0) itself, no products.
 template <class S, int N, class QVec>
 void chain_frames(const ChainModel<N>& c, const QVec& q, ChainFrames<S, N>& f, JointTrig<N> trig = {}) {
-  chain_frames_from<S, N>(c, q, 0, Mat3<S>::Identity(), Vec3<S>::Zero(), f, trig);
+  Mat3<S> R = c.joints[0].R0.template cast<S>();
+  Vec3<S> p = c.joints[0].t0.template cast<S>();
+  joint_step<S, N>(c.joints[0], q, 0, trig, R, p, f);
+  chain_frames_from<S, N>(c, q, 1, R, p, f, trig);
 }
 
 // Spatial motion subspace of joint j, (w; v_O) in the world frame.

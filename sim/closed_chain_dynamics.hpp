@@ -24,7 +24,11 @@ void add_chain_terms(const Model<N>& model, Data<N, double>& d, int r) {
   Eigen::Matrix<double, NM, 1> g;
   const int k = d.indep[r];
   for (int j = 0; j < NM; ++j) {
-    if (j == k) continue;
+    if (j == k) {  // not read
+      G.row(j).setZero();
+      g[j] = 0.0;
+      continue;
+    }
     G.row(j) = d.G_ap.row(d.passive_index(r, j));
     g[j] = d.Gd_p[d.passive_index(r, j)];
   }

@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include <Eigen/Core>
 
@@ -115,16 +116,30 @@ class SmallLU {
       piv[k] = p;
       if (p != k) a.row(k).swap(a.row(p));
       const S inv_pivot = S(1.0) / a(k, k);
-      // columns before and after k in two loops: no branch in the inner loop
-      for (int j = 0; j < k; ++j) a(k, j) *= inv_pivot;
-      for (int j = k + 1; j < n; ++j) a(k, j) *= inv_pivot;
-      a(k, k) = inv_pivot;
-      for (int i = 0; i < n; ++i) {
-        if (i == k) continue;
-        const S f = a(i, k);
-        for (int j = 0; j < k; ++j) a(i, j) -= f * a(k, j);
-        for (int j = k + 1; j < n; ++j) a(i, j) -= f * a(k, j);
-        a(i, k) = -(f * inv_pivot);
+      if constexpr (std::is_same_v<S, double>) {
+        // whole rows, in vector registers: the pivot column set to 1 (pivot
+        // row) or 0 (other rows) first gives the very same values as the
+        // counted path below, which skips those known entries
+        a(k, k) = 1.0;
+        a.row(k) *= inv_pivot;
+        for (int i = 0; i < n; ++i) {
+          if (i == k) continue;
+          const double f = a(i, k);
+          a(i, k) = 0.0;
+          a.row(i) -= f * a.row(k);
+        }
+      } else {
+        // columns before and after k in two loops: no branch in the inner loop
+        for (int j = 0; j < k; ++j) a(k, j) *= inv_pivot;
+        for (int j = k + 1; j < n; ++j) a(k, j) *= inv_pivot;
+        a(k, k) = inv_pivot;
+        for (int i = 0; i < n; ++i) {
+          if (i == k) continue;
+          const S f = a(i, k);
+          for (int j = 0; j < k; ++j) a(i, j) -= f * a(k, j);
+          for (int j = k + 1; j < n; ++j) a(i, j) -= f * a(k, j);
+          a(i, k) = -(f * inv_pivot);
+        }
       }
     }
     for (int k = n - 1; k >= 0; --k)
