@@ -210,6 +210,8 @@ MethodOps count_one(const Model<N>& model, const PhiVector<N>& phi, const JointV
     if (blocks > 0)
       std::snprintf(buf, sizeof buf, "%d by 3x3 blocks (spherical wrist), %d Gauss-Jordan %dx%d", blocks,
                     N + 1 - blocks, n, n);
+    else if (n == 3)
+      std::snprintf(buf, sizeof buf, "%d by cofactors 3x3", N + 1);
     else
       std::snprintf(buf, sizeof buf, "%d Gauss-Jordan %dx%d", N + 1, n, n);
     o.factorizations = buf;
@@ -311,8 +313,14 @@ Why the figures differ from the paper's:
   177 / 115 and 2 divisions per leg instead of 210 / 150 and 6, so the six
   leg inversions count 1062 / 690 (was 1260 / 900) and Stewart ICTM's paper
   steps 2532 / 1920 (was 2730 / 2130), below Table 1's 2772 / 1836 in mults;
-  the forward kinematics also drops from 1110 / 630 to 948 / 522, joint
-  frames that are signed permutations being applied as column moves. Every other ICTM step ([G_u^p][G_u^a]^-1:
+  the forward kinematics also drops from 1110 / 630 to 732 / 360, joint
+  frames that are signed permutations being applied as column moves and
+  the first joint frame, on the base, taken from the model as it is. The
+  planar chains and the planar [G_u^a] are 3x3: inverted by cofactors
+  (30 mults, 11 adds, 1 division each, sim/chain_inverse.hpp) instead of
+  Gauss-Jordan's 24 / 12 / 3; more mults, but no pivot search, row swaps or
+  dependent divisions, and a quarter of the time. The shoulder's ICTM steps
+  therefore count 192 / 98 against Table 1's 180 / 108. Every other ICTM step ([G_u^p][G_u^a]^-1:
   N_p N_j^2 / N_p N_j (N_j - 1); eq 46: N_p N_a / N_p N_a) matches the paper
   term for term, so our ICTM is at or below the paper's multiplications; its
   additions exceed the paper's only by the inversions', since the paper's
