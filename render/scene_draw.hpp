@@ -8,7 +8,8 @@
 // framebuffer, which saves about half of llvmpipe's work per frame. Each frame
 // copies it (colour, depth, stencil) into a working framebuffer of the same
 // formats with glCopyImageSubData (a plain memory copy on llvmpipe), draws the
-// moving parts there and blits only the colour into the bound framebuffer: a
+// moving parts there and blits only the colour into the bound framebuffer (or
+// leaves the frame there for the caller to read back: `loopsim render`): a
 // depth-stencil glBlitFramebuffer into OSMesa's buffer cost ~5 ms of llvmpipe
 // CPU per 720p frame, the copies and the colour blit ~1 ms. Needs a current
 // GL context with a depth and stencil buffer.
