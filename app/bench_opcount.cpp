@@ -315,7 +315,10 @@ Why the figures differ from the paper's:
   steps 2532 / 1920 (was 2730 / 2130), below Table 1's 2772 / 1836 in mults;
   the forward kinematics also drops from 1110 / 630 to 732 / 360, joint
   frames that are signed permutations being applied as column moves and
-  the first joint frame, on the base, taken from the model as it is. The
+  the first joint frame, on the base, taken from the model as it is (on
+  the shoulder from 306 / 189 to 189 / 99: also no product with a platform
+  frame that turns nothing, and joint offsets along one axis as one
+  scaled column). The
   planar chains and the planar [G_u^a] are 3x3: inverted by cofactors
   (30 mults, 11 adds, 1 division each, sim/chain_inverse.hpp) instead of
   Gauss-Jordan's 24 / 12 / 3; more mults, but no pivot search, row swaps or

@@ -92,7 +92,8 @@ void chain_frames_from(const ChainModel<N>& c, const QVec& q, int first, Mat3<S>
                        JointTrig<N> trig = {}) {
   for (int j = first; j < N; ++j) {
     const JointModel& jm = c.joints[j];
-    if (!jm.t0_zero) p += R * jm.t0.template cast<S>();  // joint frame origin
+    if (jm.t0_axis >= 0) p += R.col(jm.t0_axis) * S(jm.t0[jm.t0_axis]);  // joint frame origin
+    else if (!jm.t0_zero) p += R * jm.t0.template cast<S>();
     if (jm.R0_permutation) {  // columns of R permuted and signed: no products
       const Mat3<S> Rp = R;
       for (int k = 0; k < 3; ++k)
@@ -102,7 +103,8 @@ void chain_frames_from(const ChainModel<N>& c, const QVec& q, int first, Mat3<S>
     }
     joint_step<S, N>(jm, q, j, trig, R, p, f);
   }
-  f.R_P = R * c.R_end.template cast<S>();
+  if (c.R_end_identity) f.R_P = R;
+  else f.R_P = R * c.R_end.template cast<S>();
   f.o_P = p + R * c.t_end.template cast<S>();
 }
 

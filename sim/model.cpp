@@ -24,6 +24,9 @@ Model<N> build_model(const MechanismDesc& desc) {
       JointModel& jm = c.joints[j];
       jm.R0_identity = jm.R0 == Eigen::Matrix3d::Identity();
       jm.t0_zero = jm.t0.isZero(0.0);
+      jm.t0_axis = -1;
+      for (int a = 0; a < 3; ++a)
+        if (jm.t0[a] != 0.0 && jm.t0[(a + 1) % 3] == 0.0 && jm.t0[(a + 2) % 3] == 0.0) jm.t0_axis = a;
       if (!jm.R0_identity) {
         bool perm = true;
         for (int k = 0; k < 3 && perm; ++k) {
@@ -58,6 +61,7 @@ Model<N> build_model(const MechanismDesc& desc) {
           c.wrist = j;
     c.R_end = cd.platform_frame.R;
     c.t_end = cd.platform_frame.p;
+    c.R_end_identity = c.R_end == Eigen::Matrix3d::Identity();
     c.attach_P = -(c.R_end.transpose() * c.t_end);
     c.actuated = cd.actuated_index();
     c.n_bodies = static_cast<int>(cd.bodies.size());

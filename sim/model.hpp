@@ -35,6 +35,7 @@ struct JointModel {
   std::array<int, 3> R0_column{0, 1, 2};
   std::array<double, 3> R0_sign{1.0, 1.0, 1.0};
   bool t0_zero = true;
+  int t0_axis = -1;  // t0 along e_{t0_axis} only (R t0 is one column scaled), or -1
   int axis_index = 2;      // the axis is +-e_{axis_index}, or -1 for a general axis
   double axis_sign = 1.0;
 };
@@ -52,6 +53,7 @@ struct ChainModel {
   std::array<JointModel, N> joints;
   Eigen::Matrix3d R_end = Eigen::Matrix3d::Identity();  // last link -> platform frame
   Eigen::Vector3d t_end = Eigen::Vector3d::Zero();
+  bool R_end_identity = true;  // derived: the platform frame turns nothing
   Eigen::Vector3d attach_P = Eigen::Vector3d::Zero();   // last link origin in the platform frame
   std::array<BodyModel, N> bodies{};
   int n_bodies = 0;
