@@ -205,7 +205,8 @@ TEST(FrameWriter, ReportsAFailedWrite) {
 // image: flat areas, rows repeating the one above, noise) and give the same
 // bytes twice; `small` is libdeflate's stream, `fast` render/image.cpp's own.
 TEST(Png, BothCompressionsRoundTripAndAreDeterministic) {
-  for (const auto& [w, h] : std::vector<std::pair<int, int>>{{1, 1}, {3, 2}, {97, 61}, {640, 360}}) {
+  // 1000x400: more than one 1 MiB block; 11000x2: a row beyond deflate's 32 KiB distance (fast falls back)
+  for (const auto& [w, h] : std::vector<std::pair<int, int>>{{1, 1}, {3, 2}, {97, 61}, {640, 360}, {1000, 400}, {11000, 2}}) {
     const size_t row = static_cast<size_t>(w) * 3 + 1;
     std::vector<std::uint8_t> rows(row * h);
     std::uint32_t seed = 12345;
