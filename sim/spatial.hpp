@@ -97,7 +97,12 @@ struct SpatialInertia {
     SpatialInertia s;
     s.m = mass;
     s.h = mass * c;
-    s.I = Ic_world + mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+    // I_O = Ic + m (|c|^2 1 - c c^T), symmetric: 6 entries
+    const double mcc = mass * c.squaredNorm();
+    for (int i = 0; i < 3; ++i) {
+      s.I(i, i) = Ic_world(i, i) + (mcc - s.h[i] * c[i]);
+      for (int k = 0; k < i; ++k) s.I(i, k) = s.I(k, i) = Ic_world(i, k) - s.h[i] * c[k];
+    }
     return s;
   }
   LOOPSIM_INLINE SpatialInertia& operator+=(const SpatialInertia& o) { m += o.m; h += o.h; I += o.I; return *this; }
