@@ -41,7 +41,7 @@ size_t finish_chunk(std::uint8_t* p, const char type[4], size_t n) {
 // a pixel equal to its left neighbour (flat fills, rows of the sky gradient,
 // the panels) and a run equal to the row above. This encoder looks at exactly
 // those two distances (3 bytes and one scanline), greedily, and codes the
-// tokens with one dynamic Huffman block: 3.2 ms instead of 6.9 ms for a 720p
+// tokens with a dynamic Huffman block per MiB of input: 3.2 ms instead of 6.9 ms for a 720p
 // frame, for files ~1.5x as large (486 against 311 kB; other distances or a
 // PNG row filter gained under 5%). Deterministic: the output depends only on
 // the input.
@@ -326,8 +326,8 @@ std::vector<std::uint8_t> encode_png_scanlines(const std::uint8_t* rows, int w, 
   };
   thread_local Compressor z;
   if (!z.c) throw std::runtime_error("PNG encoding failed (out of memory)");
-  const size_t in = (static_cast<size_t>(w) * 3 + 1) * static_cast<size_t>(h);
-  const size_t row = static_cast<size_t>(w) * 3 + 1;
+  const size_t row = static_cast<size_t>(w) * 3 + 1;  // a scanline: filter byte + RGB
+  const size_t in = row * static_cast<size_t>(h);
   const bool fast = how == PngCompression::Fast && row <= 32768;  // a deflate distance is at most 32 KiB
   const size_t bound = fast ? fastdeflate::bound(in) : libdeflate_zlib_compress_bound(z.c, in);
   static const std::uint8_t kSignature[8] = {137, 80, 78, 71, 13, 10, 26, 10};

@@ -13,6 +13,7 @@ namespace loopsim::render {
 // A pixel rectangle, top-down coordinates, [x0, x1) x [y0, y1).
 struct PixelRect {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool operator==(const PixelRect& o) const { return x0 == o.x0 && y0 == o.y0 && x1 == o.x1 && y1 == o.y1; }
 };
 
 // FXAA after T. Lottes (the compact "FXAA 2" form: a luma edge test on the

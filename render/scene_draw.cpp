@@ -271,12 +271,7 @@ GLuint SceneDraw::draw(const std::vector<DrawItem>& items, const Camera& cam, in
     // while the camera stays: draw it once, then copy it in
     static const std::vector<PixelRect> kNone;
     const std::vector<PixelRect>& want = stamps ? *stamps : kNone;
-    auto same = [](const std::vector<PixelRect>& a, const std::vector<PixelRect>& b) {
-      return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const PixelRect& p, const PixelRect& q) {
-        return p.x0 == q.x0 && p.y0 == q.y0 && p.x1 == q.x1 && p.y1 == q.y1;
-      });
-    };
-    if (!cache_fbo_ || cache_w_ != width || cache_h_ != height || !(cache_vp_ == vp) || !same(want, cache_stamps_)) {
+    if (!cache_fbo_ || cache_w_ != width || cache_h_ != height || !(cache_vp_ == vp) || want != cache_stamps_) {
       make_cache(width, height);
       glBindFramebuffer(GL_FRAMEBUFFER, cache_fbo_);
       draw_background(items, vp, eye, up, height);

@@ -9,7 +9,6 @@
 #pragma once
 
 #include <array>
-#include <type_traits>
 
 #include "sim/model.hpp"
 #include "sim/sincos.hpp"
@@ -38,7 +37,6 @@ LOOPSIM_INLINE void rotate_about_local_axis(Mat3<S>& R, int axis, const S& c, co
 
 // sin and cos of the joint angles of one chain, computed for all of them at
 // once (open_chain_positions: every chain's in one vector loop, sincos.hpp).
-template <int N>
 struct JointTrig {
   const double* s = nullptr;
   const double* c = nullptr;
@@ -55,21 +53,17 @@ LOOPSIM_INLINE void joint_sin_cos(const double& q, double& s, double& c) { sin_c
 
 // Joint j's own motion, from its joint frame (R, p): the world axis, then R
 // turned by a revolute's angle or p moved along a prismatic's axis; f.R[j],
-// f.p[j], f.axis[j] stored. trig (double only): the joints' sin and cos, already computed.
+// f.p[j], f.axis[j] stored. trig: the joints' sin and cos, if already computed.
 template <class S, int N, class QVec>
-LOOPSIM_INLINE void joint_step(const JointModel& jm, const QVec& q, int j, JointTrig<N> trig, Mat3<S>& R, Vec3<S>& p,
+LOOPSIM_INLINE void joint_step(const JointModel& jm, const QVec& q, int j, JointTrig trig, Mat3<S>& R, Vec3<S>& p,
                                ChainFrames<S, N>& f) {
   const Vec3<S> w = jm.axis_index >= 0 ? Vec3<S>(R.col(jm.axis_index) * S(jm.axis_sign))
                                        : Vec3<S>(R * jm.axis.template cast<S>());
   if (jm.type == JointType::Revolute) {
     S sq, cq;
-    if constexpr (std::is_same_v<S, double>) {
-      if (trig.s) {
-        sq = trig.s[j];
-        cq = trig.c[j];
-      } else {
-        joint_sin_cos(double(q[j]), sq, cq);
-      }
+    if (trig.s) {
+      sq = S(trig.s[j]);
+      cq = S(trig.c[j]);
     } else {
       joint_sin_cos(S(q[j]), sq, cq);
     }
@@ -89,7 +83,7 @@ LOOPSIM_INLINE void joint_step(const JointModel& jm, const QVec& q, int j, Joint
 // seeded at joint j starts here: nothing before joint j depends on q_j.
 template <class S, int N, class QVec>
 void chain_frames_from(const ChainModel<N>& c, const QVec& q, int first, Mat3<S> R, Vec3<S> p, ChainFrames<S, N>& f,
-                       JointTrig<N> trig = {}) {
+                       JointTrig trig = {}) {
   for (int j = first; j < N; ++j) {
     const JointModel& jm = c.joints[j];
     if (jm.t0_axis >= 0) p += R.col(jm.t0_axis) * S(jm.t0[jm.t0_axis]);  // joint frame origin
@@ -111,7 +105,7 @@ void chain_frames_from(const ChainModel<N>& c, const QVec& q, int first, Mat3<S>
 // The whole chain from the base, whose frame is the world's: the first joint
 // frame is (R0, t0) itself, no products.
 template <class S, int N, class QVec>
-void chain_frames(const ChainModel<N>& c, const QVec& q, ChainFrames<S, N>& f, JointTrig<N> trig = {}) {
+void chain_frames(const ChainModel<N>& c, const QVec& q, ChainFrames<S, N>& f, JointTrig trig = {}) {
   Mat3<S> R = c.joints[0].R0.template cast<S>();
   Vec3<S> p = c.joints[0].t0.template cast<S>();
   joint_step<S, N>(c.joints[0], q, 0, trig, R, p, f);

@@ -26,7 +26,7 @@ template <int N>
 void open_chain_positions(const Model<N>& model, Data<N>& d, const PhiVector<N>& phi) {
   sin_cos_all<Dims<N>::NPHI>(phi.data(), d.sin_phi.data(), d.cos_phi.data());  // prismatic ones unused
   for (int r = 0; r < N; ++r) {
-    const JointTrig<N> trig{d.sin_phi.data() + r * N, d.cos_phi.data() + r * N};
+    const JointTrig trig{d.sin_phi.data() + r * N, d.cos_phi.data() + r * N};
     chain_frames<double, N>(model.chains[r], phi.template segment<N>(r * N), d.frames[r], trig);
     chain_jacobian(model.chains[r], d.frames[r], d.motion[r], d.J[r]);
   }
