@@ -66,9 +66,40 @@ add_library(loopsim_sim STATIC
   sim/render_settings.cpp
   sim/scene.cpp
   sim/scene_writer.cpp
-  sim/simulation.cpp)
+  sim/simulation.cpp
+  sim/chain_pack.cpp
+  sim/chain_pack_avx2.cpp
+  sim/chain_pack_avx512.cpp)
 target_include_directories(loopsim_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(loopsim_sim PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+
+# The chain pack (sim/chain_pack.hpp): the per-chain stages of an ICTM
+# evaluation on 4 (AVX2) or 8 (AVX-512) chains at once, one translation unit
+# per instruction set, picked at run time from the CPU (the rest of the
+# project stays at the baseline x86-64 instruction set). -ffp-contract=off:
+# no a*b+c fused into one rounding, so every lane computes what the one-chain
+# code does. Eigen needs -mfma beside -mavx512f (its FMA packets are not used
+# there: the kernels do arithmetic only on the lane scalar).
+# test_chain_pack checks that these objects define nothing another unit could
+# link to by mistake (every instantiation in them is in an unnamed namespace).
+# Data and Model are shared by those units and the rest: Eigen's alignment
+# of fixed-size members, which follows the instruction set, is held at 16
+# bytes everywhere so that their layout is one (the kernels also compare
+# sizeof(Data), sizeof(Model) with the caller's and refuse to run otherwise).
+add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MAX_STATIC_ALIGN_BYTES=16)
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag("-mavx2" LOOPSIM_HAVE_AVX2)
+check_cxx_compiler_flag("-mavx512f" LOOPSIM_HAVE_AVX512)
+if(LOOPSIM_HAVE_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set_source_files_properties(sim/chain_pack_avx2.cpp PROPERTIES
+    COMPILE_OPTIONS "-mavx2;-ffp-contract=off" COMPILE_DEFINITIONS LOOPSIM_PACK_AVX2)
+  set_property(SOURCE sim/chain_pack.cpp APPEND PROPERTY COMPILE_DEFINITIONS LOOPSIM_PACK_AVX2)
+  if(LOOPSIM_HAVE_AVX512)
+    set_source_files_properties(sim/chain_pack_avx512.cpp PROPERTIES
+      COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma;-ffp-contract=off" COMPILE_DEFINITIONS LOOPSIM_PACK_AVX512)
+    set_property(SOURCE sim/chain_pack.cpp APPEND PROPERTY COMPILE_DEFINITIONS LOOPSIM_PACK_AVX512)
+  endif()
+endif()
 
 # --- ode: the ODE comparison world (maximal coordinates), no graphics ---------
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)

@@ -18,46 +18,52 @@ namespace loopsim {
 
 // World-frame rotational inertia R I R^T of a body about its centre of mass:
 // 6 entries of the symmetric result, 27 mults for a diagonal I (the link
-// frame along the principal axes), 54 otherwise.
-inline Eigen::Matrix3d world_inertia(const Eigen::Matrix3d& R, const BodyModel& body) {
-  Eigen::Matrix3d RI;
+// frame along the principal axes), 54 otherwise. Body: BodyModel, or a chain
+// pack's (the same fields over lanes).
+template <class S, class Body>
+LOOPSIM_INLINE Mat3<S> world_inertia(const Mat3<S>& R, const Body& body) {
+  Mat3<S> RI;
   if (body.inertia_diagonal) RI = R * body.inertia.diagonal().asDiagonal();
   else RI.noalias() = R * body.inertia;
-  Eigen::Matrix3d I;
+  Mat3<S> I;
   for (int i = 0; i < 3; ++i)
     for (int k = 0; k <= i; ++k) I(i, k) = I(k, i) = RI.row(i).dot(R.row(k));
   return I;
 }
 
-template <int N>
-void chain_dynamics(const ChainModel<N>& c, const ChainFrames<double, N>& f, const ChainMotion<double, N>& m,
-                    const Eigen::Vector3d& gravity, Eigen::Matrix<double, N, N>& M, Eigen::Matrix<double, N, 1>& C) {
+// [rI*] and rC of one chain. Chain: ChainModel<N>, or a chain pack's, whose
+// lanes are the chains side by side (chain_pack.hpp). body_com, if given,
+// receives every body's world centre of mass (the potential energy's).
+template <class S, int N, class Chain>
+void chain_dynamics(const Chain& c, const ChainFrames<S, N>& f, const ChainMotion<S, N>& m, const Vec3<S>& gravity,
+                    Eigen::Matrix<S, N, N>& M, Eigen::Matrix<S, N, 1>& C, Vec3<S>* body_com = nullptr) {
   M.setZero();
   C.setZero();
-  SpatialInertia Ic;                      // composite inertia of links j..end
-  Vec6<double> F = Vec6<double>::Zero();  // net force of links j..end, (n_O; f)
+  SpatialInertiaT<S> Ic;             // composite inertia of links j..end
+  Vec6<S> F = Vec6<S>::Zero();      // net force of links j..end, (n_O; f)
   for (int j = c.n_massive - 1; j >= 0; --j) {
     for (int b = 0; b < c.n_bodies; ++b) {
-      const BodyModel& body = c.bodies[b];
+      const auto& body = c.bodies[b];
       if (body.link != j) continue;
-      const Eigen::Vector3d com = f.p[j] + f.R[j] * body.com;
-      const Eigen::Matrix3d Icw = world_inertia(f.R[j], body);  // once per body and evaluation
-      Ic += SpatialInertia::from_body(body.mass, com, Icw);
+      const Vec3<S> com = f.p[j] + f.R[j] * body.com;
+      if (body_com) body_com[b] = com;
+      const Mat3<S> Icw = world_inertia<S>(f.R[j], body);  // once per body and evaluation
+      Ic += SpatialInertiaT<S>::from_body(body.mass, com, Icw);
       // Newton-Euler at the centre of mass, the base accelerated by -g:
       // f = m a_c, n_O = Ic alpha + w x (Ic w) + c x f
-      const Eigen::Vector3d w = m.V[j].template head<3>(), alpha = m.A[j].template head<3>();
-      const Eigen::Vector3d v_c = m.V[j].template tail<3>() + cross<double>(w, com);
-      const Eigen::Vector3d a_c = m.A[j].template tail<3>() - gravity + cross<double>(alpha, com) + cross<double>(w, v_c);
-      const Eigen::Vector3d fb = body.mass * a_c;
-      F.template head<3>() += Icw * alpha + cross<double>(w, Vec3<double>(Icw * w)) + cross<double>(com, fb);
-      F.tail<3>() += fb;
+      const Vec3<S> w = m.V[j].template head<3>(), alpha = m.A[j].template head<3>();
+      const Vec3<S> v_c = m.V[j].template tail<3>() + cross<S>(w, com);
+      const Vec3<S> a_c = m.A[j].template tail<3>() - gravity + cross<S>(alpha, com) + cross<S>(w, v_c);
+      const Vec3<S> fb = body.mass * a_c;
+      F.template head<3>() += Icw * alpha + cross<S>(w, Vec3<S>(Icw * w)) + cross<S>(com, fb);
+      F.template tail<3>() += fb;
     }
     C[j] = m.Sj[j].dot(F);
-    Vec6<double> Fj;  // Ic S_j; for a prismatic S_j = (0; a): (h x a; m a)
+    Vec6<S> Fj;  // Ic S_j; for a prismatic S_j = (0; a): (h x a; m a)
     if (c.joints[j].type == JointType::Prismatic) {
-      const Eigen::Vector3d a = m.Sj[j].template tail<3>();
-      Fj.head<3>() = cross<double>(Ic.h, a);
-      Fj.tail<3>() = Ic.m * a;
+      const Vec3<S> a = m.Sj[j].template tail<3>();
+      Fj.template head<3>() = cross<S>(Ic.h, a);
+      Fj.template tail<3>() = Ic.m * a;
     } else {
       Fj = Ic * m.Sj[j];
     }

@@ -15,7 +15,8 @@
 // tests that compare both, use SmallLU::invert.
 //
 // Both return the exact reciprocal 1-norm condition number of the Jacobian,
-// 1 / (|J|_1 |J^-1|_1), and 0 when it is singular.
+// 1 / (|J|_1 |J^-1|_1), and 0 when it is singular (one per lane for the
+// chains of a chain pack).
 #pragma once
 
 #include "sim/chain_kinematics.hpp"
@@ -24,34 +25,45 @@
 namespace loopsim {
 
 namespace detail {
+// The conditioning arithmetic, in double for every scalar type but the lanes
+// of a chain pack (chain_pack.hpp), which overload these by argument-dependent
+// lookup and get one estimate per lane.
 inline double abs_value(double x) { return std::abs(x); }
 template <class S> double abs_value(const S& x) { return std::abs(static_cast<double>(x)); }
+inline double max_value(double a, double b) { return a > b ? a : b; }
+// a determinant an inverse can divide by: nonzero and finite
+inline bool det_usable(double det) { return std::abs(det) > 0.0 && det - det == 0.0; }
+template <class S> bool det_usable(const S& det) { return det_usable(static_cast<double>(det)); }
+// 1 / (|A|_1 |A^-1|_1) where usable, else (singular, or NaN) 0
+inline double reciprocal_condition(double norm_a, double norm_inv, bool usable) {
+  const double r = 1.0 / (norm_a * norm_inv);
+  return usable && r == r ? r : 0.0;
+}
 
 template <class S, int n>
-double norm1(const Eigen::Matrix<S, n, n>& A) {
-  double worst = 0.0;
+auto norm1(const Eigen::Matrix<S, n, n>& A) {
+  decltype(abs_value(A(0, 0))) worst = 0.0;
   for (int j = 0; j < n; ++j) {
-    double c = 0.0;
+    decltype(abs_value(A(0, 0))) c = 0.0;
     for (int i = 0; i < n; ++i) c += abs_value(A(i, j));
-    worst = c > worst ? c : worst;
+    worst = max_value(c, worst);
   }
   return worst;
 }
 
 // inv = A^-1 by cofactors: row i of the inverse is (col i+1 x col i+2) / det.
-// 30 mults, 11 adds, 1 division; false when det is 0 or not finite.
+// 30 mults, 11 adds, 1 division. Returns det: inv is meaningful only where
+// det_usable(det).
 template <class S>
-bool invert3(const Mat3<S>& A, Mat3<S>& inv) {
+LOOPSIM_INLINE S invert3(const Mat3<S>& A, Mat3<S>& inv) {
   const Vec3<S> a = A.col(0), b = A.col(1), c = A.col(2);
   const Vec3<S> r0 = cross<S>(b, c), r1 = cross<S>(c, a), r2 = cross<S>(a, b);
   const S det = a.x() * r0.x() + a.y() * r0.y() + a.z() * r0.z();
-  const double dv = static_cast<double>(det);
-  if (!(abs_value(det) > 0.0) || dv - dv != 0.0) return false;
   const S s = S(1.0) / det;
   inv.row(0) = (r0 * s).transpose();
   inv.row(1) = (r1 * s).transpose();
   inv.row(2) = (r2 * s).transpose();
-  return true;
+  return det;
 }
 }  // namespace detail
 
@@ -59,7 +71,8 @@ bool invert3(const Mat3<S>& A, Mat3<S>& inv) {
 // centred at p_c, the task point o (see above). Returns the reciprocal 1-norm
 // condition number (0 when singular).
 template <class S>
-double wrist_block_invert(const Eigen::Matrix<S, 6, 6>& J, int w, const Vec3<S>& d, Eigen::Matrix<S, 6, 6>& inv) {
+auto wrist_block_invert(const Eigen::Matrix<S, 6, 6>& J, int w, const Vec3<S>& d, Eigen::Matrix<S, 6, 6>& inv) {
+  using detail::det_usable;
   int o[3], n_o = 0;
   for (int j = 0; j < 6; ++j)
     if (j < w || j > w + 2) o[n_o++] = j;
@@ -70,7 +83,7 @@ double wrist_block_invert(const Eigen::Matrix<S, 6, 6>& J, int w, const Vec3<S>&
     P.col(i) = a + cross<S>(d, Vec3<S>(Co.col(i)));
     Cs.col(i) = J.template block<3, 1>(3, w + i);
   }
-  if (!detail::invert3<S>(P, Q) || !detail::invert3<S>(Cs, W)) return 0.0;
+  const S det_P = detail::invert3<S>(P, Q), det_C = detail::invert3<S>(Cs, W);
   Mat3<S> E;  // Q [d]x: row i is (row i of Q) x d
   for (int i = 0; i < 3; ++i) E.row(i) = cross<S>(Vec3<S>(Q.row(i).transpose()), d).transpose();
   const Mat3<S> K = W.lazyProduct(Co);
@@ -83,8 +96,8 @@ double wrist_block_invert(const Eigen::Matrix<S, 6, 6>& J, int w, const Vec3<S>&
     inv.template block<1, 3>(w + i, 0) = -KQ.row(i);
     inv.template block<1, 3>(w + i, 3) = WKE.row(i);
   }
-  const double r = 1.0 / (detail::norm1<S, 6>(J) * detail::norm1<S, 6>(inv));
-  return r == r ? r : 0.0;
+  using detail::reciprocal_condition;  // unqualified: the lanes' overloads by argument-dependent lookup
+  return reciprocal_condition(detail::norm1<S, 6>(J), detail::norm1<S, 6>(inv), det_usable(det_P) & det_usable(det_C));
 }
 
 // inv = A^-1 for the small inversions of ICTM: a 3 x 3 by cofactors (30
@@ -92,11 +105,12 @@ double wrist_block_invert(const Eigen::Matrix<S, 6, 6>& J, int w, const Vec3<S>&
 // dependent divisions: 4x faster), larger ones by SmallLU's Gauss-Jordan.
 // Returns the exact reciprocal 1-norm condition number, 0 when singular.
 template <class S, int n>
-double small_inverse(const Eigen::Matrix<S, n, n>& A, Eigen::Matrix<S, n, n>& inv) {
+auto small_inverse(const Eigen::Matrix<S, n, n>& A, Eigen::Matrix<S, n, n>& inv) {
   if constexpr (n == 3) {
-    if (!detail::invert3<S>(A, inv)) return 0.0;
-    const double r = 1.0 / (detail::norm1<S, 3>(A) * detail::norm1<S, 3>(inv));
-    return r == r ? r : 0.0;
+    const S det = detail::invert3<S>(A, inv);
+    using detail::det_usable;
+    using detail::reciprocal_condition;
+    return reciprocal_condition(detail::norm1<S, 3>(A), detail::norm1<S, 3>(inv), det_usable(det));
   } else {
     return SmallLU<S, n>::invert(A, inv);
   }
@@ -104,10 +118,10 @@ double small_inverse(const Eigen::Matrix<S, n, n>& A, Eigen::Matrix<S, n, n>& in
 
 // [rG_u^phi] of chain c at its frames f: by blocks when the chain ends in a
 // spherical joint, else by small_inverse. Returns the reciprocal 1-norm
-// condition number (0 when singular).
-template <class S, int N>
-double chain_jacobian_inverse(const ChainModel<N>& c, const ChainFrames<S, N>& f, const Eigen::Matrix<S, N, N>& J,
-                              Eigen::Matrix<S, N, N>& inv) {
+// condition number (0 when singular). Chain: ChainModel<N> or a chain pack's.
+template <class S, int N, class Chain>
+auto chain_jacobian_inverse(const Chain& c, const ChainFrames<S, N>& f, const Eigen::Matrix<S, N, N>& J,
+                            Eigen::Matrix<S, N, N>& inv) {
   if constexpr (N == 6) {
     if (c.wrist >= 0) return wrist_block_invert<S>(J, c.wrist, Vec3<S>(f.o_P - f.p[c.wrist]), inv);
   }

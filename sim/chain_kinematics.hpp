@@ -37,10 +37,13 @@ LOOPSIM_INLINE void rotate_about_local_axis(Mat3<S>& R, int axis, const S& c, co
 
 // sin and cos of the joint angles of one chain, computed for all of them at
 // once (open_chain_positions: every chain's in one vector loop, sincos.hpp).
-struct JointTrig {
-  const double* s = nullptr;
-  const double* c = nullptr;
+// T is double, or the lanes of the chains side by side (chain_pack.hpp).
+template <class T>
+struct JointTrigT {
+  const T* s = nullptr;
+  const T* c = nullptr;
 };
+using JointTrig = JointTrigT<double>;
 
 template <class S>
 LOOPSIM_INLINE void joint_sin_cos(const S& q, S& s, S& c) {
@@ -54,8 +57,9 @@ LOOPSIM_INLINE void joint_sin_cos(const double& q, double& s, double& c) { sin_c
 // Joint j's own motion, from its joint frame (R, p): the world axis, then R
 // turned by a revolute's angle or p moved along a prismatic's axis; f.R[j],
 // f.p[j], f.axis[j] stored. trig: the joints' sin and cos, if already computed.
-template <class S, int N, class QVec>
-LOOPSIM_INLINE void joint_step(const JointModel& jm, const QVec& q, int j, JointTrig trig, Mat3<S>& R, Vec3<S>& p,
+// Joint: JointModel, or the same fields over the lanes of a chain pack.
+template <class S, int N, class QVec, class Joint, class T>
+LOOPSIM_INLINE void joint_step(const Joint& jm, const QVec& q, int j, JointTrigT<T> trig, Mat3<S>& R, Vec3<S>& p,
                                ChainFrames<S, N>& f) {
   const Vec3<S> w = jm.axis_index >= 0 ? Vec3<S>(R.col(jm.axis_index) * S(jm.axis_sign))
                                        : Vec3<S>(R * jm.axis.template cast<S>());
@@ -81,11 +85,12 @@ LOOPSIM_INLINE void joint_step(const JointModel& jm, const QVec& q, int j, Joint
 // Joints first..N-1 only (first >= 1), from the pose (R, p) of link first-1;
 // f.R, f.p, f.axis before `first` are left as they are. PCDM's dual pass
 // seeded at joint j starts here: nothing before joint j depends on q_j.
-template <class S, int N, class QVec>
-void chain_frames_from(const ChainModel<N>& c, const QVec& q, int first, Mat3<S> R, Vec3<S> p, ChainFrames<S, N>& f,
-                       JointTrig trig = {}) {
+// Chain: ChainModel<N>, or a chain pack's (chain_pack_kernels.hpp).
+template <class S, int N, class QVec, class Chain = ChainModel<N>, class T = double>
+void chain_frames_from(const Chain& c, const QVec& q, int first, Mat3<S> R, Vec3<S> p, ChainFrames<S, N>& f,
+                       JointTrigT<T> trig = {}) {
   for (int j = first; j < N; ++j) {
-    const JointModel& jm = c.joints[j];
+    const auto& jm = c.joints[j];
     if (jm.t0_axis >= 0) p += R.col(jm.t0_axis) * S(jm.t0[jm.t0_axis]);  // joint frame origin
     else if (!jm.t0_zero) p += R * jm.t0.template cast<S>();
     if (jm.R0_permutation) {  // columns of R permuted and signed: no products
@@ -104,17 +109,17 @@ void chain_frames_from(const ChainModel<N>& c, const QVec& q, int first, Mat3<S>
 
 // The whole chain from the base, whose frame is the world's: the first joint
 // frame is (R0, t0) itself, no products.
-template <class S, int N, class QVec>
-void chain_frames(const ChainModel<N>& c, const QVec& q, ChainFrames<S, N>& f, JointTrig trig = {}) {
+template <class S, int N, class QVec, class Chain = ChainModel<N>, class T = double>
+void chain_frames(const Chain& c, const QVec& q, ChainFrames<S, N>& f, JointTrigT<T> trig = {}) {
   Mat3<S> R = c.joints[0].R0.template cast<S>();
   Vec3<S> p = c.joints[0].t0.template cast<S>();
   joint_step<S, N>(c.joints[0], q, 0, trig, R, p, f);
-  chain_frames_from<S, N>(c, q, 1, R, p, f, trig);
+  chain_frames_from<S, N, QVec, Chain, T>(c, q, 1, R, p, f, trig);
 }
 
 // Spatial motion subspace of joint j, (w; v_O) in the world frame.
-template <class S, int N>
-LOOPSIM_INLINE Vec6<S> joint_motion(const ChainModel<N>& c, const ChainFrames<S, N>& f, int j) {
+template <class S, int N, class Chain>
+LOOPSIM_INLINE Vec6<S> joint_motion(const Chain& c, const ChainFrames<S, N>& f, int j) {
   Vec6<S> s;
   if (c.joints[j].type == JointType::Revolute) {
     s.template head<3>() = f.axis[j];
@@ -148,9 +153,8 @@ struct ChainMotion {
 };
 
 // Jacobian [rG_phi^u] (eq 2): column j is the task twist of joint j at o_P.
-template <class S, int N>
-void chain_jacobian(const ChainModel<N>& c, const ChainFrames<S, N>& f, ChainMotion<S, N>& m,
-                    Eigen::Matrix<S, N, N>& J) {
+template <class S, int N, class Chain>
+void chain_jacobian(const Chain& c, const ChainFrames<S, N>& f, ChainMotion<S, N>& m, Eigen::Matrix<S, N, N>& J) {
   for (int j = 0; j < N; ++j) {
     m.Sj[j] = joint_motion(c, f, j);
     J.col(j) = task_twist<S, N>(m.Sj[j], f.o_P);

@@ -83,10 +83,18 @@ struct Data {
   Eigen::Matrix<double, N, 1> C_a;
   Eigen::Matrix<double, N, 1> qdd_a;
 
+  // The last evaluation ran on the chain pack (chain_pack.hpp, Model::pack):
+  // then frames, motion, J and Jinv above were not written (but for chain
+  // 0's platform frame), body_com was; open_chain_positions clears it.
+  bool packed = false;
+  std::array<std::array<Eigen::Matrix<double, 3, 1>, N>, N> body_com;  // chain r's bodies, world
+  alignas(64) PackStateStorage<N> pack_state;  // the kernels' lanes
+
   explicit Data(const Model<N>& model) {
     for (int r = 0; r < N; ++r) indep[r] = model.chains[r].actuated;
     G_ap.setZero(); G_au.setZero(); phid.setZero(); Gd_p.setZero(); H_a.setZero();
     A.setZero(); B.setZero();
+    for (int r = 0; r < N; ++r) { M[r].setZero(); C[r].setZero(); }
   }
 };
 

@@ -24,6 +24,7 @@ template <int N> using JointVector = Eigen::Matrix<double, N, 1>;
 // Stage 1: frames and [rG_phi^u] of every chain at phi.
 template <int N>
 void open_chain_positions(const Model<N>& model, Data<N>& d, const PhiVector<N>& phi) {
+  d.packed = false;
   sin_cos_all<Dims<N>::NPHI>(phi.data(), d.sin_phi.data(), d.cos_phi.data());  // prismatic ones unused
   for (int r = 0; r < N; ++r) {
     const JointTrig trig{d.sin_phi.data() + r * N, d.cos_phi.data() + r * N};
@@ -93,6 +94,42 @@ void dynamics_terms(const Model<N>& model, Data<N>& d, const Eigen::Vector3d& gr
   closed_chain_dynamics(model, d);
 }
 
+// Stages 1-7 for ICTM with the chains side by side in SIMD lanes (Model::pack,
+// chain_pack.hpp): per chain the same operations as the stages above, the
+// mechanism-level ones (eqs 41, 45, 46, 13-14) the very same code. Returns
+// false, with nothing usable written, when a chain Jacobian is too badly
+// conditioned for ICTM: the caller then runs the stages one chain at a time,
+// which falls back to HOCM and counts it.
+template <int N>
+bool packed_terms(const Model<N>& model, Data<N>& d, const ConstraintSettings& s, const Eigen::Vector3d& gravity,
+                  const PhiVector<N>& phi, const JointVector<N>& qd_a) {
+  sin_cos_all<Dims<N>::NPHI>(phi.data(), d.sin_phi.data(), d.cos_phi.data());
+  const double rc = model.pack->first_order(model, d, phi.data());  // stages 1-2 per chain
+  if (!(rc >= s.ictm_rcond_min)) return false;
+  d.packed = true;
+  d.fell_back = false;
+  d.rcond_chain_min = rc;
+  ictm_first_order_mechanism(d);
+  ++d.evaluations;
+  dependent_rates(model, d, qd_a);
+  model.pack->second_order(model, d);  // stages 4-5 per chain
+  ictm_second_order_mechanism(d);
+  model.pack->dynamics(model, d, gravity.data());  // stage 6 per chain
+  const Eigen::Matrix<double, N, 1> ud = d.G_au * qd_a;
+  platform_dynamics(model.platform, d.frames[0], ud, gravity, d.M_u, d.C_u);
+  closed_chain_dynamics(model, d);
+  return true;
+}
+
+// Stages 1-7, on the chain pack where the model has one and the method is ICTM.
+template <int N>
+void evaluation_terms(const Model<N>& model, Data<N>& d, const ConstraintSettings& s, const Eigen::Vector3d& gravity,
+                      const PhiVector<N>& phi, const JointVector<N>& qd_a) {
+  if (model.pack && s.method == Method::Ictm && packed_terms(model, d, s, gravity, phi, qd_a)) return;
+  kinematics(model, d, s, phi, qd_a);
+  dynamics_terms(model, d, gravity, qd_a);
+}
+
 // Generalized forces on the independent coordinates from the actuator
 // efforts, by virtual work: T_a = sum_r tau_r (row of [G_a^phi] of chain r's
 // actuated joint)^T. With the default partition (independent = actuated)
@@ -115,8 +152,7 @@ template <int N>
 void forward_dynamics(const Model<N>& model, Data<N>& d, const ConstraintSettings& s, const Eigen::Vector3d& gravity,
                       const PhiVector<N>& phi, const JointVector<N>& qd_a, const JointVector<N>& tau,
                       const PlatformWrench* wrench = nullptr) {
-  kinematics(model, d, s, phi, qd_a);
-  dynamics_terms(model, d, gravity, qd_a);
+  evaluation_terms(model, d, s, gravity, phi, qd_a);
   JointVector<N> T = independent_forces(model, d, tau);
   if (wrench && wrench->active()) T += wrench_forces(d, *wrench);
   const JointVector<N> rhs = T - d.C_a;
@@ -129,8 +165,7 @@ template <int N>
 JointVector<N> inverse_dynamics(const Model<N>& model, Data<N>& d, const ConstraintSettings& s,
                                 const Eigen::Vector3d& gravity, const PhiVector<N>& phi, const JointVector<N>& qd_a,
                                 const JointVector<N>& qdd_a, const PlatformWrench* wrench = nullptr) {
-  kinematics(model, d, s, phi, qd_a);
-  dynamics_terms(model, d, gravity, qd_a);
+  evaluation_terms(model, d, s, gravity, phi, qd_a);
   JointVector<N> T = d.I_aa * qdd_a + d.C_a;
   if (wrench && wrench->active()) T -= wrench_forces(d, *wrench);
   return T;

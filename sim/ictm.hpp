@@ -20,6 +20,21 @@
 
 namespace loopsim {
 
+// From the stacked rows [G_u^a], [G_u^p] (eq 37): [G_a^u] and [G_a^p].
+template <int N, class S>
+void ictm_first_order_mechanism(Data<N, S>& d) {
+  d.rcond_mech = small_inverse<S, N>(d.G_ua, d.G_au);  // eq 41
+  d.G_ap.noalias() = d.G_up.lazyProduct(d.G_au);   // eq 45
+}
+
+// From the stacked V_a, V_p (eq 38): ([Gdot_a^p] phi_a_dot) and H_a.
+template <int N, class S>
+void ictm_second_order_mechanism(Data<N, S>& d) {
+  d.Gd_p = d.V_p;
+  d.Gd_p.noalias() -= d.G_ap.lazyProduct(d.V_a);   // eq 46
+  d.H_a.noalias() = -(d.G_au * d.V_a);  // eq 41
+}
+
 template <int N, class S>
 void ictm_first_order(const Model<N>& model, Data<N, S>& d, double ictm_rcond_min) {
   d.fell_back = false;
@@ -39,8 +54,7 @@ void ictm_first_order(const Model<N>& model, Data<N, S>& d, double ictm_rcond_mi
       else d.G_up.row(d.passive_index(r, j)) = d.Jinv[r].row(j);
     }
   }
-  d.rcond_mech = small_inverse<S, N>(d.G_ua, d.G_au);  // eq 41
-  d.G_ap.noalias() = d.G_up.lazyProduct(d.G_au);   // eq 45
+  ictm_first_order_mechanism(d);
 }
 
 template <int N, class S>
@@ -57,9 +71,7 @@ void ictm_second_order(const Model<N>& model, Data<N, S>& d) {
       else d.V_p[d.passive_index(r, j)] = V[j];
     }
   }
-  d.Gd_p = d.V_p;
-  d.Gd_p.noalias() -= d.G_ap.lazyProduct(d.V_a);   // eq 46
-  d.H_a.noalias() = -(d.G_au * d.V_a);  // eq 41
+  ictm_second_order_mechanism(d);
 }
 
 }  // namespace loopsim

@@ -6,7 +6,7 @@
 namespace loopsim {
 
 template <int N>
-Model<N> build_model(const MechanismDesc& desc) {
+Model<N> build_model(const MechanismDesc& desc, PackIsa pack_isa) {
   Model<N> m;
   m.desc = &desc;
   m.home = desc.home;
@@ -75,10 +75,11 @@ Model<N> build_model(const MechanismDesc& desc) {
       c.n_massive = std::max(c.n_massive, cd.bodies[b].link + 1);
     }
   }
+  if (const PackKernels<N>* k = pack_kernels<N>(pack_isa); k && k->prepare(m)) m.pack = k;
   return m;
 }
 
-template Model<3> build_model<3>(const MechanismDesc&);
-template Model<6> build_model<6>(const MechanismDesc&);
+template Model<3> build_model<3>(const MechanismDesc&, PackIsa);
+template Model<6> build_model<6>(const MechanismDesc&, PackIsa);
 
 }  // namespace loopsim

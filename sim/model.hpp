@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "sim/chain_pack.hpp"
 #include "sim/mechanism.hpp"
 
 namespace loopsim {
@@ -74,6 +75,10 @@ struct Model {
   BodyModel platform;  // link unused; com/inertia in the platform frame
   Pose home;
   const MechanismDesc* desc = nullptr;  // names, for output only
+  // The chains side by side in SIMD lanes (chain_pack.hpp), or nullptr: one
+  // chain at a time. pack_model holds the kernels' lane parameters.
+  const PackKernels<N>* pack = nullptr;
+  alignas(64) PackModelStorage<N> pack_model;
 
   // Rows of the 6-D classical twist (v, w) that form u_dot: planar (vx, vy, wz).
   static constexpr std::array<int, N> task_rows() {
@@ -83,7 +88,8 @@ struct Model {
   static constexpr int phi_index(int r, int j) { return r * N + j; }
 };
 
+// pack_isa: the instruction set of the chain pack, if the chains are alike.
 template <int N>
-Model<N> build_model(const MechanismDesc& desc);
+Model<N> build_model(const MechanismDesc& desc, PackIsa pack_isa = default_pack_isa());
 
 }  // namespace loopsim

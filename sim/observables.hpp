@@ -13,7 +13,8 @@ inline double body_energy(double m, const Eigen::Matrix3d& Ic_world, const Eigen
   return 0.5 * m * v.squaredNorm() + 0.5 * w.dot(Ic_world * w) - m * gravity.dot(x);
 }
 
-// Potential energy -sum m g.x of the platform and every body (needs open_chain_positions).
+// Potential energy -sum m g.x of the platform and every body (needs
+// open_chain_positions, or an evaluation on the chain pack: Data::packed).
 template <int N>
 double potential_energy(const Model<N>& model, const Data<N>& d, const Eigen::Vector3d& gravity) {
   const ChainFrames<double, N>& f0 = d.frames[0];
@@ -21,7 +22,9 @@ double potential_energy(const Model<N>& model, const Data<N>& d, const Eigen::Ve
   for (int r = 0; r < N; ++r)
     for (int bi = 0; bi < model.chains[r].n_bodies; ++bi) {
       const BodyModel& bm = model.chains[r].bodies[bi];
-      v -= bm.mass * gravity.dot(d.frames[r].p[bm.link] + d.frames[r].R[bm.link] * bm.com);
+      const Eigen::Vector3d x =
+          d.packed ? d.body_com[r][bi] : Eigen::Vector3d(d.frames[r].p[bm.link] + d.frames[r].R[bm.link] * bm.com);
+      v -= bm.mass * gravity.dot(x);
     }
   return v;
 }

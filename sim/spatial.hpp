@@ -88,32 +88,34 @@ LOOPSIM_INLINE Vec6<S> force_cross(const Vec6<S>& a, const Vec6<S>& f) {
 
 // Rigid-body inertia about the world origin in compact form: mass m, first
 // moment h = m c, rotational inertia I_O about the origin (world frame).
-struct SpatialInertia {
-  double m = 0.0;
-  Eigen::Vector3d h = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
+template <class S>
+struct SpatialInertiaT {
+  S m = S(0.0);
+  Vec3<S> h = Vec3<S>::Zero();
+  Mat3<S> I = Mat3<S>::Zero();
 
-  LOOPSIM_INLINE static SpatialInertia from_body(double mass, const Eigen::Vector3d& c, const Eigen::Matrix3d& Ic_world) {
-    SpatialInertia s;
+  LOOPSIM_INLINE static SpatialInertiaT from_body(const S& mass, const Vec3<S>& c, const Mat3<S>& Ic_world) {
+    SpatialInertiaT s;
     s.m = mass;
     s.h = mass * c;
     // I_O = Ic + m (|c|^2 1 - c c^T), symmetric: 6 entries
-    const double mcc = mass * c.squaredNorm();
+    const S mcc = mass * c.squaredNorm();
     for (int i = 0; i < 3; ++i) {
       s.I(i, i) = Ic_world(i, i) + (mcc - s.h[i] * c[i]);
       for (int k = 0; k < i; ++k) s.I(i, k) = s.I(k, i) = Ic_world(i, k) - s.h[i] * c[k];
     }
     return s;
   }
-  LOOPSIM_INLINE SpatialInertia& operator+=(const SpatialInertia& o) { m += o.m; h += o.h; I += o.I; return *this; }
+  LOOPSIM_INLINE SpatialInertiaT& operator+=(const SpatialInertiaT& o) { m += o.m; h += o.h; I += o.I; return *this; }
   // Momentum of a motion (w; v_O): (I w + h x v; m v - h x w).
-  LOOPSIM_INLINE Vec6<double> operator*(const Vec6<double>& V) const {
-    const Eigen::Vector3d w = V.head<3>(), v = V.tail<3>();
-    Vec6<double> f;
-    f.head<3>() = I * w + h.cross(v);
-    f.tail<3>() = m * v - h.cross(w);
+  LOOPSIM_INLINE Vec6<S> operator*(const Vec6<S>& V) const {
+    const Vec3<S> w = V.template head<3>(), v = V.template tail<3>();
+    Vec6<S> f;
+    f.template head<3>() = I * w + cross<S>(h, v);
+    f.template tail<3>() = m * v - cross<S>(h, w);
     return f;
   }
 };
+using SpatialInertia = SpatialInertiaT<double>;
 
 }  // namespace loopsim

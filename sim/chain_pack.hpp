@@ -1,0 +1,65 @@
+// The chains of a mechanism side by side in SIMD lanes (structure of arrays).
+//
+// Every chain of a fully parallel mechanism runs the same per-chain stages
+// (frames, [rG_phi^u] and its inverse, H, [rI*], rC: eqs 1-5 and 34-36).
+// When the mechanism file's chains are alike (the same joint types and axes,
+// the same bodies on the same links: checked at model build, never by name)
+// those stages run on W chains at once, one chain per lane of a vector
+// register, through the very same generic code with a lane scalar
+// (lanes.hpp): each lane's bits are the ones the one-chain code gives.
+//
+// The kernels are compiled once per instruction set (chain_pack_avx2.cpp:
+// 4 lanes, chain_pack_avx512.cpp: 8 lanes) and picked at run time from what
+// the CPU has; LOOPSIM_SIMD=off|avx2|avx512 overrides. Without any, or when
+// the chains differ, the stages run one chain at a time as before.
+// forward_dynamics.hpp uses them for ICTM (packed_terms).
+#pragma once
+
+#include <array>
+#include <cstddef>
+
+namespace loopsim {
+
+template <int N> struct Model;
+template <int N, class S> struct Data;
+
+enum class PackIsa { Off, Avx2, Avx512 };
+
+// Bytes reserved in Model and Data for a pack's lane parameters and
+// per-evaluation state (the kernels check that they fit).
+template <int N>
+struct PackBytes {
+  static constexpr std::size_t model = N == 3 ? 8192 : 32768;
+  static constexpr std::size_t state = N == 3 ? 16384 : 40960;
+};
+template <int N> using PackModelStorage = std::array<unsigned char, PackBytes<N>::model>;
+template <int N> using PackStateStorage = std::array<unsigned char, PackBytes<N>::state>;
+
+template <int N>
+struct PackKernels {
+  PackIsa isa;
+  int lanes;  // chains per vector register
+  // sizeof(Model<N>), sizeof(Data<N, double>) as the kernels' unit sees them:
+  // pack_kernels refuses kernels built with another layout.
+  std::size_t model_bytes, data_bytes;
+  // The lane parameters of model's chains into model.pack_model; false when
+  // the chains are not alike (then the model keeps no pack).
+  bool (*prepare)(Model<N>& model);
+  // Frames, [rG_phi^u] and [rG_u^phi] (eq 34) of every chain at phi, with
+  // d.sin_phi / d.cos_phi already computed; the rows of [rG_u^phi] into
+  // d.G_ua / d.G_up (eq 37), chain 0's platform frame into d.frames[0].
+  // Returns the worst chain's reciprocal condition number.
+  double (*first_order)(const Model<N>& model, Data<N, double>& d, const double* phi);
+  // H of every chain at d.phid (eq 3) and rV = -[rG_u^phi] H (eq 36) into d.V_a / d.V_p.
+  void (*second_order)(const Model<N>& model, Data<N, double>& d);
+  // [rI*] and rC of every chain (eq 4) into d.M / d.C, the bodies' centres of mass into d.body_com.
+  void (*dynamics)(const Model<N>& model, Data<N, double>& d, const double* gravity);
+};
+
+// The kernels for isa, or nullptr (Off, or the CPU lacks it).
+template <int N> const PackKernels<N>* pack_kernels(PackIsa isa);
+// The widest instruction set this CPU has, unless LOOPSIM_SIMD says otherwise.
+PackIsa default_pack_isa();
+const char* pack_isa_name(PackIsa isa);
+
+}  // namespace loopsim

@@ -1,0 +1,98 @@
+// chain_pack.hpp: the per-chain stages run on the chains side by side in SIMD
+// lanes against the same stages one chain at a time, on every mechanism and
+// every instruction set this CPU has; which mechanisms get a pack.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "fixtures.hpp"
+#include "sim/observables.hpp"
+
+namespace loopsim {
+namespace {
+
+// Each lane does the one-chain code's operations; only where Eigen sums a
+// product for the lane scalar in another association than for double do the
+// results differ, by rounding.
+constexpr double kAgreement = 1e-13;
+
+template <class A, class B>
+double relative_gap(const A& a, const B& b) {
+  const double scale = std::max(1.0, b.cwiseAbs().maxCoeff());
+  return (a - b).cwiseAbs().maxCoeff() / scale;
+}
+
+std::vector<PackIsa> isas_here() {
+  std::vector<PackIsa> out;
+  for (PackIsa isa : {PackIsa::Avx2, PackIsa::Avx512})
+    if (pack_kernels<6>(isa) && pack_kernels<6>(isa)->isa == isa) out.push_back(isa);
+  return out;
+}
+
+template <int N>
+void compare_on(const char* scene_name, bool from_tests_data = false) {
+  Simulator<N> sim(from_tests_data ? load_scene(test::data_path(scene_name)) : test::scene(scene_name));
+  const MechanismDesc& desc = sim.scene().mechanism;
+  const Model<N> one = build_model<N>(desc, PackIsa::Off);
+  ASSERT_EQ(one.pack, nullptr);
+  const Eigen::Vector3d g = sim.scene().gravity;
+  for (PackIsa isa : isas_here()) {
+    SCOPED_TRACE(std::string(scene_name) + " " + pack_isa_name(isa));
+    const Model<N> packed = build_model<N>(desc, isa);
+    ASSERT_NE(packed.pack, nullptr);
+    Data<N> da(one), db(packed);
+    std::mt19937 rng(11);
+    ConstraintSettings cs;
+    double worst = 0.0;
+    const char* worst_what = "";
+    for (int trial = 0; trial < 25; ++trial) {
+      const PhiVector<N> phi = test::random_closed_state(sim, rng, 0.12);
+      const JointVector<N> qd = test::random_vector<N>(rng, 1.5), tau = test::random_vector<N>(rng, 20.0);
+      // the partition away from the actuated joints too: the rows land where Data says
+      if (trial % 3 == 2)
+        for (int r = 0; r < N; r += 2) da.indep[r] = db.indep[r] = (one.chains[r].actuated + 1) % N;
+      else
+        da.indep = db.indep = sim.data().indep;
+      forward_dynamics(one, da, cs, g, phi, qd, tau);
+      forward_dynamics(packed, db, cs, g, phi, qd, tau);
+      ASSERT_FALSE(da.packed);
+      ASSERT_TRUE(db.packed) << "trial " << trial;
+      ASSERT_FALSE(db.fell_back);
+      auto note = [&](const char* what, double gap) {
+        if (gap > worst) { worst = gap; worst_what = what; }
+      };
+      // qdd_a by its residual in the one-chain system: a badly conditioned
+      // [I_aa] (a partition far from the actuated joints) amplifies rounding
+      const JointVector<N> residual = da.I_aa * (db.qdd_a - da.qdd_a);
+      note("qdd_a", residual.cwiseAbs().maxCoeff() / std::max(1.0, (tau - da.C_a).cwiseAbs().maxCoeff()));
+      note("I_aa", relative_gap(db.I_aa, da.I_aa));
+      note("C_a", relative_gap(db.C_a, da.C_a));
+      note("G_ap", relative_gap(db.G_ap, da.G_ap));
+      note("G_au", relative_gap(db.G_au, da.G_au));
+      note("Gd_p", relative_gap(db.Gd_p, da.Gd_p));
+      note("H_a", relative_gap(db.H_a, da.H_a));
+      note("V_p", relative_gap(db.V_p, da.V_p));
+      for (int r = 0; r < N; ++r) {
+        note("M", relative_gap(db.M[r], da.M[r]));
+        note("C", relative_gap(db.C[r], da.C[r]));
+      }
+      note("rcond_chain_min", std::abs(db.rcond_chain_min - da.rcond_chain_min) / da.rcond_chain_min);
+      note("rcond_mech", std::abs(db.rcond_mech - da.rcond_mech) / da.rcond_mech);
+      const double ea = potential_energy(one, da, g), eb = potential_energy(packed, db, g);
+      note("potential energy", std::abs(ea - eb) / std::max(1.0, std::abs(ea)));
+      EXPECT_EQ(da.evaluations, db.evaluations);
+    }
+    EXPECT_LT(worst, kAgreement) << worst_what;
+    std::printf("%s %s: largest relative difference %.2e (%s) over 25 states\n", scene_name, pack_isa_name(isa), worst,
+                worst_what);
+  }
+}
+
+TEST(ChainPack, StewartMatchesOneChainAtATime) { compare_on<6>("stewart-track"); }
+TEST(ChainPack, HexapodMatchesOneChainAtATime) { compare_on<6>("hexapod-track"); }
+TEST(ChainPack, ShoulderMatchesOneChainAtATime) { compare_on<3>("shoulder-track"); }
+TEST(ChainPack, PlanarRprMatchesOneChainAtATime) { compare_on<3>("rpr-track"); }
+
+}  // namespace
+}  // namespace loopsim
