@@ -127,11 +127,11 @@ int cmd_simulate(int argc, char** argv) {
   csv.close();  // a write failure (disk full) is WriteError, exit 1, before any success line
   sim->observe(snap);
   std::printf(
-      "simulate %s: %s %s dt=%g projection=%s: %ld steps, wall %.3f s, %.0f ns/step, final closure %.2e m, "
+      "simulate %s: %s %s dt=%g projection=%s simd=%s: %ld steps, wall %.3f s, %.0f ns/step, final closure %.2e m, "
       "energy change %.6g J (actuator work %.6g J, balance error %.2e J), largest step energy defect %.2e, "
       "ictm fallbacks %ld, partition switches %ld",
       scene.name.c_str(), method_name(scene.solver.method), integrator_name(scene.solver.integrator), scene.solver.dt,
-      scene.solver.projection ? "on" : "off", n_steps, wall, 1e9 * step_seconds / std::max(1L, n_steps),
+      scene.solver.projection ? "on" : "off", sim->chain_pack(), n_steps, wall, 1e9 * step_seconds / std::max(1L, n_steps),
       snap.closure_pos, snap.energy - e0, snap.work, snap.energy - e0 - snap.work, sim->defect_worst(),
       sim->fallbacks(), sim->partition_switches());
   if (scene.solver.integrator == Integrator::Rk45)
