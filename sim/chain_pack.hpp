@@ -18,6 +18,8 @@
 #include <array>
 #include <cstddef>
 
+#include <Eigen/Core>
+
 namespace loopsim {
 
 template <int N> struct Model;
@@ -45,15 +47,21 @@ struct PackKernels {
   // The lane parameters of model's chains into model.pack_model; false when
   // the chains are not alike (then the model keeps no pack).
   bool (*prepare)(Model<N>& model);
-  // Frames, [rG_phi^u] and [rG_u^phi] (eq 34) of every chain at phi, with
-  // d.sin_phi / d.cos_phi already computed; the rows of [rG_u^phi] into
-  // d.G_ua / d.G_up (eq 37), chain 0's platform frame into d.frames[0].
+  // Frames, [rG_phi^u] and [rG_u^phi] (eq 34) of every chain at phi (and
+  // d.sin_phi / d.cos_phi of its angles); the rows of [rG_u^phi] into
+  // d.G_ua / d.G_up (eq 37), every chain's platform frame (R_P, o_P) into d.frames.
   // Returns the worst chain's reciprocal condition number.
   double (*first_order)(const Model<N>& model, Data<N, double>& d, const double* phi);
   // H of every chain at d.phid (eq 3) and rV = -[rG_u^phi] H (eq 36) into d.V_a / d.V_p.
   void (*second_order)(const Model<N>& model, Data<N, double>& d);
   // [rI*] and rC of every chain (eq 4) into d.M / d.C, the bodies' centres of mass into d.body_com.
   void (*dynamics)(const Model<N>& model, Data<N, double>& d, const double* gravity);
+  // For N = 6 where a row fits in one register (else nullptr): ICTM's
+  // mechanism-level first order, [G_a^u] = [G_u^a]^-1 with d.rcond_mech and
+  // [G_a^p] = [G_u^p][G_a^u] (eqs 41, 45), the same bits as
+  // ictm_first_order_mechanism; and SmallLU::invert, the same bits.
+  void (*first_order_mechanism)(Data<N, double>& d);
+  double (*invert)(const Eigen::Matrix<double, N, N>& A, Eigen::Matrix<double, N, N>& inv);
 };
 
 // The kernels for isa, or nullptr (Off, or the CPU lacks it).

@@ -189,6 +189,7 @@ double first_order(const Model<N>& model, Data<N, double>& d, const double* phi)
   using L = Lanes<W>;
   const PackModel<N, W>& pm = pack_model<N, W>(model);
   PackState<N, W>& ps = pack_state<N, W>(d);
+  sin_cos_all<Dims<N>::NPHI>(phi, d.sin_phi.data(), d.cos_phi.data());  // prismatic ones unused
   double worst = 1.0;
   for (int p = 0; p < PackModel<N, W>::P; ++p) {
     const PackChain<N, W>& c = pm.packs[p];
@@ -212,13 +213,12 @@ double first_order(const Model<N>& model, Data<N, double>& d, const double* phi)
           if (j == k) d.G_ua(r, i) = x;
           else d.G_up(d.passive_index(r, j), i) = x;
         }
+      ChainFrames<double, N>& fr = d.frames[r];
+      for (int i = 0; i < 3; ++i) {
+        fr.o_P[i] = st.f.o_P[i][l];
+        for (int m = 0; m < 3; ++m) fr.R_P(i, m) = st.f.R_P(i, m)[l];
+      }
     }
-  }
-  ChainFrames<double, N>& f0 = d.frames[0];
-  const PackStage<N, W>& st0 = ps.packs[0];
-  for (int i = 0; i < 3; ++i) {
-    f0.o_P[i] = st0.f.o_P[i][0];
-    for (int k = 0; k < 3; ++k) f0.R_P(i, k) = st0.f.R_P(i, k)[0];
   }
   return worst;
 }
@@ -272,12 +272,87 @@ void dynamics(const Model<N>& model, Data<N, double>& d, const double* gravity) 
   }
 }
 
+// SmallLU::invert's Gauss-Jordan for double with each row of A in one vector
+// register: the same operations element by element, so the same bits.
+// Returns the exact reciprocal 1-norm condition number, 0 when singular.
+template <int N, int W>
+double invert_by_rows(const Eigen::Matrix<double, N, N>& A, Eigen::Matrix<double, N, N>& inv) {
+  static_assert(N <= W, "a row in one register");
+  using L = Lanes<W>;
+  std::array<L, N> a;
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < W; ++j) a[i].set(j, j < N ? A(i, j) : 0.0);
+  double norm1 = 0.0;
+  for (int j = 0; j < N; ++j) {
+    double c = 0.0;
+    for (int i = 0; i < N; ++i) c += std::abs(A(i, j));
+    if (c > norm1) norm1 = c;
+  }
+  std::array<int, N> piv;
+  for (int k = 0; k < N; ++k) {
+    int p = k;
+    double best = std::abs(a[k][k]);
+    for (int i = k + 1; i < N; ++i) {
+      const double v = std::abs(a[i][k]);
+      if (v > best) { best = v; p = i; }
+    }
+    if (!(best > 0.0)) return 0.0;
+    piv[k] = p;
+    if (p != k) std::swap(a[k], a[p]);
+    const double inv_pivot = 1.0 / a[k][k];
+    a[k].set(k, 1.0);
+    a[k] *= L(inv_pivot);
+    for (int i = 0; i < N; ++i) {
+      if (i == k) continue;
+      const double f = a[i][k];
+      a[i].set(k, 0.0);
+      a[i] -= L(f) * a[k];
+    }
+  }
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) inv(i, j) = a[i][j];
+  for (int k = N - 1; k >= 0; --k)
+    if (piv[k] != k) inv.col(k).swap(inv.col(piv[k]));
+  double ni = 0.0;
+  for (int j = 0; j < N; ++j) {
+    double c = 0.0;
+    for (int i = 0; i < N; ++i) c += std::abs(inv(i, j));
+    if (c > ni) ni = c;
+  }
+  const double r = 1.0 / (norm1 * ni);
+  return r == r ? r : 0.0;
+}
+
+// [G_a^u] = [G_u^a]^-1 (eq 41) by invert_by_rows and [G_a^p] = [G_u^p][G_a^u]
+// (eq 45) one row of [G_a^p] per register, summed over k in the order of
+// the double product's.
+template <int N, int W>
+void first_order_mechanism(Data<N, double>& d) {
+  using L = Lanes<W>;
+  d.rcond_mech = invert_by_rows<N, W>(d.G_ua, d.G_au);
+  std::array<L, N> g;  // rows of [G_a^u]
+  for (int k = 0; k < N; ++k)
+    for (int j = 0; j < W; ++j) g[k].set(j, j < N ? d.G_au(k, j) : 0.0);
+  for (int i = 0; i < Dims<N>::NP; ++i) {
+    L row = L(d.G_up(i, 0)) * g[0];
+    for (int k = 1; k < N; ++k) row += L(d.G_up(i, k)) * g[k];
+    for (int j = 0; j < N; ++j) d.G_ap(i, j) = row[j];
+  }
+}
+
 template <int N, int W>
 const PackKernels<N>* kernels(PackIsa isa) {
-  static const PackKernels<N> k{isa,          W,
-                                sizeof(Model<N>), sizeof(Data<N, double>),
-                                &prepare<N, W>, &first_order<N, W>,
-                                &second_order<N, W>, &dynamics<N, W>};
+  static const PackKernels<N> k = [isa] {
+    PackKernels<N> t{isa, W, sizeof(Model<N>), sizeof(Data<N, double>), &prepare<N, W>, &first_order<N, W>,
+                     &second_order<N, W>, &dynamics<N, W>, nullptr, nullptr};
+    // the mechanism-level kernels hold a row in one register; the 3 x 3
+    // [G_u^a] is inverted by cofactors (small_inverse), cheaply enough
+    if constexpr (N == 6 && N <= W) {
+      t.first_order_mechanism = &first_order_mechanism<N, W>;
+      t.invert = &invert_by_rows<N, W>;
+    }
+    return t;
+  }();
   return &k;
 }
 

@@ -83,9 +83,10 @@ struct Data {
   Eigen::Matrix<double, N, 1> C_a;
   Eigen::Matrix<double, N, 1> qdd_a;
 
-  // The last evaluation ran on the chain pack (chain_pack.hpp, Model::pack):
-  // then frames, motion, J and Jinv above were not written (but for chain
-  // 0's platform frame), body_com was; open_chain_positions clears it.
+  // The last evaluation (or closure projection) ran on the chain pack
+  // (chain_pack.hpp, Model::pack): then frames (but for every chain's R_P and
+  // o_P), motion, J and Jinv above were not written, body_com was (by an
+  // evaluation); open_chain_positions clears it.
   bool packed = false;
   std::array<std::array<Eigen::Matrix<double, 3, 1>, N>, N> body_com;  // chain r's bodies, world
   alignas(64) PackStateStorage<N> pack_state;  // the kernels' lanes

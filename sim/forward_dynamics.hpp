@@ -103,13 +103,13 @@ void dynamics_terms(const Model<N>& model, Data<N>& d, const Eigen::Vector3d& gr
 template <int N>
 bool packed_terms(const Model<N>& model, Data<N>& d, const ConstraintSettings& s, const Eigen::Vector3d& gravity,
                   const PhiVector<N>& phi, const JointVector<N>& qd_a) {
-  sin_cos_all<Dims<N>::NPHI>(phi.data(), d.sin_phi.data(), d.cos_phi.data());
   const double rc = model.pack->first_order(model, d, phi.data());  // stages 1-2 per chain
   if (!(rc >= s.ictm_rcond_min)) return false;
   d.packed = true;
   d.fell_back = false;
   d.rcond_chain_min = rc;
-  ictm_first_order_mechanism(d);
+  if (model.pack->first_order_mechanism) model.pack->first_order_mechanism(d);
+  else ictm_first_order_mechanism(d);
   ++d.evaluations;
   dependent_rates(model, d, qd_a);
   model.pack->second_order(model, d);  // stages 4-5 per chain

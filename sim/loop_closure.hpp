@@ -65,6 +65,30 @@ bool closure_step_by_chains(const Model<N>& model, const Data<N>& d,
   return true;
 }
 
+// closure_step_by_chains from an ICTM first-order evaluation on the chain
+// pack (rc: its worst chain's reciprocal condition number): the rows of the
+// chain inverses are already in [G_u^a] (G above) and [G_u^p].
+template <int N>
+bool closure_step_packed(const Model<N>& model, const Data<N>& d, double rc,
+                         const Eigen::Matrix<double, Dims<N>::NP, 1>& f, Eigen::Matrix<double, Dims<N>::NP, 1>& dp,
+                         double rcond_min = 1e-6) {
+  using MatN = Eigen::Matrix<double, N, N>;
+  using VecN = Eigen::Matrix<double, N, 1>;
+  if (!(rc >= rcond_min)) return false;
+  VecN b;
+  for (int r = 0; r < N; ++r) b[r] = r == 0 ? 0.0 : d.G_ua.row(r).dot(f.template segment<N>((r - 1) * N));
+  MatN G_inv;
+  const double rc_G = model.pack->invert ? model.pack->invert(d.G_ua, G_inv) : SmallLU<double, N>::invert(d.G_ua, G_inv);
+  if (!(rc_G >= rcond_min)) return false;
+  const VecN c = G_inv * b;
+  for (int r = 0; r < N; ++r) {
+    const VecN x = r == 0 ? c : VecN(c - f.template segment<N>((r - 1) * N));
+    for (int j = 0; j < N; ++j)
+      if (j != d.indep[r]) dp[d.passive_index(r, j)] = d.G_up.row(d.passive_index(r, j)).dot(x);
+  }
+  return true;
+}
+
 template <int N>
 ClosureResult project_to_closure(const Model<N>& model, Data<N>& d, PhiVector<N>& phi, double tol = 1e-14,
                                  int max_iterations = 30) {
@@ -72,8 +96,21 @@ ClosureResult project_to_closure(const Model<N>& model, Data<N>& d, PhiVector<N>
   ClosureResult res;
   VecP f;
   double previous = 1e300;
+  // Newton: [df/dp] dp = -f with [df/dp] = -[A] (HOCM's eq 27 matrix), so [A] dp = f
+  // chain by chain where that is cheaper: N_L + 1 inversions of N x N
+  // (n^3 each) against one LU of N_p x N_p (N_p^3 / 3): the Stewart platform
+  // (1512 against 9000 mults), not the shoulder (108 against 72). With the
+  // chain pack the chain inversions are those of an ICTM evaluation's.
+  constexpr bool by_chains = (N + 1) * N * N * N < Dims<N>::NP * Dims<N>::NP * Dims<N>::NP / 3;
+  const bool packed = by_chains && model.pack;
   for (int it = 0; it <= max_iterations; ++it) {
-    open_chain_positions(model, d, phi);
+    double rc = 0.0;
+    if (packed) {
+      rc = model.pack->first_order(model, d, phi.data());
+      d.packed = true;
+    } else {
+      open_chain_positions(model, d, phi);
+    }
     res.residual = closure_residual_norm(model, d, &f);
     res.iterations = it;
     if (!(res.residual == res.residual)) return res;  // NaN
@@ -83,13 +120,11 @@ ClosureResult project_to_closure(const Model<N>& model, Data<N>& d, PhiVector<N>
       return res;
     }
     previous = res.residual;
-    // Newton: [df/dp] dp = -f with [df/dp] = -[A] (HOCM's eq 27 matrix), so [A] dp = f
-    // chain by chain where that is cheaper: N_L + 1 inversions of N x N
-    // (n^3 each) against one LU of N_p x N_p (N_p^3 / 3): the Stewart platform
-    // (1512 against 9000 mults), not the shoulder (108 against 72)
-    constexpr bool by_chains = (N + 1) * N * N * N < Dims<N>::NP * Dims<N>::NP * Dims<N>::NP / 3;
     VecP dp;
-    if (!by_chains || !closure_step_by_chains(model, d, f, dp)) {
+    const bool stepped =
+        by_chains && (packed ? closure_step_packed(model, d, rc, f, dp) : closure_step_by_chains(model, d, f, dp));
+    if (!stepped) {
+      if (packed) open_chain_positions(model, d, phi);  // the dense LU needs every [rG_phi^u]
       hocm_assemble(d);
       d.luA.compute(d.A);
       dp = f;

@@ -89,6 +89,38 @@ void compare_on(const char* scene_name, bool from_tests_data = false) {
   }
 }
 
+// The mechanism-level kernels (a row per register) do SmallLU::invert's and
+// the double product's operations element by element: the same bits.
+TEST(ChainPack, RowKernelsGiveTheSameBitsAsTheDoubleCode) {
+  const PackKernels<6>* k = pack_kernels<6>(PackIsa::Avx512);
+  if (!k || !k->invert) {
+    std::printf("no AVX-512 on this CPU: the row kernels are not used here\n");
+    EXPECT_TRUE(!k || k->isa != PackIsa::Avx512);
+    return;
+  }
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Simulator<6> sim(test::scene(test::stewart));
+  Data<6> da(sim.model()), db(sim.model());
+  for (int trial = 0; trial < 200; ++trial) {
+    Eigen::Matrix<double, 6, 6> A, inv_a, inv_b;
+    for (int i = 0; i < 36; ++i) A(i) = u(rng);
+    if (trial % 10 == 0) A.row(trial % 6).setZero();  // singular: both 0
+    const double ra = SmallLU<double, 6>::invert(A, inv_a), rb = k->invert(A, inv_b);
+    ASSERT_EQ(ra, rb);
+    if (ra > 0.0) ASSERT_TRUE((inv_a.array() == inv_b.array()).all()) << trial;
+    for (int i = 0; i < 30 * 6; ++i) da.G_up(i) = db.G_up(i) = u(rng);
+    da.G_ua = db.G_ua = A;
+    ictm_first_order_mechanism(da);
+    k->first_order_mechanism(db);
+    ASSERT_EQ(da.rcond_mech, db.rcond_mech);
+    if (da.rcond_mech > 0.0) {
+      ASSERT_TRUE((da.G_au.array() == db.G_au.array()).all());
+      ASSERT_TRUE((da.G_ap.array() == db.G_ap.array()).all());
+    }
+  }
+}
+
 TEST(ChainPack, StewartMatchesOneChainAtATime) { compare_on<6>("stewart-track"); }
 TEST(ChainPack, HexapodMatchesOneChainAtATime) { compare_on<6>("hexapod-track"); }
 TEST(ChainPack, ShoulderMatchesOneChainAtATime) { compare_on<3>("shoulder-track"); }
