@@ -62,6 +62,9 @@ struct PackKernels {
   // ictm_first_order_mechanism; and SmallLU::invert, the same bits.
   void (*first_order_mechanism)(Data<N, double>& d);
   double (*invert)(const Eigen::Matrix<double, N, N>& A, Eigen::Matrix<double, N, N>& inv);
+  // and the chains' terms of eqs 13-14 after closed_chain_platform_terms,
+  // the same bits as closed_chain_dynamics.
+  void (*closed_chain)(const Model<N>& model, Data<N, double>& d);
 };
 
 // The kernels for isa, or nullptr (Off, or the CPU lacks it).

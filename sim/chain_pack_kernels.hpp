@@ -279,9 +279,9 @@ template <int N, int W>
 double invert_by_rows(const Eigen::Matrix<double, N, N>& A, Eigen::Matrix<double, N, N>& inv) {
   static_assert(N <= W, "a row in one register");
   using L = Lanes<W>;
-  std::array<L, N> a;
+  alignas(64) double a[N][W] = {};  // row-major; the rows go through registers
   for (int i = 0; i < N; ++i)
-    for (int j = 0; j < W; ++j) a[i].set(j, j < N ? A(i, j) : 0.0);
+    for (int j = 0; j < N; ++j) a[i][j] = A(i, j);
   double norm1 = 0.0;
   for (int j = 0; j < N; ++j) {
     double c = 0.0;
@@ -298,15 +298,15 @@ double invert_by_rows(const Eigen::Matrix<double, N, N>& A, Eigen::Matrix<double
     }
     if (!(best > 0.0)) return 0.0;
     piv[k] = p;
-    if (p != k) std::swap(a[k], a[p]);
-    const double inv_pivot = 1.0 / a[k][k];
-    a[k].set(k, 1.0);
-    a[k] *= L(inv_pivot);
+    const L row_p = L::load(a[p]);
+    if (p != k) L::load(a[k]).store(a[p]);
+    const double inv_pivot = 1.0 / row_p[k];
+    const L pivot_row = (row_p * L(inv_pivot)).with(k, inv_pivot);  // entry k: 1 x inv_pivot
+    pivot_row.store(a[k]);
     for (int i = 0; i < N; ++i) {
       if (i == k) continue;
       const double f = a[i][k];
-      a[i].set(k, 0.0);
-      a[i] -= L(f) * a[k];
+      (L::load(a[i]).with(k, 0.0) - L(f) * pivot_row).store(a[i]);
     }
   }
   for (int i = 0; i < N; ++i)
@@ -340,16 +340,68 @@ void first_order_mechanism(Data<N, double>& d) {
   }
 }
 
+// detail::add_chain_terms for every chain (eqs 13-14, after
+// closed_chain_platform_terms) with each row of [I_aa], of [rG_a] and of
+// [rI*][rG_a], and C_a, in one register: its operations in its order.
+template <int N, int W>
+void closed_chain_rows(const Model<N>& model, Data<N, double>& d) {
+  using L = Lanes<W>;
+  auto row = [](const auto& A, int i) {
+    L x;
+    for (int j = 0; j < W; ++j) x.set(j, j < N ? A(i, j) : 0.0);
+    return x;
+  };
+  std::array<L, N> I;
+  for (int a = 0; a < N; ++a) I[a] = row(d.I_aa, a);
+  L Ca;
+  for (int j = 0; j < W; ++j) Ca.set(j, j < N ? d.C_a[j] : 0.0);
+  for (int r = 0; r < N; ++r) {
+    const int nm = model.chains[r].n_massive, k = d.indep[r];
+    std::array<L, N> G, MG;
+    std::array<double, N> g, f;
+    for (int j = 0; j < nm; ++j) {
+      if (j == k) continue;  // the unit row e_r: moves below
+      G[j] = row(d.G_ap, d.passive_index(r, j));
+      g[j] = d.Gd_p[d.passive_index(r, j)];
+    }
+    const Eigen::Matrix<double, N, N>& M = d.M[r];
+    for (int i = 0; i < nm; ++i) {
+      MG[i] = L(0.0);
+      f[i] = d.C[r][i];
+      for (int j = 0; j < nm; ++j) {
+        if (j == k) continue;
+        MG[i] += L(M(i, j)) * G[j];
+        f[i] += M(i, j) * g[j];
+      }
+      if (k < nm) MG[i].set(r, MG[i][r] + M(i, k));
+    }
+    for (int i = 0; i < nm; ++i) {
+      if (i == k) {
+        I[r] += MG[i];
+        Ca.set(r, Ca[r] + f[i]);
+      } else {
+        for (int a = 0; a < N; ++a) I[a] += L(G[i][a]) * MG[i];
+        Ca += L(f[i]) * G[i];
+      }
+    }
+  }
+  for (int a = 0; a < N; ++a) {
+    d.C_a[a] = Ca[a];
+    for (int b = 0; b < N; ++b) d.I_aa(a, b) = I[a][b];
+  }
+}
+
 template <int N, int W>
 const PackKernels<N>* kernels(PackIsa isa) {
   static const PackKernels<N> k = [isa] {
     PackKernels<N> t{isa, W, sizeof(Model<N>), sizeof(Data<N, double>), &prepare<N, W>, &first_order<N, W>,
-                     &second_order<N, W>, &dynamics<N, W>, nullptr, nullptr};
+                     &second_order<N, W>, &dynamics<N, W>, nullptr, nullptr, nullptr};
     // the mechanism-level kernels hold a row in one register; the 3 x 3
     // [G_u^a] is inverted by cofactors (small_inverse), cheaply enough
     if constexpr (N == 6 && N <= W) {
       t.first_order_mechanism = &first_order_mechanism<N, W>;
       t.invert = &invert_by_rows<N, W>;
+      t.closed_chain = &closed_chain_rows<N, W>;
     }
     return t;
   }();

@@ -64,8 +64,9 @@ void add_chain_terms(const Model<N>& model, Data<N, double>& d, int r, int n_mas
 }
 }  // namespace detail
 
+// The platform's terms of eqs 13-14, with which [I_aa] and C_a start.
 template <int N>
-void closed_chain_dynamics(const Model<N>& model, Data<N, double>& d) {
+void closed_chain_platform_terms(Data<N, double>& d) {
   using MatN = Eigen::Matrix<double, N, N>;
   using VecN = Eigen::Matrix<double, N, 1>;
   const MatN MG = d.M_u * d.G_au;
@@ -73,6 +74,11 @@ void closed_chain_dynamics(const Model<N>& model, Data<N, double>& d) {
   VecN f = d.C_u;
   f.noalias() += d.M_u * d.H_a;
   d.C_a.noalias() = d.G_au.transpose() * f;
+}
+
+template <int N>
+void closed_chain_dynamics(const Model<N>& model, Data<N, double>& d) {
+  closed_chain_platform_terms(d);
   for (int r = 0; r < N; ++r) detail::add_chain_terms(model, d, r, model.chains[r].n_massive);
 }
 

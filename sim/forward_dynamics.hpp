@@ -117,7 +117,12 @@ bool packed_terms(const Model<N>& model, Data<N>& d, const ConstraintSettings& s
   model.pack->dynamics(model, d, gravity.data());  // stage 6 per chain
   const Eigen::Matrix<double, N, 1> ud = d.G_au * qd_a;
   platform_dynamics(model.platform, d.frames[0], ud, gravity, d.M_u, d.C_u);
-  closed_chain_dynamics(model, d);
+  if (model.pack->closed_chain) {
+    closed_chain_platform_terms(d);
+    model.pack->closed_chain(model, d);
+  } else {
+    closed_chain_dynamics(model, d);
+  }
   return true;
 }
 

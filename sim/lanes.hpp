@@ -35,6 +35,21 @@ struct Lanes {
   LOOPSIM_INLINE explicit Lanes(V x) : v(x) {}
   LOOPSIM_INLINE double operator[](int i) const { return v[i]; }
   LOOPSIM_INLINE void set(int i, double x) { v[i] = x; }
+  // W doubles from memory (one unaligned load) and back
+  LOOPSIM_INLINE static Lanes load(const double* p) {
+    Lanes x;
+    __builtin_memcpy(&x.v, p, sizeof x.v);
+    return x;
+  }
+  LOOPSIM_INLINE void store(double* p) const { __builtin_memcpy(p, &v, sizeof v); }
+  // x in lane i, the others kept (a blend in registers, where set() with a
+  // lane known only at run time goes through memory)
+  LOOPSIM_INLINE Lanes with(int i, double x) const {
+    using I = decltype(V{} > V{});
+    I lane;
+    for (int l = 0; l < W; ++l) lane[l] = l;
+    return Lanes((lane == static_cast<long long>(i)) ? (V{} + x) : v);
+  }
 
   LOOPSIM_INLINE friend Lanes operator+(Lanes a, Lanes b) { return Lanes(a.v + b.v); }
   LOOPSIM_INLINE friend Lanes operator-(Lanes a, Lanes b) { return Lanes(a.v - b.v); }

@@ -118,6 +118,20 @@ TEST(ChainPack, RowKernelsGiveTheSameBitsAsTheDoubleCode) {
       ASSERT_TRUE((da.G_au.array() == db.G_au.array()).all());
       ASSERT_TRUE((da.G_ap.array() == db.G_ap.array()).all());
     }
+    // eqs 13-14 from random terms, a partition away from the actuated joints too
+    for (int r = 0; r < 6; ++r) {
+      da.indep[r] = db.indep[r] = trial % 2 ? sim.model().chains[r].actuated : (r + trial) % 6;
+      for (int i = 0; i < 36; ++i) da.M[r](i) = db.M[r](i) = u(rng);
+      for (int i = 0; i < 6; ++i) da.C[r][i] = db.C[r][i] = u(rng);
+    }
+    for (int i = 0; i < 30; ++i) da.Gd_p[i] = db.Gd_p[i] = u(rng);
+    db.G_ap = da.G_ap;
+    for (int i = 0; i < 36; ++i) da.I_aa(i) = db.I_aa(i) = u(rng);
+    for (int i = 0; i < 6; ++i) da.C_a[i] = db.C_a[i] = u(rng);
+    for (int r = 0; r < 6; ++r) detail::add_chain_terms(sim.model(), da, r, sim.model().chains[r].n_massive);
+    k->closed_chain(sim.model(), db);
+    ASSERT_TRUE((da.I_aa.array() == db.I_aa.array()).all()) << trial;
+    ASSERT_TRUE((da.C_a.array() == db.C_a.array()).all()) << trial;
   }
 }
 
