@@ -12,7 +12,8 @@
 // 4 lanes, chain_pack_avx512.cpp: 8 lanes) and picked at run time from what
 // the CPU has; LOOPSIM_SIMD=off|avx2|avx512 overrides. Without any, or when
 // the chains differ, the stages run one chain at a time as before.
-// forward_dynamics.hpp uses them for ICTM (packed_terms).
+// forward_dynamics.hpp uses them for ICTM (packed_terms), loop_closure.hpp
+// for the projection's Newton steps chain by chain.
 #pragma once
 
 #include <array>

@@ -95,8 +95,9 @@ void dynamics_terms(const Model<N>& model, Data<N>& d, const Eigen::Vector3d& gr
 }
 
 // Stages 1-7 for ICTM with the chains side by side in SIMD lanes (Model::pack,
-// chain_pack.hpp): per chain the same operations as the stages above, the
-// mechanism-level ones (eqs 41, 45, 46, 13-14) the very same code. Returns
+// chain_pack.hpp): per chain the same operations as the stages above; at
+// the mechanism level (eqs 41, 45, 46, 13-14) the same code, or kernels that
+// give its bits (a row per register) where the pack has them. Returns
 // false, with nothing usable written, when a chain Jacobian is too badly
 // conditioned for ICTM: the caller then runs the stages one chain at a time,
 // which falls back to HOCM and counts it.

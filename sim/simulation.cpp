@@ -29,8 +29,7 @@ class SimulationN final : public Simulation {
   double worst_rcond_chain() const override { return sim_.worst_rcond_chain(); }
   double worst_rcond_mech() const override { return sim_.worst_rcond_mech(); }
   const char* chain_pack() const override {
-    const bool used = sim_.model().pack && sim_.scene().solver.method == Method::Ictm;
-    return pack_isa_name(used ? sim_.model().pack->isa : PackIsa::Off);
+    return pack_isa_name(sim_.model().pack ? sim_.model().pack->isa : PackIsa::Off);
   }
   const Scene& scene() const override { return sim_.scene(); }
   ConditionReport conditioning() override {

@@ -49,8 +49,9 @@ class Simulation {
   virtual double worst_rcond_mech() const = 0;
   virtual const Scene& scene() const = 0;
   virtual ConditionReport conditioning() = 0;  // at the current state
-  // The instruction set ICTM's per-chain stages run on ("avx512", "avx2"), or
-  // "off": one chain at a time (chain_pack.hpp; the other methods always).
+  // The instruction set of the chain pack ("avx512", "avx2"), or "off": one
+  // chain at a time (chain_pack.hpp: ICTM's evaluations, and the closure
+  // projection where it goes chain by chain).
   virtual const char* chain_pack() const = 0;
   // Body names in snapshot order (platform first).
   std::vector<std::string> body_names() const;
