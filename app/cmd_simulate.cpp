@@ -40,6 +40,10 @@ const char* kHelp =
     "  --every N                        write every N-th step (default 1; t = 0 always)\n"
     "\n"
     "With --compare-ode the CSV adds ode.* columns, dev_pos and dev_rot.\n"
+    "\n"
+    "Environment: LOOPSIM_SIMD=off|avx2|avx512 chooses the instruction set the chains run\n"
+    "on side by side (default: the widest this CPU has; off: one chain at a time); the\n"
+    "summary line's simd= says which ran.\n"
     "\n";
 
 }  // namespace

@@ -1,9 +1,11 @@
 #include "sim/chain_pack.hpp"
 
 #include "sim/data.hpp"
+#include "sim/error.hpp"
 
 #include <cstdlib>
 #include <cstring>
+#include <string>
 
 namespace loopsim {
 
@@ -48,7 +50,10 @@ PackIsa default_pack_isa() {
     const char* env = std::getenv("LOOPSIM_SIMD");
     if (env && std::strcmp(env, "off") == 0) return PackIsa::Off;
     if (env && std::strcmp(env, "avx2") == 0) return PackIsa::Avx2;
-    // unset, "avx512" or anything else: the widest the CPU has (pack_kernels narrows further)
+    if (env && *env && std::strcmp(env, "avx512") != 0)
+      throw InputError(std::string("environment variable LOOPSIM_SIMD: expected off, avx2 or avx512, got '") + env +
+                       "'");
+    // unset or avx512: the widest the CPU has (pack_kernels narrows further)
     if (cpu_has(PackIsa::Avx512)) return PackIsa::Avx512;
     if (cpu_has(PackIsa::Avx2)) return PackIsa::Avx2;
     return PackIsa::Off;

@@ -1,7 +1,8 @@
 // The chain-pack kernels (chain_pack.hpp) for W lanes, included once by each
-// per-ISA translation unit, which defines LOOPSIM_PACK_ENTRY and compiles it
-// with its own instruction set. Everything here is in an unnamed namespace:
-// no function compiled for one instruction set can stand in for another's.
+// per-ISA translation unit (chain_pack_avx2.cpp, chain_pack_avx512.cpp),
+// which compiles them with its own instruction set. Everything here is in an
+// unnamed namespace: no function compiled for one instruction set can stand
+// in for another's (tests/check_isa_objects.cmake checks the objects).
 //
 // The stages call the generic one-chain code (chain_kinematics.hpp,
 // chain_inverse.hpp, chain_dynamics.hpp) with S = Lanes<W> and a chain whose

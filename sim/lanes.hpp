@@ -1,8 +1,9 @@
 // A scalar of W doubles, one per chain, each operation done on all of them at
 // once (the GCC/Clang vector extension): the chains of a mechanism run through
-// the same generic code side by side (chain_pack_kernels.hpp). Every lane gets
-// the bits the double code gives: the same IEEE operations in the same order,
-// and the translation units that use it are built without FMA contraction.
+// the same generic code side by side (chain_pack_kernels.hpp). Every lane does
+// the double code's IEEE operations (the units that use it are built without
+// FMA contraction); only where Eigen sums a product for a custom scalar in
+// another association than for double do the results differ, by rounding.
 //
 // Only for the per-ISA translation units (chain_pack_*.cpp): this header puts
 // Lanes in an unnamed namespace, so each of them has its own type and every
