@@ -1,6 +1,9 @@
 // Shared test fixtures: the canonical scenes and random closed states.
 #pragma once
 
+#include <sys/wait.h>
+
+#include <cstdio>
 #include <random>
 #include <string>
 
@@ -15,6 +18,22 @@ inline Scene scene(const std::string& name) { return load_scene(scene_path(name)
 // inertias, and fast-turning coasting scenes.
 inline std::string data_path(const std::string& name) {
   return std::string(LOOPSIM_ASSETS) + "/../tests/data/" + name + ".json";
+}
+
+// A shell command's exit code and its stdout and stderr together.
+struct ShellResult {
+  int code = -1;
+  std::string out;
+};
+inline ShellResult shell(const std::string& cmd) {
+  ShellResult r;
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
 }
 
 inline const char* shoulder = "shoulder-track";

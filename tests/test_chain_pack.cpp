@@ -3,8 +3,6 @@
 // every instruction set this CPU has; which mechanisms get a pack.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -139,25 +137,60 @@ TEST(ChainPack, RowKernelsGiveTheSameBitsAsTheDoubleCode) {
   }
 }
 
+// Which mechanisms get a pack: chains alike by their data, whatever their names.
+TEST(ChainPack, OnlyChainsAlikeArePacked) {
+  const PackIsa isa = isas_here().empty() ? PackIsa::Off : isas_here().back();
+  if (isa == PackIsa::Off) {
+    std::printf("no AVX2 on this CPU: nothing is packed\n");
+    EXPECT_EQ(pack_kernels<6>(PackIsa::Avx2), nullptr);
+    return;
+  }
+  Simulator<6> stewart(test::scene(test::stewart));
+  const MechanismDesc& base = stewart.scene().mechanism;
+  EXPECT_NE(build_model<6>(base, isa).pack, nullptr);
+  EXPECT_EQ(build_model<6>(base, PackIsa::Off).pack, nullptr);
+  MechanismDesc renamed = base;  // names do not matter
+  for (ChainDesc& c : renamed.chains) c.name += "_x";
+  EXPECT_NE(build_model<6>(renamed, isa).pack, nullptr);
+  MechanismDesc axis = base;  // one leg's first joint about another axis
+  axis.chains[3].joints[0].axis = Eigen::Vector3d::UnitY();
+  EXPECT_EQ(build_model<6>(axis, isa).pack, nullptr);
+  MechanismDesc kind = base;  // one leg's slider a revolute
+  kind.chains[1].joints[2].type = JointType::Revolute;
+  EXPECT_EQ(build_model<6>(kind, isa).pack, nullptr);
+  MechanismDesc body = base;  // one leg's upper body on another link
+  body.chains[4].bodies[1].link = 1;
+  EXPECT_EQ(build_model<6>(body, isa).pack, nullptr);
+  MechanismDesc wrist = base;  // no spherical joint in any leg: SmallLU's pivoting, one chain at a time
+  for (ChainDesc& c : wrist.chains) c.joints[4].origin.p = Eigen::Vector3d(0.0, 0.0, 0.01);
+  EXPECT_EQ(build_model<6>(wrist, isa).pack, nullptr);
+  MechanismDesc frames = base;  // another base frame per leg only: packed (the general product)
+  frames.chains[2].joints[1].origin.R = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Model<6> mixed = build_model<6>(frames, isa), one = build_model<6>(frames, PackIsa::Off);
+  ASSERT_NE(mixed.pack, nullptr);
+  // the same arithmetic at a state off the home pose's symmetry (not closed
+  // for that mechanism, which does not matter here)
+  Data<6> da(one), db(mixed);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-0.05, 0.05);
+  PhiVector<6> phi = stewart.phi();
+  for (int i = 0; i < 36; ++i) phi[i] += u(rng);
+  const JointVector<6> qd = test::random_vector<6>(rng, 0.5), tau = test::random_vector<6>(rng, 5.0);
+  ConstraintSettings cs;
+  forward_dynamics(one, da, cs, stewart.scene().gravity, phi, qd, tau);
+  forward_dynamics(mixed, db, cs, stewart.scene().gravity, phi, qd, tau);
+  ASSERT_TRUE(db.packed);
+  EXPECT_LT(relative_gap(db.G_ap, da.G_ap), kAgreement);
+  EXPECT_LT(relative_gap(db.I_aa, da.I_aa), kAgreement);
+  EXPECT_LT(relative_gap(db.C_a, da.C_a), kAgreement);
+}
+
 TEST(ChainPack, StewartMatchesOneChainAtATime) { compare_on<6>("stewart-track"); }
 TEST(ChainPack, HexapodMatchesOneChainAtATime) { compare_on<6>("hexapod-track"); }
 TEST(ChainPack, ShoulderMatchesOneChainAtATime) { compare_on<3>("shoulder-track"); }
 TEST(ChainPack, PlanarRprMatchesOneChainAtATime) { compare_on<3>("rpr-track"); }
 
-struct Shell {
-  int code = -1;
-  std::string out;
-};
-Shell shell(const std::string& cmd) {
-  Shell r;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using test::shell;
 
 std::vector<std::vector<double>> read_platform(const std::string& csv) {
   std::ifstream in(csv);
@@ -185,10 +218,10 @@ std::vector<std::vector<double>> read_platform(const std::string& csv) {
 TEST(ChainPack, SimulateWithAndWithoutThePackAgree) {
   const std::string scene = test::scene_path(test::stewart), dir = ::testing::TempDir();
   const std::string bin = LOOPSIM_BIN;
-  const Shell off = shell("LOOPSIM_SIMD=off " + bin + " simulate " + scene + " --duration 1 --out " + dir + "off.csv");
+  const test::ShellResult off = shell("LOOPSIM_SIMD=off " + bin + " simulate " + scene + " --duration 1 --out " + dir + "off.csv");
   ASSERT_EQ(off.code, 0) << off.out;
   EXPECT_NE(off.out.find("simd=off"), std::string::npos) << off.out;
-  const Shell on = shell(bin + " simulate " + scene + " --duration 1 --out " + dir + "on.csv");
+  const test::ShellResult on = shell(bin + " simulate " + scene + " --duration 1 --out " + dir + "on.csv");
   ASSERT_EQ(on.code, 0) << on.out;
   const PackKernels<6>* k = pack_kernels<6>(default_pack_isa());
   EXPECT_NE(on.out.find(std::string("simd=") + (k ? pack_isa_name(k->isa) : "off")), std::string::npos) << on.out;
@@ -200,7 +233,7 @@ TEST(ChainPack, SimulateWithAndWithoutThePackAgree) {
     for (size_t c = 0; c < 3; ++c) worst = std::max(worst, std::abs(a[i][c] - b[i][c]));
   EXPECT_LT(worst, 1e-12);
   std::printf("stewart-track 1 s: platform position with and without the pack within %.2e m\n", worst);
-  const Shell bad = shell("LOOPSIM_SIMD=sse9 " + bin + " simulate " + scene + " --duration 0.01 --out " + dir + "bad.csv");
+  const test::ShellResult bad = shell("LOOPSIM_SIMD=sse9 " + bin + " simulate " + scene + " --duration 0.01 --out " + dir + "bad.csv");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.out.find("LOOPSIM_SIMD"), std::string::npos) << bad.out;
   EXPECT_NE(bad.out.find("sse9"), std::string::npos) << bad.out;

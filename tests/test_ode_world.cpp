@@ -475,21 +475,8 @@ TEST(OdeSettings, BadSectionIsAnInputErrorNamingTheField) {
   }
 }
 
-struct CliRun {
-  int code = -1;
-  std::string out;
-};
-
-CliRun run(const std::string& args) {
-  CliRun r;
-  FILE* p = popen((std::string(LOOPSIM_BIN) + " " + args + " 2>&1").c_str(), "r");
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using CliRun = test::ShellResult;
+CliRun run(const std::string& args) { return test::shell(std::string(LOOPSIM_BIN) + " " + args); }
 
 std::vector<std::string> lines(const fs::path& p) {
   std::ifstream in(p);
