@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <random>
+#include <stdexcept>
 #include <string>
 
 #include "sim/simulator.hpp"
@@ -68,6 +69,22 @@ PhiVector<N> random_closed_state(Simulator<N>& sim, std::mt19937& rng, double sp
     if (chains_ok) return phi;
   }
   throw std::runtime_error("no random closed state found");
+}
+
+// The shoulder with chain 0's elbow straightened by continuation (the three
+// elbows held as independent joints), the actuated joints independent again.
+inline PhiVector<3> chain0_straight(Simulator<3>& sim) {
+  const Model<3>& m = sim.model();
+  Data<3>& d = sim.data();
+  PhiVector<3> phi = sim.phi();
+  d.indep = {1, 1, 1};
+  const double elbow0 = phi[1];
+  for (int s = 1; s <= 100; ++s) {
+    phi[1] = elbow0 * (1.0 - s / 100.0);
+    if (!project_to_closure(m, d, phi).converged) throw std::runtime_error("chain0_straight: no closure");
+  }
+  d.indep = {0, 0, 0};
+  return phi;
 }
 
 template <int N>

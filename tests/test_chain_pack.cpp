@@ -185,6 +185,32 @@ TEST(ChainPack, OnlyChainsAlikeArePacked) {
   EXPECT_LT(relative_gap(db.C_a, da.C_a), kAgreement);
 }
 
+// At a chain's full extension (ICTM's algorithmic singularity) the packed
+// evaluation gives way: one chain at a time, which falls back to HOCM and
+// counts it, exactly as without the pack.
+TEST(ChainPack, GivesWayAtAChainExtension) {
+  Simulator<3> sim(test::scene("shoulder-coast"));
+  if (!sim.model().pack) {
+    std::printf("no chain pack on this CPU\n");
+    EXPECT_TRUE(isas_here().empty());
+    return;
+  }
+  const PhiVector<3> phi = test::chain0_straight(sim);
+  const Model<3> one = build_model<3>(sim.scene().mechanism, PackIsa::Off);
+  Data<3> da(one), db(sim.model());
+  const JointVector<3> qd(0.3, -0.2, 0.1), tau(1.0, -2.0, 0.5);
+  ConstraintSettings cs;
+  forward_dynamics(one, da, cs, sim.scene().gravity, phi, qd, tau);
+  forward_dynamics(sim.model(), db, cs, sim.scene().gravity, phi, qd, tau);
+  EXPECT_TRUE(da.fell_back);
+  EXPECT_TRUE(db.fell_back);
+  EXPECT_FALSE(db.packed);
+  EXPECT_EQ(db.fallbacks, 1);
+  EXPECT_EQ(db.evaluations, 1);
+  EXPECT_TRUE((da.qdd_a.array() == db.qdd_a.array()).all());
+  EXPECT_EQ(da.rcond_chain_min, db.rcond_chain_min);
+}
+
 TEST(ChainPack, StewartMatchesOneChainAtATime) { compare_on<6>("stewart-track"); }
 TEST(ChainPack, HexapodMatchesOneChainAtATime) { compare_on<6>("hexapod-track"); }
 TEST(ChainPack, ShoulderMatchesOneChainAtATime) { compare_on<3>("shoulder-track"); }

@@ -91,27 +91,11 @@ TEST(LoopConstraints, ThreeMethodsAgreeWithOtherIndependentJointsOnStewartPlatfo
 // A chain at full extension: its own Jacobian is singular (the paper's
 // algorithmic singularity) while the mechanism is not. ICTM must fall back,
 // count it, and return HOCM's answer.
-// The shoulder with chain 0's elbow straightened by continuation (the three
-// elbows held as independent joints), the actuated joints independent again.
-PhiVector<3> chain0_straight(Simulator<3>& sim) {
-  const Model<3>& m = sim.model();
-  Data<3>& d = sim.data();
-  PhiVector<3> phi = sim.phi();
-  d.indep = {1, 1, 1};
-  const double elbow0 = phi[1];
-  for (int s = 1; s <= 100; ++s) {
-    phi[1] = elbow0 * (1.0 - s / 100.0);
-    EXPECT_TRUE(project_to_closure(m, d, phi).converged) << "step " << s;
-  }
-  d.indep = {0, 0, 0};
-  return phi;
-}
-
 TEST(LoopConstraints, IctmFallsBackAtAChainExtension) {
   Simulator<3> sim(test::scene("shoulder-coast"));
   const Model<3>& m = sim.model();
   Data<3>& d = sim.data();
-  const PhiVector<3> phi = chain0_straight(sim);
+  const PhiVector<3> phi = test::chain0_straight(sim);
   ASSERT_FALSE(::testing::Test::HasFailure());
   ASSERT_EQ(phi[1], 0.0);
   const JointVector<3> qd(0.3, -0.2, 0.1);
@@ -160,7 +144,7 @@ TEST(LoopClosure, ChainByChainNewtonStepRefusesAtAChainExtension) {
   Simulator<3> sim(test::scene("shoulder-coast"));
   const Model<3>& m = sim.model();
   Data<3>& d = sim.data();
-  const PhiVector<3> phi = chain0_straight(sim);
+  const PhiVector<3> phi = test::chain0_straight(sim);
   ASSERT_FALSE(::testing::Test::HasFailure());
   open_chain_positions(m, d, phi);
   Eigen::Matrix<double, Dims<3>::NP, 1> f = Eigen::Matrix<double, Dims<3>::NP, 1>::Constant(1e-4), dp;
