@@ -85,9 +85,11 @@ struct Data {
 
   // The last evaluation (or closure projection) ran on the chain pack
   // (chain_pack.hpp, Model::pack): then frames (but for every chain's R_P and
-  // o_P), motion, J and Jinv above were not written, body_com was (by an
-  // evaluation); open_chain_positions clears it.
+  // o_P), motion, J and Jinv above were not written; open_chain_positions
+  // clears it. body_com is written by a packed evaluation's dynamics
+  // (body_com_fresh; a projection after it makes it stale).
   bool packed = false;
+  bool body_com_fresh = false;
   std::array<std::array<Eigen::Matrix<double, 3, 1>, N>, N> body_com;  // chain r's bodies, world
   alignas(64) PackStateStorage<N> pack_state;  // the kernels' lanes
 

@@ -25,6 +25,7 @@ template <int N> using JointVector = Eigen::Matrix<double, N, 1>;
 template <int N>
 void open_chain_positions(const Model<N>& model, Data<N>& d, const PhiVector<N>& phi) {
   d.packed = false;
+  d.body_com_fresh = false;
   sin_cos_all<Dims<N>::NPHI>(phi.data(), d.sin_phi.data(), d.cos_phi.data());  // prismatic ones unused
   for (int r = 0; r < N; ++r) {
     const JointTrig trig{d.sin_phi.data() + r * N, d.cos_phi.data() + r * N};
@@ -107,6 +108,7 @@ bool packed_terms(const Model<N>& model, Data<N>& d, const ConstraintSettings& s
   const double rc = model.pack->first_order(model, d, phi.data());  // stages 1-2 per chain
   if (!(rc >= s.ictm_rcond_min)) return false;
   d.packed = true;
+  d.body_com_fresh = false;
   d.fell_back = false;
   d.rcond_chain_min = rc;
   if (model.pack->first_order_mechanism) model.pack->first_order_mechanism(d);
@@ -116,6 +118,7 @@ bool packed_terms(const Model<N>& model, Data<N>& d, const ConstraintSettings& s
   model.pack->second_order(model, d);  // stages 4-5 per chain
   ictm_second_order_mechanism(d);
   model.pack->dynamics(model, d, gravity.data());  // stage 6 per chain
+  d.body_com_fresh = true;
   const Eigen::Matrix<double, N, 1> ud = d.G_au * qd_a;
   platform_dynamics(model.platform, d.frames[0], ud, gravity, d.M_u, d.C_u);
   if (model.pack->closed_chain) {

@@ -108,6 +108,7 @@ ClosureResult project_to_closure(const Model<N>& model, Data<N>& d, PhiVector<N>
     if (packed) {
       rc = model.pack->first_order(model, d, phi.data());
       d.packed = true;
+      d.body_com_fresh = false;
     } else {
       open_chain_positions(model, d, phi);
     }

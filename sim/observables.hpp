@@ -3,6 +3,8 @@
 // the total energy. Needs kinematics() at the state.
 #pragma once
 
+#include <stdexcept>
+
 #include "sim/data.hpp"
 #include "sim/snapshot.hpp"
 
@@ -17,6 +19,8 @@ inline double body_energy(double m, const Eigen::Matrix3d& Ic_world, const Eigen
 // open_chain_positions, or an evaluation on the chain pack: Data::packed).
 template <int N>
 double potential_energy(const Model<N>& model, const Data<N>& d, const Eigen::Vector3d& gravity) {
+  if (d.packed && !d.body_com_fresh)
+    throw std::logic_error("potential_energy: no body positions since the last loop-closure projection");
   const ChainFrames<double, N>& f0 = d.frames[0];
   double v = -model.platform.mass * gravity.dot(f0.o_P + f0.R_P * model.platform.com);
   for (int r = 0; r < N; ++r)
