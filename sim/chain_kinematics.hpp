@@ -9,6 +9,7 @@
 #pragma once
 
 #include <array>
+#include <type_traits>
 
 #include "sim/model.hpp"
 #include "sim/sincos.hpp"
@@ -64,11 +65,11 @@ LOOPSIM_INLINE void joint_step(const Joint& jm, const QVec& q, int j, JointTrigT
   const Vec3<S> w = jm.axis_index >= 0 ? Vec3<S>(R.col(jm.axis_index) * S(jm.axis_sign))
                                        : Vec3<S>(R * jm.axis.template cast<S>());
   if (jm.type == JointType::Revolute) {
-    S sq, cq;
+    S sq = S(0.0), cq = S(1.0);
     if (trig.s) {
       sq = S(trig.s[j]);
       cq = S(trig.c[j]);
-    } else {
+    } else if constexpr (std::is_same_v<T, double>) {  // a chain pack always gives its sines
       joint_sin_cos(S(q[j]), sq, cq);
     }
     // about +-e_k: sin(+-q) = +-sin q exactly

@@ -41,7 +41,6 @@ template <int N> using PackStateStorage = std::array<unsigned char, PackBytes<N>
 template <int N>
 struct PackKernels {
   PackIsa isa;
-  int lanes;  // chains per vector register
   // sizeof(Model<N>), sizeof(Data<N, double>) as the kernels' unit sees them:
   // pack_kernels refuses kernels built with another layout.
   std::size_t model_bytes, data_bytes;

@@ -13,6 +13,7 @@
 // result is the same bits (products with 0 and +-1, sums with 0, are exact).
 #pragma once
 
+#include <cmath>
 #include <new>
 
 #include "sim/chain_dynamics.hpp"
@@ -109,6 +110,14 @@ template <int W, int R, int C, class Get>
 void gather(const std::array<int, W>& chain, Eigen::Matrix<Lanes<W>, R, C>& out, Get get) {
   for (int i = 0; i < R; ++i)
     for (int k = 0; k < C; ++k) out(i, k) = gather<W>(chain, [&](int r) { return get(r)(i, k); });
+}
+
+// Row i of an N-column matrix in one register (spare lanes 0).
+template <int W, class Mat>
+LOOPSIM_INLINE Lanes<W> row_of(const Mat& A, int i) {
+  Lanes<W> x;
+  for (int j = 0; j < W; ++j) x.set(j, j < Mat::ColsAtCompileTime ? A(i, j) : 0.0);
+  return x;
 }
 
 template <int N, int W>
@@ -283,12 +292,6 @@ double invert_by_rows(const Eigen::Matrix<double, N, N>& A, Eigen::Matrix<double
   alignas(64) double a[N][W] = {};  // row-major; the rows go through registers
   for (int i = 0; i < N; ++i)
     for (int j = 0; j < N; ++j) a[i][j] = A(i, j);
-  double norm1 = 0.0;
-  for (int j = 0; j < N; ++j) {
-    double c = 0.0;
-    for (int i = 0; i < N; ++i) c += std::abs(A(i, j));
-    if (c > norm1) norm1 = c;
-  }
   std::array<int, N> piv;
   for (int k = 0; k < N; ++k) {
     int p = k;
@@ -314,14 +317,7 @@ double invert_by_rows(const Eigen::Matrix<double, N, N>& A, Eigen::Matrix<double
     for (int j = 0; j < N; ++j) inv(i, j) = a[i][j];
   for (int k = N - 1; k >= 0; --k)
     if (piv[k] != k) inv.col(k).swap(inv.col(piv[k]));
-  double ni = 0.0;
-  for (int j = 0; j < N; ++j) {
-    double c = 0.0;
-    for (int i = 0; i < N; ++i) c += std::abs(inv(i, j));
-    if (c > ni) ni = c;
-  }
-  const double r = 1.0 / (norm1 * ni);
-  return r == r ? r : 0.0;
+  return detail::reciprocal_condition(detail::norm1<double, N>(A), detail::norm1<double, N>(inv), true);
 }
 
 // [G_a^u] = [G_u^a]^-1 (eq 41) by invert_by_rows and [G_a^p] = [G_u^p][G_a^u]
@@ -332,8 +328,7 @@ void first_order_mechanism(Data<N, double>& d) {
   using L = Lanes<W>;
   d.rcond_mech = invert_by_rows<N, W>(d.G_ua, d.G_au);
   std::array<L, N> g;  // rows of [G_a^u]
-  for (int k = 0; k < N; ++k)
-    for (int j = 0; j < W; ++j) g[k].set(j, j < N ? d.G_au(k, j) : 0.0);
+  for (int k = 0; k < N; ++k) g[k] = row_of<W>(d.G_au, k);
   for (int i = 0; i < Dims<N>::NP; ++i) {
     L row = L(d.G_up(i, 0)) * g[0];
     for (int k = 1; k < N; ++k) row += L(d.G_up(i, k)) * g[k];
@@ -347,22 +342,16 @@ void first_order_mechanism(Data<N, double>& d) {
 template <int N, int W>
 void closed_chain_rows(const Model<N>& model, Data<N, double>& d) {
   using L = Lanes<W>;
-  auto row = [](const auto& A, int i) {
-    L x;
-    for (int j = 0; j < W; ++j) x.set(j, j < N ? A(i, j) : 0.0);
-    return x;
-  };
   std::array<L, N> I;
-  for (int a = 0; a < N; ++a) I[a] = row(d.I_aa, a);
-  L Ca;
-  for (int j = 0; j < W; ++j) Ca.set(j, j < N ? d.C_a[j] : 0.0);
+  for (int a = 0; a < N; ++a) I[a] = row_of<W>(d.I_aa, a);
+  L Ca = row_of<W>(d.C_a.transpose(), 0);
   for (int r = 0; r < N; ++r) {
     const int nm = model.chains[r].n_massive, k = d.indep[r];
     std::array<L, N> G, MG;
     std::array<double, N> g, f;
     for (int j = 0; j < nm; ++j) {
       if (j == k) continue;  // the unit row e_r: moves below
-      G[j] = row(d.G_ap, d.passive_index(r, j));
+      G[j] = row_of<W>(d.G_ap, d.passive_index(r, j));
       g[j] = d.Gd_p[d.passive_index(r, j)];
     }
     const Eigen::Matrix<double, N, N>& M = d.M[r];
@@ -374,12 +363,12 @@ void closed_chain_rows(const Model<N>& model, Data<N, double>& d) {
         MG[i] += L(M(i, j)) * G[j];
         f[i] += M(i, j) * g[j];
       }
-      if (k < nm) MG[i].set(r, MG[i][r] + M(i, k));
+      if (k < nm) MG[i] = MG[i].with(r, MG[i][r] + M(i, k));
     }
     for (int i = 0; i < nm; ++i) {
       if (i == k) {
         I[r] += MG[i];
-        Ca.set(r, Ca[r] + f[i]);
+        Ca = Ca.with(r, Ca[r] + f[i]);
       } else {
         for (int a = 0; a < N; ++a) I[a] += L(G[i][a]) * MG[i];
         Ca += L(f[i]) * G[i];
@@ -395,7 +384,7 @@ void closed_chain_rows(const Model<N>& model, Data<N, double>& d) {
 template <int N, int W>
 const PackKernels<N>* kernels(PackIsa isa) {
   static const PackKernels<N> k = [isa] {
-    PackKernels<N> t{isa, W, sizeof(Model<N>), sizeof(Data<N, double>), &prepare<N, W>, &first_order<N, W>,
+    PackKernels<N> t{isa, sizeof(Model<N>), sizeof(Data<N, double>), &prepare<N, W>, &first_order<N, W>,
                      &second_order<N, W>, &dynamics<N, W>, nullptr, nullptr, nullptr};
     // the mechanism-level kernels hold a row in one register; the 3 x 3
     // [G_u^a] is inverted by cofactors (small_inverse), cheaply enough

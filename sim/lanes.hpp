@@ -10,8 +10,6 @@
 // template instantiated with it stays local to that unit's instruction set.
 #pragma once
 
-#include <cmath>
-
 #include <Eigen/Core>
 
 #include "sim/spatial.hpp"
@@ -62,16 +60,6 @@ struct Lanes {
   LOOPSIM_INLINE Lanes& operator*=(Lanes b) { v *= b.v; return *this; }
   LOOPSIM_INLINE Lanes& operator/=(Lanes b) { v /= b.v; return *this; }
 };
-
-// sin and cos lane by lane (chain_kinematics.hpp's joint_sin_cos, for a
-// chain whose angles' sin and cos were not given: not the kernels' case).
-template <int W>
-LOOPSIM_INLINE void joint_sin_cos(const Lanes<W>& q, Lanes<W>& s, Lanes<W>& c) {
-  for (int i = 0; i < W; ++i) {
-    s.v[i] = std::sin(q.v[i]);
-    c.v[i] = std::cos(q.v[i]);
-  }
-}
 
 // The conditioning arithmetic of chain_inverse.hpp, lane by lane (found by
 // argument-dependent lookup): the same comparisons the double versions make.

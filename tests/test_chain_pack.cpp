@@ -39,10 +39,14 @@ void compare_on(const char* scene_name, bool from_tests_data = false) {
   const Model<N> one = build_model<N>(desc, PackIsa::Off);
   ASSERT_EQ(one.pack, nullptr);
   const Eigen::Vector3d g = sim.scene().gravity;
+  const PackKernels<N>* done = nullptr;
   for (PackIsa isa : isas_here()) {
-    SCOPED_TRACE(std::string(scene_name) + " " + pack_isa_name(isa));
     const Model<N> packed = build_model<N>(desc, isa);
     ASSERT_NE(packed.pack, nullptr);
+    if (packed.pack == done) continue;  // the planar mechanisms take AVX2's kernels for both
+    done = packed.pack;
+    isa = packed.pack->isa;
+    SCOPED_TRACE(std::string(scene_name) + " " + pack_isa_name(isa));
     Data<N> da(one), db(packed);
     std::mt19937 rng(11);
     ConstraintSettings cs;
@@ -110,7 +114,9 @@ TEST(ChainPack, RowKernelsGiveTheSameBitsAsTheDoubleCode) {
     if (trial % 10 == 0) A.row(trial % 6).setZero();  // singular: both 0
     const double ra = SmallLU<double, 6>::invert(A, inv_a), rb = k->invert(A, inv_b);
     ASSERT_EQ(ra, rb);
-    if (ra > 0.0) ASSERT_TRUE((inv_a.array() == inv_b.array()).all()) << trial;
+    if (ra > 0.0) {
+      ASSERT_TRUE((inv_a.array() == inv_b.array()).all()) << trial;
+    }
     for (int i = 0; i < 30 * 6; ++i) da.G_up(i) = db.G_up(i) = u(rng);
     da.G_ua = db.G_ua = A;
     ictm_first_order_mechanism(da);
