@@ -4,6 +4,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -99,6 +101,27 @@ class FieldTracker {
   }
 };
 
+// The NaN or Infinity literal (any case, one sign, "inf" too) around byte
+// `byte` (1-based, where the parser stopped) of `text`; "" if it is none.
+std::string word_at(const std::string& text, std::size_t byte) {
+  auto part = [](char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '+' || c == '-'; };
+  std::size_t a = std::min(byte > 0 ? byte - 1 : 0, text.size()), b = a;
+  while (a > 0 && part(text[a - 1])) --a;
+  while (b < text.size() && part(text[b])) ++b;
+  const std::string word = text.substr(a, b - a);
+  std::string bare;
+  for (std::size_t i = !word.empty() && (word[0] == '+' || word[0] == '-'); i < word.size(); ++i)
+    bare += static_cast<char>(std::tolower(static_cast<unsigned char>(word[i])));
+  return bare == "nan" || bare == "inf" || bare == "infinity" ? word : "";
+}
+
+// "line L, column C" of a parser message ("" if it has none).
+std::string line_column(const std::string& msg) {
+  const auto at = msg.find("at line ");
+  if (at == std::string::npos) return "";
+  return msg.substr(at + 3, msg.find(':', at) - at - 3);
+}
+
 }  // namespace
 
 std::string input_file_problem(const std::string& path, std::size_t max_bytes) {
@@ -150,6 +173,14 @@ nlohmann::json JsonObject::parse_text(const std::string& text, const std::string
   } catch (const nlohmann::json::parse_error& e) {
     std::string msg = e.what();
     const auto pos = msg.find("parse error");
+    if (msg.find("while parsing value") != std::string::npos) {
+      where.failed_element();
+      const std::string word = word_at(text, e.byte);
+      if (!word.empty()) throw InputError(file + ": field '" + where.path() + "': not a finite number: '" + word +
+                                          "' (NaN and Infinity are not JSON; " + line_column(msg) + ")");
+      throw InputError(file + ": field '" + where.path() + "': malformed JSON: " +
+                       (pos == std::string::npos ? msg : msg.substr(pos)));
+    }
     throw InputError(file + ": malformed JSON: " + (pos == std::string::npos ? msg : msg.substr(pos)));
   } catch (const nlohmann::json::exception& e) {
     // 406: a number beyond the range of a double (1e400, a 400-digit integer)

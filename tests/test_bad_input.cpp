@@ -90,6 +90,29 @@ TEST_F(BadInput, NumbersBeyondADouble) {
   expect_refused({"inspect", sf}, mf, "beyond the range of a double");
 }
 
+// NaN and Infinity are not JSON: the message names the field as every other
+// error does, with the line and column.
+TEST_F(BadInput, NanAndInfinityLiteralsNameTheField) {
+  auto with_literal = [](std::string text, const std::string& key, const std::string& literal) {
+    const size_t at = text.find("\"" + key + "\":") + key.size() + 3;
+    const size_t end = text.find_first_of(",}]", at);
+    return text.replace(at, end - at, literal);
+  };
+  const std::string coast = asset("scenes/shoulder-coast.json").dump();
+  for (const std::string literal : {"NaN", "Infinity", "-Infinity", "nan", "inf"}) {
+    const std::string f = write("scenes/literal.json", with_literal(coast, "dt", literal));
+    expect_refused({"simulate", f}, f + ": field 'solver.dt': not a finite number: '" + literal + "'", "line 1, column");
+  }
+  std::string g = coast;
+  g.replace(g.find("\"gravity\":") + 10, 0, "[0, 0, NaN], \"x\": ");
+  const std::string gf = write("scenes/gravity.json", g);
+  expect_refused({"simulate", gf}, gf + ": field 'gravity[2]'", "not a finite number");
+  const std::string mt = with_literal(asset("mechanisms/planar_shoulder.json").dump(), "mass", "Infinity");
+  const std::string mf = write("mechanisms/planar_shoulder.json", mt);
+  const std::string sf = scene("scenes/s.json", asset("scenes/shoulder-coast.json"));
+  expect_refused({"simulate", sf}, mf + ": field 'chains[0].bodies[0].mass': not a finite number: 'Infinity'", "line 1, column");
+}
+
 TEST_F(BadInput, FilesThatAreNotRegularFiles) {
   const fs::path fifo = dir / "mechanisms" / "fifo.json";
   ASSERT_EQ(mkfifo(fifo.c_str(), 0644), 0);
