@@ -7,6 +7,7 @@
 // the window, and no display is exit 2.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -131,6 +132,127 @@ TEST(View, BadScriptAndSceneAreExitTwoNamingTheField) {
   r = run_loopsim({"view", scene.string(), "--speed", "40"}, d.path());
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("--speed"), std::string::npos) << r.err;
+  if (!HasFailure()) d.remove();
+}
+
+// A script refused before the window opens, run without a display (a window
+// would be "no display"), under a 1 GiB address-space limit and a 10 s alarm:
+// exit 2, one line naming the script, the action's index and the field.
+void expect_script_refused(const fs::path& dir, const fs::path& scene, const std::string& text, const std::string& field) {
+  const fs::path script = dir / "refused.json";
+  std::ofstream(script) << text;
+  const RunResult r = run_loopsim({"view", scene.string(), "--script", script.string(), "--out", dir.string()}, dir,
+                                  nullptr, [] {
+                                    unsetenv("DISPLAY");
+                                    unsetenv("WAYLAND_DISPLAY");
+                                    alarm(10);
+                                    const rlimit as{1ul << 30, 1ul << 30};
+                                    setrlimit(RLIMIT_AS, &as);
+                                  });
+  EXPECT_EQ(r.code, 2) << text << "\n" << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(script.string() + ": field '" + field + "'"), std::string::npos) << text << "\n" << r.err;
+}
+
+json frames_script(double fps, const json& actions) { return {{"clock", "frames"}, {"fps", fps}, {"actions", actions}}; }
+
+const json kQuit = {{"at", 0.1}, {"quit", true}};
+
+TEST(View, ScriptFpsOutsideOneToAThousandIsRefused) {
+  ScratchDir d("view_fps");
+  const fs::path scene = scene_copy(d.path(), "stewart-track");
+  for (const double fps : {1e-300, 0.001, 0.5, 1001.0})
+    expect_script_refused(d.path(), scene, frames_script(fps, json::array({kQuit})).dump(), "fps");
+  // the frame cap's wait is at most a second too
+  const RunResult r = run_loopsim({"view", scene.string(), "--fps-cap", "0.001"}, d.path(), nullptr, [] { unsetenv("DISPLAY"); });
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--fps-cap: must be 0 (no cap) or lie in 1..1000"), std::string::npos) << r.err;
+  if (!HasFailure()) d.remove();
+}
+
+// 1e6 s of drag at 1000 fps were 1e9 mouse events made before the window
+// opened (3.9 GB); 1e300 overflowed an int. Every number has its range.
+TEST(View, ScriptNumbersOutsideTheirRangesAreRefused) {
+  ScratchDir d("view_ranges");
+  const fs::path scene = scene_copy(d.path(), "stewart-track");
+  auto drag = [](double duration) {
+    return json{{"at", 0}, {"drag", {{"from", {0, 0}}, {"to", {10, 10}}, {"duration", duration}}}};
+  };
+  const std::vector<std::pair<json, std::string>> cases{
+      {drag(1e6), "actions[0].drag.duration"},
+      {drag(3e6), "actions[0].drag.duration"},
+      {drag(1e300), "actions[0].drag.duration"},
+      {{{"at", 0}, {"drag", {{"from", {1e300, 0}}, {"to", {10, 10}}}}}, "actions[0].drag.from"},
+      {{{"at", 0}, {"drag", {{"from_world", {0, 0, 1e300}}, {"by", {10, 10}}}}}, "actions[0].drag.from_world"},
+      {{{"at", 0}, {"mouse", "move"}, {"x", 1e300}, {"y", 0}}, "actions[0].x"},
+      {{{"at", 0}, {"scroll", 1e300}}, "actions[0].scroll"},
+      {{{"at", 1e300}, {"key", "space"}}, "actions[0].at"},
+  };
+  for (const auto& [action, field] : cases)
+    expect_script_refused(d.path(), scene, frames_script(1000, json::array({action, kQuit})).dump(), field);
+  // the drags' events together are bounded too: 20 drags of 60 s at 1000 fps
+  json many = json::array();
+  for (int i = 0; i < 20; ++i) many.push_back(drag(60));
+  expect_script_refused(d.path(), scene, frames_script(1000, many).dump(), "actions[16].drag");
+  if (!HasFailure()) d.remove();
+}
+
+// Every value is checked at the start, the last action's too, not when it plays.
+TEST(View, TheWholeScriptIsCheckedBeforeTheWindowOpens) {
+  ScratchDir d("view_whole");
+  const fs::path scene = scene_copy(d.path(), "stewart-track");
+  const json first = {{"at", 0}, {"key", "space"}};
+  const std::vector<std::pair<json, std::string>> cases{
+      {{{"at", 5}, {"set", "kp"}, {"value", -5}}, "actions[1].value"},
+      {{{"at", 5}, {"set", "dt"}, {"value", 0.5}}, "actions[1].value"},
+      {{{"at", 5}, {"set", "effort[7]"}, {"value", 1}}, "actions[1].value"},
+      {{{"at", 5}, {"set", "law"}, {"value", "csv"}}, "actions[1].value"},
+      {{{"at", 5}, {"set", "speed"}, {"value", 100}}, "actions[1].value"},
+      {{{"at", 5}, {"set", "ode.erp"}, {"value", 2}}, "actions[1].value"},
+      {{{"at", 5}, {"set", "camera.azimuth"}, {"value", 1e300}}, "actions[1].value"},
+      {{{"at", 5}, {"set", "camera.distance"}, {"value", 0}}, "actions[1].value"},
+      {{{"at", 5}, {"set", "follow"}, {"value", 1}}, "actions[1].value"},
+      {{{"at", 5}, {"quit", false}}, "actions[1].quit"},
+      {{{"at", 5}, {"restart", false}}, "actions[1].restart"},
+      {{{"at", 5}, {"save", std::string("a\0b.json", 8)}}, "actions[1].save"},
+      {{{"at", 5}, {"screenshot", std::string("\0", 1)}}, "actions[1].screenshot"},
+      {{{"at", 5}, {"dump", "a.json"}, {"save", "b.json"}}, "actions[1].dump"},
+  };
+  for (const auto& [action, field] : cases)
+    expect_script_refused(d.path(), scene, frames_script(60, json::array({first, action})).dump(), field);
+  // a NaN or Infinity literal names its field as every other error does
+  expect_script_refused(d.path(), scene, R"({"clock": "frames", "fps": NaN, "actions": []})", "fps");
+  expect_script_refused(d.path(), scene, R"({"actions": [{"at": 0, "scroll": -Infinity}]})", "actions[0].scroll");
+  if (!HasFailure()) d.remove();
+}
+
+// The frames clock at 1 fps, 16x speed and dt = 1 us asks for 16 million
+// steps in one frame: SIGTERM still ends the run within a second (exit 130).
+TEST(View, SigtermEndsALongFrameWithExit130) {
+  ScratchDir d("view_sigterm");
+  const fs::path scene = scene_copy(d.path(), "stewart-track");
+  write_json(d.path() / "long.json", frames_script(1, json::array({{{"at", 0}, {"dump", "up.json"}}, {{"at", 1000}, {"quit", true}}})));
+  const pid_t pid = spawn_loopsim({"view", scene.string(), "--script", (d.path() / "long.json").string(), "--out",
+                                   d.path().string(), "--speed", "16", "--dt", "0.000001", "--on-defect", "ignore"},
+                                  d.path());
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!fs::exists(d.path() / "up.json") && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // inside the second frame's steps
+  kill(pid, SIGTERM);
+  const auto sent = std::chrono::steady_clock::now();
+  int status = 0;
+  while (waitpid(pid, &status, WNOHANG) == 0 && std::chrono::steady_clock::now() - sent < std::chrono::seconds(20))
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+  if (seconds >= 20) {
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+  }
+  const RunResult r = {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), "", slurp(d.path() / "stderr.txt")};
+  EXPECT_EQ(r.code, 130) << r.err;
+  EXPECT_LT(seconds, 2.0) << r.err;
+  EXPECT_NE(r.err.find("interrupted"), std::string::npos) << r.err;
   if (!HasFailure()) d.remove();
 }
 

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "app/cli.hpp"
+#include "app/view/view_options.hpp"
 #include "app/view/viewer.hpp"
 #include "sim/error.hpp"
 
@@ -52,35 +53,7 @@ int main(int argc, char** argv) {
       std::fputs(cli::kOdeHelp, stdout);
       return 0;
     }
-    view::ViewOptions o;
-    std::string v;
-    if (args.value("--size", v)) cli::parse_size(v, o.width, o.height);
-    if (args.value("--camera", v)) {
-      cli::parse_camera(v, o.camera);
-      o.camera_given = true;
-    }
-    o.paused = args.flag("--paused");
-    if (args.value("--speed", v)) {
-      o.speed = cli::parse_double("--speed", v);
-      if (!(o.speed >= 1.0 / 16 && o.speed <= 16)) throw InputError("--speed: must lie in 1/16 .. 16, got '" + v + "'");
-    }
-    if (args.value("--aa", v)) {
-      if (v != "none" && v != "msaa4") throw InputError("--aa: expected none or msaa4 in the window, got '" + v + "'");
-      o.msaa4 = v == "msaa4";
-    }
-    if (args.value("--fps-cap", v)) {
-      o.fps_cap = cli::parse_double("--fps-cap", v);
-      if (!(o.fps_cap >= 0 && o.fps_cap <= 1000)) throw InputError("--fps-cap: must lie in 0..1000, got '" + v + "'");
-    }
-    args.value("--out", o.out_dir);
-    args.value("--csv", o.csv);
-    args.value("--script", o.script);
-    o.panel = !args.flag("--no-panel");
-    o.solver = cli::read_solver_flags(args);
-    o.ode = cli::read_ode_flags(args);
-    const std::vector<std::string> pos = args.positional();
-    if (pos.size() != 1) throw InputError("view: expected one SCENE file (see loopsim view --help)");
-    o.scene_file = pos[0];
+    const view::ViewOptions o = view::read_view_options(args);
     view::Viewer viewer(o);
     return viewer.run();
   } catch (const render::NoDisplay& e) {

@@ -1,4 +1,5 @@
-// loopsim view: keyboard, mouse and the ctrl-drag spring (viewer.hpp).
+// loopsim view: keyboard, mouse and the ctrl-drag spring (viewer.hpp), and
+// the script's events and the panel's fields through the same handlers.
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
@@ -130,6 +131,108 @@ void Viewer::resize(int width, int height) {
   }
 }
 
-void Viewer::scroll(double dy) { draw_->camera().distance *= std::pow(0.9, dy); }
+// each wheel step 10% nearer or farther, within the distances a scene's camera may have
+void Viewer::scroll(double dy) {
+  double& d = draw_->camera().distance;
+  d = std::clamp(d * std::pow(0.9, dy), 1e-3, 1e4);
+}
+
+// --- the script's events and the panel's fields ----------------------------
+
+int key_code(const std::string& k) {
+  if (k == "space") return GLFW_KEY_SPACE;
+  if (k == "right") return GLFW_KEY_RIGHT;
+  if (k == "backspace") return GLFW_KEY_BACKSPACE;
+  if (k == "[") return GLFW_KEY_LEFT_BRACKET;
+  if (k == "]") return GLFW_KEY_RIGHT_BRACKET;
+  if (k == "tab") return GLFW_KEY_TAB;
+  if (k.size() == 1 && k[0] >= 'a' && k[0] <= 'z') return GLFW_KEY_A + (k[0] - 'a');
+  return -1;
+}
+
+ScriptScene Viewer::script_scene() const { return {sim_->dof(), !tuned.actuator.csv_t.empty()}; }
+
+void Viewer::play_script(double now) {
+  while (const ScriptEvent* e = script_->next_due(now)) play(script_->action(*e));
+}
+
+void Viewer::play(const ScriptAction& a) {
+  const int mods = a.ctrl ? GLFW_MOD_CONTROL : 0;
+  const std::string file = a.name.empty() || a.name[0] == '/' ? a.name : opt_.out_dir + "/" + a.name;
+  if (a.what == "set") apply_field(*this, a.field);
+  else if (a.what == "key") key(key_code(a.name), mods);
+  else if (a.what == "mouse") {
+    Eigen::Vector2d p(a.x, a.y);
+    if (a.world) p += project(Eigen::Vector3d(a.w[0], a.w[1], a.w[2]));
+    cursor(p.x(), p.y());
+    if (a.name != "move") mouse_button(a.button, a.name == "press", mods);
+  } else if (a.what == "scroll") scroll(a.y);
+  else if (a.what == "restart") restart();
+  else if (a.what == "resize") resize(static_cast<int>(a.x), static_cast<int>(a.y));
+  else if (a.what == "quit") quit();
+  else if (a.what == "screenshot") screenshot(file);
+  else if (a.what == "save") save_scene(file);
+  else if (a.what == "dump") write_state(file);
+  else if (a.what == "record") toggle_record(file);
+}
+
+void set_field(Viewer& v, const std::string& name, const nlohmann::json& value, const std::string& where) {
+  apply_field(v, check_field(name, value, v.script_scene(), where + ": field '" + name + "'"));
+}
+
+// A checked value (check_field) into the tuned scene or the viewer.
+void apply_field(Viewer& v, const FieldValue& f) {
+  const std::string& base = f.base;
+  Scene& s = v.tuned;
+  ActuatorLaw& law = s.actuator;
+  const int n = v.sim().dof();
+  auto slot = [&](std::vector<double>& vec) -> double& {
+    if (static_cast<int>(vec.size()) != n) vec.assign(n, 0.0);
+    return vec[f.index];
+  };
+  bool law_field = true;
+  if (base == "law") {
+    const std::string& k = f.word;
+    law.kind = k == "pd" ? ActuatorLaw::Kind::Pd : k == "none" ? ActuatorLaw::Kind::None
+               : k == "csv" ? ActuatorLaw::Kind::Csv : ActuatorLaw::Kind::Constant;
+    if (law.kind == ActuatorLaw::Kind::Constant && static_cast<int>(law.constant.size()) != n) law.constant.assign(n, 0.0);
+  } else if (base == "kp") {
+    law.kp = f.number;
+  } else if (base == "kd") {
+    law.kd = f.number;
+  } else if (base == "frequency") {
+    law.frequency = f.number;
+  } else if (base == "offset") {
+    slot(law.offset) = f.number;
+    s.offset_is_home = false;
+  } else if (base == "amplitude") {
+    slot(law.amplitude) = f.number;
+  } else if (base == "phase") {
+    slot(law.phase) = f.number;
+  } else if (base == "effort") {
+    slot(law.constant) = f.number;
+  } else {
+    law_field = false;
+    if (base == "method") parse_method(f.word, s.solver.method);
+    else if (base == "integrator") parse_integrator(f.word, s.solver.integrator);
+    else if (base == "dt") s.solver.dt = f.number;
+    else if (base == "projection") s.solver.projection = f.flag;
+    else if (base == "independent") s.solver.adaptive_partition = f.word == "adaptive";
+    else if (base == "gravity") s.gravity[f.index] = f.number;
+    else if (base == "ode") v.ode_on = f.flag;
+    else if (base == "ode.stepper") parse_ode_stepper(f.word, s.ode.stepper);
+    else if (base == "ode.erp") s.ode.erp = f.number;
+    else if (base == "ode.cfm") s.ode.cfm = f.number;
+    else if (base == "ode.dt") s.ode.dt = f.number;
+    else if (base == "speed") v.set_speed(f.number);
+    else if (base == "plot_window") v.plot_window = f.number;
+    else if (base == "follow") v.follow = f.flag;
+    else if (base == "panel") v.show_panel = f.flag;
+    else if (base == "camera.azimuth") v.camera().azimuth_deg = f.number;
+    else if (base == "camera.elevation") v.camera().elevation_deg = f.number;
+    else if (base == "camera.distance") v.camera().distance = f.number;
+  }
+  if (law_field) v.law_changed();
+}
 
 }  // namespace loopsim::view

@@ -1,15 +1,13 @@
+// Reading and checking a viewer script (view_script.hpp); no window needed.
 #include "app/view/view_script.hpp"
-
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
 
 #include <algorithm>
 #include <cmath>
-#include <regex>
 
-#include "app/view/viewer.hpp"
 #include "sim/error.hpp"
 #include "sim/json_reader.hpp"
+#include "sim/render_settings.hpp"
+#include "sim/scene.hpp"
 
 namespace loopsim::view {
 namespace {
@@ -21,20 +19,22 @@ const char* kFields =
     "gravity[i] ode ode.stepper ode.erp ode.cfm ode.dt speed plot_window follow panel camera.azimuth "
     "camera.elevation camera.distance";
 
-int parse_button(JsonObject& o, const std::string& key) {
-  const std::string b = o.string(key, "left");
-  if (b == "left") return 0;
-  if (b == "right") return 1;
-  if (b == "middle") return 2;
-  o.fail(key, "expected left, right or middle, got '" + b + "'");
+const char* kKinds[] = {"set", "key", "mouse", "drag", "scroll", "resize", "restart",
+                        "quit", "screenshot", "save", "dump", "record"};
+
+// "name[i]" -> ("name", i) for i of 1 to 3 digits; other names give i = -1
+std::pair<std::string, int> indexed(const std::string& name) {
+  const size_t open = name.find('[');
+  if (open == std::string::npos || open == 0 || name.back() != ']') return {name, -1};
+  const std::string digits = name.substr(open + 1, name.size() - open - 2);
+  if (digits.empty() || digits.size() > 3 || digits.find_first_not_of("0123456789") != std::string::npos) return {name, -1};
+  return {name.substr(0, open), std::stoi(digits)};
 }
 
-// "name[i]" -> ("name", i); plain names give i = -1
-std::pair<std::string, int> indexed(const std::string& name) {
-  static const std::regex re(R"(([a-z_.]+)\[(\d{1,3})\])");
-  std::smatch m;
-  if (std::regex_match(name, m, re)) return {m[1].str(), std::stoi(m[2].str())};
-  return {name, -1};
+bool known_field(const std::string& name) {
+  const auto [base, i] = indexed(name);
+  const std::string key = " " + (i >= 0 ? base + "[i]" : base) + " ";
+  return (std::string(" ") + kFields + " ").find(key) != std::string::npos;
 }
 
 double number(const json& v, const std::string& where) {
@@ -54,240 +54,230 @@ std::string text(const json& v, const std::string& where) {
   return v.get<std::string>();
 }
 
-}  // namespace
-
-int key_code(const std::string& k) {
-  if (k == "space") return GLFW_KEY_SPACE;
-  if (k == "right") return GLFW_KEY_RIGHT;
-  if (k == "backspace") return GLFW_KEY_BACKSPACE;
-  if (k == "[") return GLFW_KEY_LEFT_BRACKET;
-  if (k == "]") return GLFW_KEY_RIGHT_BRACKET;
-  if (k == "tab") return GLFW_KEY_TAB;
-  if (k.size() == 1 && k[0] >= 'a' && k[0] <= 'z') return GLFW_KEY_A + (k[0] - 'a');
-  return -1;
+void check_range(double x, double lo, double hi, const std::string& where, const std::string& range) {
+  if (!(x >= lo && x <= hi)) throw InputError(where + ": must lie in " + range);
 }
 
-Script::Script(const std::string& path) {
+int parse_button(JsonObject& o, const std::string& key) {
+  const std::string b = o.string(key, "left");
+  if (b == "left") return 0;
+  if (b == "right") return 1;
+  if (b == "middle") return 2;
+  o.fail(key, "expected left, right or middle, got '" + b + "'");
+}
+
+double pixel(JsonObject& o, const std::string& key) {
+  const double x = o.number(key);
+  if (!(std::abs(x) <= kMaxPixels)) o.fail(key, "must lie in -1e5..1e5 pixels");
+  return x;
+}
+
+std::pair<double, double> pixels(JsonObject& o, const std::string& key) {
+  const std::vector<double> p = o.numbers(key, 2);
+  if (!(std::abs(p[0]) <= kMaxPixels && std::abs(p[1]) <= kMaxPixels)) o.fail(key, "must lie in -1e5..1e5 pixels");
+  return {p[0], p[1]};
+}
+
+// press, one move per 1/fps, release: the same events a hand makes
+void read_drag(JsonObject d, ScriptAction& s, double fps) {
+  if (d.has("from_world")) {  // a point of the scene (where it shows at the press) and an offset in pixels
+    const Eigen::Vector3d w = d.vec3("from_world");
+    if (const char* why = camera_target_problem(w)) d.fail("from_world", why);
+    s.world = true;
+    for (int i = 0; i < 3; ++i) s.w[i] = w[i];
+    std::tie(s.to_x, s.to_y) = pixels(d, "by");
+  } else {
+    std::tie(s.x, s.y) = pixels(d, "from");
+    std::tie(s.to_x, s.to_y) = pixels(d, "to");
+  }
+  s.duration = d.has("duration") ? d.positive("duration") : 0.5;
+  if (s.duration > kMaxDragSeconds) d.fail("duration", "must lie in (0, 60] s");
+  s.moves = std::max(2, static_cast<int>(std::ceil(s.duration * fps)));
+  s.button = parse_button(d, "button");
+  s.ctrl = d.boolean("ctrl", s.ctrl);
+  d.finish();
+}
+
+std::string file_name(JsonObject& a, const std::string& key) {
+  const std::string f = a.string(key);
+  if (f.empty()) a.fail(key, "expected a file name");
+  if (f.find('\0') != std::string::npos) a.fail(key, "file name contains a NUL character");
+  if (f.size() > kMaxPathBytes) a.fail(key, "file name longer than 4096 bytes");
+  return f;
+}
+
+ScriptAction read_action(JsonObject& a, const ScriptScene& scene, double fps) {
+  ScriptAction s;
+  s.at = a.number("at");
+  if (!(s.at >= 0 && s.at <= kMaxScriptTime)) a.fail("at", "must lie in [0, 1e6] s");
+  s.ctrl = a.boolean("ctrl", false);
+  for (const char* k : kKinds) {
+    if (!a.has(k)) continue;
+    if (!s.what.empty()) a.fail(k, "one action per entry (this one also has '" + s.what + "')");
+    s.what = k;
+  }
+  const std::string& what = s.what;
+  if (what.empty())
+    a.fail("at", "an action needs one of set, key, mouse, drag, scroll, resize, restart, screenshot, save, dump, record, quit");
+  if (what == "set") {
+    s.name = a.string("set");
+    if (!known_field(s.name)) a.fail("set", "unknown field '" + s.name + "' (" + kFields + ")");
+    s.field = check_field(s.name, a.raw("value"), scene, a.where("value") + " (set '" + s.name + "')");
+  } else if (what == "key") {
+    s.name = a.string("key");
+    if (!known_key(s.name)) a.fail("key", "unknown key '" + s.name + "' (space right backspace [ ] tab a..z)");
+  } else if (what == "mouse") {
+    s.name = a.string("mouse");
+    if (s.name != "press" && s.name != "move" && s.name != "release")
+      a.fail("mouse", "expected press, move or release, got '" + s.name + "'");
+    s.x = pixel(a, "x");
+    s.y = pixel(a, "y");
+    s.button = parse_button(a, "button");
+  } else if (what == "drag") {
+    read_drag(a.object("drag"), s, fps);
+  } else if (what == "scroll") {
+    s.y = a.number("scroll");
+    if (!(std::abs(s.y) <= kMaxScroll)) a.fail("scroll", "must lie in -100..100 wheel steps");
+  } else if (what == "resize") {
+    const std::vector<double> wh = a.numbers("resize", 2);
+    if (!(wh[0] >= 16 && wh[0] <= 8192 && wh[1] >= 16 && wh[1] <= 8192)) a.fail("resize", "expected [W, H] within 16..8192");
+    s.x = std::round(wh[0]);
+    s.y = std::round(wh[1]);
+  } else if (what == "restart" || what == "quit") {
+    if (!a.boolean(what, false)) a.fail(what, "expected true (an action that does nothing is refused)");
+  } else {
+    s.name = file_name(a, what);
+  }
+  a.finish();
+  return s;
+}
+
+}  // namespace
+
+bool known_key(const std::string& k) {
+  if (k == "space" || k == "right" || k == "backspace" || k == "[" || k == "]" || k == "tab") return true;
+  return k.size() == 1 && k[0] >= 'a' && k[0] <= 'z';
+}
+
+Script::Script(const std::string& path, const ScriptScene& scene) {
   const json root = JsonObject::parse_file(path);
   JsonObject o(root, path, "");
   const std::string clock = o.string("clock", "wall");
   if (clock != "wall" && clock != "frames") o.fail("clock", "expected \"wall\" or \"frames\", got '" + clock + "'");
   frame_clock_ = clock == "frames";
-  fps_ = o.has("fps") ? o.positive("fps") : 60.0;
-  if (fps_ > 1000) o.fail("fps", "must be at most 1000");
+  fps_ = o.number("fps", 60.0);
+  if (!(fps_ >= kMinScriptFps && fps_ <= kMaxScriptFps)) o.fail("fps", "must lie in 1..1000 frames per second");
+  if (o.has("actions") && o.raw("actions").is_array() && o.raw("actions").size() > kMaxActions)
+    o.fail("actions", "more than 100000 actions");
   std::vector<JsonObject> list = o.objects("actions");
   double last = 0;
   for (size_t k = 0; k < list.size(); ++k) {
     JsonObject& a = list[k];
-    ScriptAction s;
-    s.where = path + ": actions[" + std::to_string(k) + "]";
-    s.at = a.number("at");
-    if (s.at < 0 || s.at > 1e6) a.fail("at", "must lie in [0, 1e6] s");
+    ScriptAction s = read_action(a, scene, fps_);
     if (s.at < last) a.fail("at", "actions must be in time order");
     last = s.at;
-    s.ctrl = a.boolean("ctrl", false);
-    if (a.has("set")) {
-      s.what = "set";
-      s.name = a.string("set");
-      s.value = a.raw("value");
-      const std::string base = indexed(s.name).first;
-      if (std::string(" ") .append(kFields).append(" ").find(" " + (indexed(s.name).second >= 0 ? base + "[i]" : base) + " ") ==
-          std::string::npos)
-        a.fail("set", "unknown field '" + s.name + "' (" + kFields + ")");
-    } else if (a.has("key")) {
-      s.what = "key";
-      s.name = a.string("key");
-      if (key_code(s.name) < 0) a.fail("key", "unknown key '" + s.name + "' (space right backspace [ ] tab a..z)");
-    } else if (a.has("mouse")) {
-      s.what = "mouse";
-      s.name = a.string("mouse");
-      if (s.name != "press" && s.name != "move" && s.name != "release")
-        a.fail("mouse", "expected press, move or release, got '" + s.name + "'");
-      s.x = a.number("x");
-      s.y = a.number("y");
-      s.button = parse_button(a, "button");
-    } else if (a.has("drag")) {
-      JsonObject d = a.object("drag");
-      // from/to in window pixels, or from_world (a point of the scene, where it
-      // shows at the press) and by (pixels)
-      std::vector<double> from{0, 0}, to;
-      if (d.has("from_world")) {
-        const Eigen::Vector3d w = d.vec3("from_world");
-        s.world = true;
-        for (int i = 0; i < 3; ++i) s.w[i] = w[i];
-        to = d.numbers("by", 2);
-      } else {
-        from = d.numbers("from", 2);
-        to = d.numbers("to", 2);
-      }
-      const double duration = d.has("duration") ? d.positive("duration") : 0.5;
-      s.button = parse_button(d, "button");
-      s.ctrl = d.boolean("ctrl", s.ctrl);
-      d.finish();
-      a.finish();
-      // press, one move per 1/fps, release: the same events a hand makes
-      const int n = std::max(2, static_cast<int>(std::ceil(duration * fps_)));
-      for (int i = 0; i <= n; ++i) {
-        ScriptAction m = s;
-        m.what = "mouse";
-        m.name = i == 0 ? "press" : "move";
-        m.at = s.at + duration * i / n;
-        m.x = from[0] + (to[0] - from[0]) * i / n;
-        m.y = from[1] + (to[1] - from[1]) * i / n;
-        actions_.push_back(m);
-      }
-      ScriptAction r = actions_.back();
-      r.name = "release";
-      actions_.push_back(r);
-      continue;  // later actions may fall inside the drag: sorted below
-    } else if (a.has("scroll")) {
-      s.what = "scroll";
-      s.y = a.number("scroll");
-    } else if (a.has("resize")) {
-      s.what = "resize";
-      const std::vector<double> wh = a.numbers("resize", 2);
-      if (!(wh[0] >= 16 && wh[0] <= 8192 && wh[1] >= 16 && wh[1] <= 8192)) a.fail("resize", "expected [W, H] within 16..8192");
-      s.x = wh[0];
-      s.y = wh[1];
-    } else if (a.has("restart")) {
-      s.what = "restart";
-      a.boolean("restart", true);
-    } else if (a.has("quit")) {
-      s.what = "quit";
-      a.boolean("quit", true);
+    const auto index = static_cast<std::uint32_t>(k);
+    if (s.what != "drag") {
+      events_.push_back({s.at, index, 0});
     } else {
-      for (const char* f : {"screenshot", "save", "dump", "record"})
-        if (a.has(f)) {
-          s.what = f;
-          s.name = a.string(f);
-          if (s.name.empty()) a.fail(f, "expected a file name");
-        }
-      if (s.what.empty())
-        a.fail("at", "an action needs one of set, key, mouse, drag, scroll, resize, restart, screenshot, save, dump, record, quit");
+      if (events_.size() + s.moves + 2 > kMaxEvents)
+        a.fail("drag", "the drags make more than 1e6 mouse events (their durations x fps, summed)");
+      for (int i = 0; i <= s.moves + 1; ++i)
+        events_.push_back({s.at + s.duration * std::min(i, s.moves) / s.moves, index, static_cast<std::uint32_t>(i)});
     }
-    a.finish();
-    actions_.push_back(s);
+    actions_.push_back(std::move(s));
   }
   o.finish();
-  std::stable_sort(actions_.begin(), actions_.end(),
-                   [](const ScriptAction& x, const ScriptAction& y) { return x.at < y.at; });
+  // later actions may fall inside a drag
+  std::stable_sort(events_.begin(), events_.end(), [](const ScriptEvent& x, const ScriptEvent& y) { return x.at < y.at; });
 }
 
-void Script::play(Viewer& v, double now) {
-  while (next_ < actions_.size() && actions_[next_].at <= now + 1e-9) apply(v, actions_[next_++]);
+const ScriptEvent* Script::next_due(double now) {
+  if (next_ < events_.size() && events_[next_].at <= now + 1e-9) return &events_[next_++];
+  return nullptr;
 }
 
-void Script::apply(Viewer& v, const ScriptAction& a) {
-  const int mods = a.ctrl ? GLFW_MOD_CONTROL : 0;
-  const std::string file = a.name.empty() || a.name[0] == '/' ? a.name : v.opt_.out_dir + "/" + a.name;
-  if (a.what == "set") set_field(v, a.name, a.value, a.where);
-  else if (a.what == "key") v.key(key_code(a.name), mods);
-  else if (a.what == "mouse") {
-    Eigen::Vector2d p(a.x, a.y);
-    if (a.world) p += v.project(Eigen::Vector3d(a.w[0], a.w[1], a.w[2]));
-    v.cursor(p.x(), p.y());
-    if (a.name != "move") v.mouse_button(a.button, a.name == "press", mods);
-  } else if (a.what == "scroll") v.scroll(a.y);
-  else if (a.what == "restart") v.restart();
-  else if (a.what == "resize") v.resize(static_cast<int>(a.x), static_cast<int>(a.y));
-  else if (a.what == "quit") v.quit();
-  else if (a.what == "screenshot") v.screenshot(file);
-  else if (a.what == "save") v.save_scene(file);
-  else if (a.what == "dump") v.write_state(file);
-  else if (a.what == "record") v.toggle_record(file);
+ScriptAction Script::action(const ScriptEvent& e) const {
+  ScriptAction m = actions_[e.action];
+  if (m.what != "drag") return m;
+  const int n = m.moves, i = std::min(static_cast<int>(e.step), n);
+  m.what = "mouse";
+  m.name = e.step == 0 ? "press" : static_cast<int>(e.step) > n ? "release" : "move";
+  m.at = e.at;
+  m.x = m.x + (m.to_x - m.x) * i / n;
+  m.y = m.y + (m.to_y - m.y) * i / n;
+  return m;
 }
 
-void set_field(Viewer& v, const std::string& name, const json& value, const std::string& where) {
-  const auto [base, i] = indexed(name);
-  const std::string w = where + ": field '" + name + "'";
-  Scene& s = v.tuned;
-  ActuatorLaw& law = s.actuator;
-  const int n = v.sim().dof();
-  auto slot = [&](std::vector<double>& vec) -> double& {
-    if (i < 0 || i >= n) throw InputError(w + ": index must lie in 0.." + std::to_string(n - 1));
-    if (static_cast<int>(vec.size()) != n) vec.assign(n, 0.0);
-    return vec[i];
+FieldValue check_field(const std::string& name, const json& value, const ScriptScene& scene, const std::string& w) {
+  FieldValue f;
+  std::tie(f.base, f.index) = indexed(name);
+  const std::string& base = f.base;
+  auto index_below = [&](int n) {
+    if (f.index < 0 || f.index >= n) throw InputError(w + ": index must lie in 0.." + std::to_string(n - 1));
   };
-  bool law_field = true;
+  auto word = [&](std::initializer_list<const char*> words, const std::string& list) {
+    f.word = text(value, w);
+    for (const char* x : words)
+      if (f.word == x) return;
+    throw InputError(w + ": unknown value '" + f.word + "' (" + list + ")");
+  };
   if (base == "law") {
-    const std::string k = text(value, w);
-    if (k == "pd") law.kind = ActuatorLaw::Kind::Pd;
-    else if (k == "constant" || k == "manual") law.kind = ActuatorLaw::Kind::Constant;
-    else if (k == "none") law.kind = ActuatorLaw::Kind::None;
-    else if (k == "csv" && !law.csv_t.empty()) law.kind = ActuatorLaw::Kind::Csv;
-    else throw InputError(w + ": unknown law '" + k + "' (pd, constant, none; csv if the scene has one)");
-    if (law.kind == ActuatorLaw::Kind::Constant && static_cast<int>(law.constant.size()) != n) law.constant.assign(n, 0.0);
+    word({"pd", "constant", "manual", "none", "csv"}, "pd, constant, none; csv if the scene has one");
+    if (f.word == "csv" && !scene.has_csv) throw InputError(w + ": law 'csv' needs a scene with a torque history");
   } else if (base == "kp" || base == "kd") {
-    const double x = number(value, w);
-    if (x < 0) throw InputError(w + ": must not be negative");
-    (base == "kp" ? law.kp : law.kd) = x;
+    f.number = number(value, w);
+    if (f.number < 0) throw InputError(w + ": must not be negative");
   } else if (base == "frequency") {
-    law.frequency = number(value, w);
-  } else if (base == "offset") {
-    slot(law.offset) = number(value, w);
-    s.offset_is_home = false;
-  } else if (base == "amplitude") {
-    slot(law.amplitude) = number(value, w);
-  } else if (base == "phase") {
-    slot(law.phase) = number(value, w);
-  } else if (base == "effort") {
-    slot(law.constant) = number(value, w);
+    f.number = number(value, w);
+  } else if (base == "offset" || base == "amplitude" || base == "phase" || base == "effort") {
+    index_below(scene.dof);
+    f.number = number(value, w);
+  } else if (base == "method") {
+    word({"ictm", "hocm", "pcdm"}, "ictm, hocm, pcdm");
+  } else if (base == "integrator") {
+    Integrator i;
+    f.word = text(value, w);
+    if (!parse_integrator(f.word, i)) throw InputError(w + ": unknown integrator '" + f.word + "' (euler, symplectic-euler, heun, bs3, rk4, rk45)");
+  } else if (base == "dt") {
+    f.number = number(value, w);
+    if (!(f.number > 0 && f.number <= 0.1)) throw InputError(w + ": must lie in (0, 0.1] s");
+  } else if (base == "projection" || base == "ode" || base == "follow" || base == "panel") {
+    f.flag = boolean(value, w);
+  } else if (base == "independent") {
+    word({"adaptive", "actuated"}, "adaptive, actuated");
+  } else if (base == "gravity") {
+    index_below(3);
+    f.number = number(value, w);
+  } else if (base == "ode.stepper") {
+    word({"world", "quick"}, "world, quick");
+  } else if (base == "ode.erp" || base == "ode.cfm") {
+    f.number = number(value, w);
+    check_range(f.number, 0, 1, w, "[0, 1]");
+  } else if (base == "ode.dt") {
+    f.number = number(value, w);
+    check_range(f.number, 0, 0.1, w, "[0, 0.1] s (0: the minimal model's dt)");
+  } else if (base == "speed") {
+    f.number = number(value, w);
+    check_range(f.number, 1.0 / 16, 16, w, "1/16 .. 16");
+  } else if (base == "plot_window") {
+    f.number = number(value, w);
+    check_range(f.number, 0.1, 60, w, "[0.1, 60] s");
+  } else if (base == "camera.azimuth") {
+    f.number = number(value, w);
+    check_range(f.number, -360, 360, w, "[-360, 360] degrees");
+  } else if (base == "camera.elevation") {
+    f.number = number(value, w);
+    check_range(f.number, -89, 89, w, "[-89, 89] degrees");
+  } else if (base == "camera.distance") {
+    f.number = number(value, w);
+    check_range(f.number, 1e-3, 1e4, w, "[1e-3, 1e4] m");
   } else {
-    law_field = false;
-    if (base == "method") {
-      if (!parse_method(text(value, w), s.solver.method)) throw InputError(w + ": unknown method (ictm, hocm, pcdm)");
-    } else if (base == "integrator") {
-      if (!parse_integrator(text(value, w), s.solver.integrator)) throw InputError(w + ": unknown integrator");
-    } else if (base == "dt") {
-      const double dt = number(value, w);
-      if (!(dt > 0 && dt <= 0.1)) throw InputError(w + ": must lie in (0, 0.1] s");
-      s.solver.dt = dt;
-    } else if (base == "projection") {
-      s.solver.projection = boolean(value, w);
-    } else if (base == "independent") {
-      const std::string k = text(value, w);
-      if (k != "adaptive" && k != "actuated") throw InputError(w + ": expected adaptive or actuated");
-      s.solver.adaptive_partition = k == "adaptive";
-    } else if (base == "gravity") {
-      if (i < 0 || i > 2) throw InputError(w + ": index must lie in 0..2");
-      s.gravity[i] = number(value, w);
-    } else if (base == "ode") {
-      v.ode_on = boolean(value, w);
-    } else if (base == "ode.stepper") {
-      if (!parse_ode_stepper(text(value, w), s.ode.stepper)) throw InputError(w + ": expected world or quick");
-    } else if (base == "ode.erp") {
-      const double x = number(value, w);
-      if (!(x >= 0 && x <= 1)) throw InputError(w + ": must lie in [0, 1]");
-      s.ode.erp = x;
-    } else if (base == "ode.cfm") {
-      const double x = number(value, w);
-      if (!(x >= 0 && x <= 1)) throw InputError(w + ": must lie in [0, 1]");
-      s.ode.cfm = x;
-    } else if (base == "ode.dt") {
-      const double x = number(value, w);
-      if (!(x >= 0 && x <= 0.1)) throw InputError(w + ": must lie in [0, 0.1] s (0: the minimal model's dt)");
-      s.ode.dt = x;
-    } else if (base == "speed") {
-      v.set_speed(number(value, w));
-    } else if (base == "plot_window") {
-      const double x = number(value, w);
-      if (!(x >= 0.1 && x <= 60)) throw InputError(w + ": must lie in [0.1, 60] s");
-      v.plot_window = x;
-    } else if (base == "follow") {
-      v.follow = boolean(value, w);
-    } else if (base == "panel") {
-      v.show_panel = boolean(value, w);
-    } else if (base == "camera.azimuth") {
-      v.camera().azimuth_deg = number(value, w);
-    } else if (base == "camera.elevation") {
-      v.camera().elevation_deg = std::clamp(number(value, w), -89.0, 89.0);
-    } else if (base == "camera.distance") {
-      const double d = number(value, w);
-      if (!(d > 0)) throw InputError(w + ": must be positive");
-      v.camera().distance = d;
-    }
+    throw InputError(w + ": unknown field '" + name + "' (" + kFields + ")");
   }
-  if (law_field) v.law_changed();
+  if (f.index >= 0 && !(base == "offset" || base == "amplitude" || base == "phase" || base == "effort" || base == "gravity"))
+    throw InputError(w + ": unknown field '" + name + "' (" + kFields + ")");
+  return f;
 }
 
 }  // namespace loopsim::view

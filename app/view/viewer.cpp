@@ -35,12 +35,13 @@ Viewer::Viewer(const ViewOptions& o) : opt_(o) {
   paused = o.paused;
   speed = o.speed;
   show_panel = o.panel;
-  if (!o.script.empty()) script_ = std::make_unique<Script>(o.script);
+  // the scene, the first state and the whole script before the window: bad
+  // input is exit 2 without a flash of a window
+  sim_ = make_simulation(tuned);
+  if (!o.script.empty()) script_ = std::make_unique<Script>(o.script, script_scene());
   std::error_code ec;
   std::filesystem::create_directories(opt_.out_dir, ec);
   if (!std::filesystem::is_directory(opt_.out_dir)) throw InputError("--out: cannot create directory '" + opt_.out_dir + "'");
-  // the scene and the first state before the window: bad input is exit 2 without a flash of a window
-  sim_ = make_simulation(tuned);
   window_ = std::make_unique<render::GlfwWindow>(o.width, o.height, "loopsim view - " + tuned.name, 0);
   GLFWwindow* w = window_->handle();
   glfwSetWindowUserPointer(w, this);
@@ -240,7 +241,7 @@ void Viewer::step_one_period() {
   if (stopped()) return;
   const double period = running_.actuator.kind == ActuatorLaw::Kind::None ? running_.solver.dt : running_.actuator.period;
   const long n = std::max(1L, std::lround(period / running_.solver.dt));
-  for (long i = 0; i < n && !stopped(); ++i) step_once();
+  for (long i = 0; i < n && !stopped() && !g_interrupted; ++i) step_once();
   re_anchor();
 }
 
@@ -253,7 +254,8 @@ void Viewer::advance(double now) {
   const double dt = running_.solver.dt;
   const bool budget = !(script_ && script_->frame_clock());
   const auto t0 = std::chrono::steady_clock::now();
-  while (sim_->time() < target - 0.5 * dt && !stopped()) {
+  // the frames clock has no budget: a signal ends a long frame within a step
+  while (sim_->time() < target - 0.5 * dt && !stopped() && !g_interrupted) {
     step_once();
     if (budget && std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > kStepBudget) {
       behind_until_ = now + 1.0;
@@ -305,7 +307,7 @@ int Viewer::run() {
     ImGui::SetCurrentContext(ui_);
     glfwPollEvents();
     const double now = view_clock();
-    if (script_) script_->play(*this, now);  // a quit ends the loop after this frame (its screenshots and dumps)
+    if (script_) play_script(now);  // a quit ends the loop after this frame (its screenshots and dumps)
     update_perturbation();
     advance(now);
     // live numbers

@@ -19,6 +19,7 @@
 
 #include "app/cli.hpp"
 #include "app/trajectory_csv.hpp"
+#include "app/view/view_options.hpp"
 #include "app/view/view_script.hpp"
 #include "render/context_glfw.hpp"
 #include "render/frame.hpp"
@@ -32,23 +33,6 @@
 struct ImGuiContext;
 
 namespace loopsim::view {
-
-struct ViewOptions {
-  std::string scene_file;
-  cli::SolverFlags solver;
-  cli::OdeCliFlags ode;
-  int width = 1280, height = 720;
-  bool camera_given = false;
-  CameraSettings camera;
-  bool paused = false;
-  double speed = 1.0;
-  bool msaa4 = false;        // --aa msaa4 (default none: see README "Interactive viewer")
-  double fps_cap = 60.0;     // frames per second at most; 0: as fast as it draws
-  std::string script;        // --script FILE.json
-  std::string out_dir = "."; // screenshots, saved scenes, recordings
-  std::string csv;           // --csv FILE: one trajectory row per step (the simulate format)
-  bool panel = true;
-};
 
 // Live numbers of the last frame, for the panel.
 struct LiveStats {
@@ -85,6 +69,7 @@ class Viewer {
   void quit() { quit_ = true; }
   void resize(int width, int height);  // the window (the script's "resize")
   void write_state(const std::string& path);  // the script's "dump": time, energy, work, platform
+  ScriptScene script_scene() const;  // what "set" values are checked against
 
   // --- what the panel shows
   const Simulation& sim() const { return *sim_; }
@@ -168,7 +153,15 @@ class Viewer {
   bool write_failed_ = false;  // a save, screenshot, recording or dump failed (a script then exits 1)
 
   std::unique_ptr<Script> script_;
-  friend class Script;
+  void play_script(double now);  // every event due at view-clock time `now` (view_input.cpp)
+  void play(const ScriptAction& a);
 };
+
+// A panel field by name (the panel's edits): checked as a script's "set"
+// (check_field), then applied; throws InputError naming `where` and the field.
+void set_field(Viewer& v, const std::string& name, const nlohmann::json& value, const std::string& where);
+void apply_field(Viewer& v, const FieldValue& f);
+// GLFW key code of a script key name (known_key), -1 if unknown.
+int key_code(const std::string& name);
 
 }  // namespace loopsim::view
