@@ -28,7 +28,7 @@ const char* kHelp =
     "  --paused                  start paused\n"
     "  --speed X                 simulated seconds per wall second, 1/16 .. 16 (default 1)\n"
     "  --aa none|msaa4           anti-aliasing (default none: msaa4 costs ~2.5x per frame here)\n"
-    "  --fps-cap N               frames per second at most (default 60; 0: no cap)\n"
+    "  --fps-cap N               frames per second at most, 1..1000 (default 60; 0: no cap)\n"
     "  --out DIR                 screenshots, saved scenes, recordings (default .)\n"
     "  --csv FILE                one trajectory row per step, the simulate format\n"
     "  --no-panel                start with the panel hidden (tab shows it)\n"
