@@ -62,6 +62,7 @@ add_library(loopsim_sim STATIC
   sim/json_reader.cpp
   sim/mechanism_io.cpp
   sim/model.cpp
+  sim/output_file.cpp
   sim/ode_settings.cpp
   sim/render_settings.cpp
   sim/scene.cpp

@@ -12,9 +12,11 @@
 #include <limits>
 #include <memory>
 #include <sstream>
+#include <system_error>
 #include <tuple>
 
 #include "app/bench_plot.hpp"
+#include "app/interrupt.hpp"
 #include "sim/error.hpp"
 #include "sim/ode_world.hpp"
 #include "sim/simulation.hpp"
@@ -133,7 +135,7 @@ double timed_steps(long n, long every, Step&& step, Sample&& sample) {
   double secs = 0;
   long done = 0;
   bool go = true;
-  for (long i = 1; i <= n && go; ++i) {
+  for (long i = 1; i <= n && go && !g_interrupted; ++i) {
     const auto t0 = Clock::now();
     step();
     secs += std::chrono::duration<double>(Clock::now() - t0).count();
@@ -301,13 +303,22 @@ namespace {
 
 // Runs tasks on `jobs` threads (each task single-threaded); `main_only` run on
 // the calling thread first (the ODE library is used from the main thread only).
+// After an interrupt no task starts. A thread that cannot be started is
+// std::system_error, once the threads already started are joined.
 void run_tasks(std::vector<std::function<void()>>& tasks, std::vector<std::function<void()>>& main_only, int jobs) {
   std::atomic<size_t> next{0};
   auto worker = [&] {
-    for (size_t i; (i = next.fetch_add(1)) < tasks.size();) tasks[i]();
+    for (size_t i; !g_interrupted && (i = next.fetch_add(1)) < tasks.size();) tasks[i]();
   };
   std::vector<std::thread> pool;
-  for (int k = 1; k < jobs; ++k) pool.emplace_back(worker);
+  try {
+    for (int k = 1; k < jobs; ++k) pool.emplace_back(worker);
+  } catch (const std::system_error& e) {
+    next = tasks.size();
+    for (auto& t : pool) t.join();
+    throw std::system_error(e.code(), "cannot start thread " + std::to_string(pool.size() + 1) + " of " +
+                                          std::to_string(jobs));
+  }
   for (auto& t : main_only) t();
   worker();
   for (auto& t : pool) t.join();

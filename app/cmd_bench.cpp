@@ -3,15 +3,17 @@
 // reference scenarios, beside the ODE world; and the paper's operation counts.
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <sstream>
+#include <system_error>
 
 #include "app/bench_opcount.hpp"
 #include "app/bench_sweep.hpp"
 #include "app/cli.hpp"
 #include "app/commands.hpp"
+#include "app/interrupt.hpp"
+#include "sim/chain_pack.hpp"
 #include "sim/error.hpp"
+#include "sim/output_file.hpp"
 
 #ifndef LOOPSIM_ASSETS_DIR
 #define LOOPSIM_ASSETS_DIR "assets"
@@ -41,9 +43,15 @@ const char* kHelp =
     "                    (shoulder-coast 1 s; about 10 s in all)\n"
     "  --out DIR         output folder (default: bench-out)\n"
     "  --assets DIR      where scenes/ is (default: the source tree's assets)\n"
-    "  --jobs N          runs at once, each on one thread (default 2, --quick 1)\n"
+    "  --jobs N          runs at once, each on one thread, 1..256 (default 2, --quick 1)\n"
     "  --op-counts       print the operation counts of the loop-constraint methods\n"
-    "                    beside the paper's Tables 1 and 2, and exit\n";
+    "                    beside the paper's Tables 1 and 2, and exit\n"
+    "\n"
+    "Ctrl-C (or SIGTERM) stops cleanly with exit code 130: bench.csv keeps the\n"
+    "scenarios finished until then. Exit codes: 0 done, 1 writing failed,\n"
+    "2 bad input (flags, scenes, LOOPSIM_SIMD, an unusable --out).\n";
+
+constexpr int kMaxJobs = 256;
 
 std::vector<std::string> split(const std::string& s) {
   std::vector<std::string> out;
@@ -76,8 +84,10 @@ int cmd_bench(int argc, char** argv) {
   const bool quick = args.flag("--quick");
   int jobs = quick ? 1 : 2;
   if (args.value("--jobs", jobs_s)) {
-    jobs = int(cli::parse_long("--jobs", jobs_s));
-    if (jobs < 1) throw InputError("--jobs: must be at least 1");
+    const long n = cli::parse_long("--jobs", jobs_s);
+    if (n < 1 || n > kMaxJobs)
+      throw InputError("--jobs: must lie in 1.." + std::to_string(kMaxJobs) + ", got '" + jobs_s + "'");
+    jobs = static_cast<int>(n);
   }
   const bool op_counts = args.flag("--op-counts");
   if (!args.positional().empty()) throw InputError("bench: unexpected argument (see loopsim bench --help)");
@@ -89,11 +99,18 @@ int cmd_bench(int argc, char** argv) {
   if (names.empty()) throw InputError("--scenarios: no scenario given");
   std::vector<Scene> scenes;
   for (const std::string& n : names) scenes.push_back(load_scene(scene_path(assets, n)));
-  std::filesystem::create_directories(out);
+  default_pack_isa();  // LOOPSIM_SIMD is checked before any output is made
+  const std::string csv_path = out + "/bench.csv", report_path = out + "/report.md";
+  check_output_dir("--out", out);
+  const DirLock out_lock("--out", out);
+  check_output_file("--out", csv_path);
+  check_output_file("--out", report_path);
+  for (const Scene& s : scenes) check_output_file("--out", out + "/work_precision_" + s.name + ".png");
+
   const auto t0 = std::chrono::steady_clock::now();
-  std::ofstream csv(out + "/bench.csv");
-  if (!csv) throw InputError("--out: cannot write " + out + "/bench.csv");
-  csv << bench_csv_header() << "\n";
+  // bench.csv is published whole (atomically) at the end or at an interrupt:
+  // a failed or refused run leaves no half-written table
+  std::string csv = bench_csv_header() + "\n";
   std::ostringstream report;
   report << "# loopsim bench" << (quick ? " --quick" : "") << "\n\n"
          << "Cost is the median wall time per step (one thread) of " << (quick ? "one run" : "three timings (the whole run and two repeats of its first 0.1 s)")
@@ -103,21 +120,35 @@ int cmd_bench(int argc, char** argv) {
             "largest |E(t) - E(0) - actuator work| (J, scenarios.md); defect_worst: largest energy defect of one step "
             "relative to its energy scale (simulator.hpp). rk45's dt is its output and control grid, tol its "
             "parameter; its cost counts all its adaptive steps.\n\n";
-  for (const Scene& s : scenes) {
-    BenchConfig c = bench_config(s, quick);
-    c.jobs = jobs;
-    const ScenarioResult r = run_scenario_bench(s, c);
-    for (const BenchRow& row : r.rows) csv << bench_csv_row(row) << "\n";
-    csv.flush();
-    write_work_precision_plot(r, out + "/work_precision_" + s.name + ".png");
-    report << scenario_report(r);
+  InterruptGuard interrupt;
+  size_t done = 0;
+  try {
+    for (const Scene& s : scenes) {
+      BenchConfig c = bench_config(s, quick);
+      c.jobs = jobs;
+      const ScenarioResult r = run_scenario_bench(s, c);
+      if (interrupt.interrupted()) break;  // that scenario's rows are incomplete
+      for (const BenchRow& row : r.rows) csv += bench_csv_row(row) + "\n";
+      write_work_precision_plot(r, out + "/work_precision_" + s.name + ".png");
+      report << scenario_report(r);
+      ++done;
+    }
+  } catch (const std::system_error& e) {  // a thread could not be started
+    std::fprintf(stderr, "loopsim: error: --jobs %d: %s\n", jobs, e.what());
+    return 1;
+  }
+  write_file_atomic(csv_path, csv);
+  if (interrupt.interrupted()) {
+    std::fprintf(stderr, "loopsim: bench interrupted: %s holds the %zu of %zu scenarios finished\n", csv_path.c_str(),
+                 done, scenes.size());
+    return 130;
   }
   report << "## Operation counts (paper Tables 1 and 2)\n\n" << op_count_report(count_operations(assets));
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   report << "\nWhole bench: " << secs << " s wall.\n";
-  std::ofstream(out + "/report.md") << report.str();
-  std::printf("bench: %zu scenarios in %.1f s -> %s/bench.csv, %s/report.md, %s/work_precision_*.png\n", scenes.size(),
-              secs, out.c_str(), out.c_str(), out.c_str());
+  write_file_atomic(report_path, report.str());
+  std::printf("bench: %zu scenarios in %.1f s -> %s, %s, %s/work_precision_*.png\n", scenes.size(), secs,
+              csv_path.c_str(), report_path.c_str(), out.c_str());
   return 0;
 }
 

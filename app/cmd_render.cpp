@@ -1,7 +1,6 @@
 // loopsim render SCENE --out DIR [options]: simulate a scene and write its
 // frames (PNG sequence and/or an MP4 through ffmpeg) and its trajectory CSV.
 #include <malloc.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -24,6 +23,7 @@
 #include "render/video.hpp"
 #include "sim/error.hpp"
 #include "sim/ode_compare.hpp"
+#include "sim/output_file.hpp"
 #include "sim/simulation.hpp"
 
 namespace loopsim {
@@ -154,6 +154,16 @@ Eigen::AlignedBox3d motion_bounds(const Scene& scene, const render::MechanismVie
   return box;
 }
 
+// Whatever holds a frame's name in `dir` must be a file that may be replaced.
+void check_frame_files(const std::string& dir) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.size() > 10 && name.compare(0, 6, "frame_") == 0 && name.compare(name.size() - 4, 4, ".png") == 0)
+      check_replaceable("--out", e.path().string());
+  }
+}
+
 }  // namespace
 
 int cmd_render(int argc, char** argv) {
@@ -218,10 +228,15 @@ int cmd_render(int argc, char** argv) {
       video.clear();
     }
   }
-  std::error_code ec;
-  std::filesystem::create_directories(out, ec);
-  if (!std::filesystem::is_directory(out)) throw InputError("--out: cannot create directory '" + out + "'");
-  if (::access(out.c_str(), W_OK) != 0) throw InputError("--out: cannot write into '" + out + "'");
+  // every output checked (and the folder locked) before any work
+  check_output_dir("--out", out);
+  const DirLock out_lock("--out", out);
+  check_output_file("--out", out + "/trajectory.csv");
+  if (!video.empty()) {
+    check_output_file("--video", video, true);
+    check_replaceable("--out", out + "/ffmpeg.log");
+  }
+  if (!no_png) check_frame_files(out);
 
   std::unique_ptr<Simulation> sim = make_simulation(scene);
   const Scene& sc = sim->scene();  // actuator offsets filled at assembly
@@ -242,12 +257,10 @@ int cmd_render(int argc, char** argv) {
   }
   render::FrameRenderer renderer(sc.mechanism, rs, camera, opt);
   render::PlotHistory history(sc, rs.plots, ode != nullptr);
-  TrajectoryCsv csv(out + "/trajectory.csv", sim->dof(), sim->body_names(), ode != nullptr);
+  TrajectoryCsv csv(out + "/trajectory.csv", sim->dof(), sim->body_names(), ode != nullptr, "--out");
   render::FramePool pool;
   std::unique_ptr<render::VideoPipe> vid;
   if (!video.empty()) {
-    const std::filesystem::path vp(video);
-    if (vp.has_parent_path()) std::filesystem::create_directories(vp.parent_path(), ec);
     vid = std::make_unique<render::VideoPipe>(ffmpeg, video, opt.width, opt.height, fps, out + "/ffmpeg.log");
   }
   render::FrameWriter writer(no_png ? "" : out, vid.get(), threads, 2 * threads + 2, png);
@@ -322,6 +335,7 @@ int cmd_render(int argc, char** argv) {
   } catch (const SimulationError&) {
     progress.clear();
     csv.flush();
+    print_warnings(*sim);  // the warnings of the steps before the stop
     try {
       writer.finish();
       if (vid) vid->finish();

@@ -11,6 +11,7 @@
 #include "app/trajectory_csv.hpp"
 #include "sim/error.hpp"
 #include "sim/ode_compare.hpp"
+#include "sim/output_file.hpp"
 #include "sim/simulation.hpp"
 
 namespace loopsim {
@@ -82,11 +83,12 @@ int cmd_simulate(int argc, char** argv) {
   cli::apply_ode_flags(ode_flags, scene);
   if (compare_ode) check_ode_rows(scene, every, ode_flags.values.dt.empty() ? scene.file + ": field 'ode.dt'" : "--ode-dt");
   if (out.empty()) out = scene.name + ".csv";
+  check_output_file("--out", out);
 
   std::unique_ptr<Simulation> sim = make_simulation(scene);
   std::unique_ptr<OdeComparison> ode;
   if (compare_ode) ode = std::make_unique<OdeComparison>(*sim);
-  TrajectoryCsv csv(out, sim->dof(), sim->body_names(), compare_ode);
+  TrajectoryCsv csv(out, sim->dof(), sim->body_names(), compare_ode, "--out");
   Snapshot snap, ode_snap;
   ComparisonStats stats;
   // With the ODE world: both observed at every instant they share (the
@@ -119,6 +121,7 @@ int cmd_simulate(int argc, char** argv) {
     }
   } catch (const SimulationError&) {
     csv.flush();
+    print_warnings(*sim);  // the warnings of the steps before the stop
     throw;
   }
   if (interrupt.interrupted()) {

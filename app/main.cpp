@@ -1,5 +1,10 @@
 // loopsim: closed-chain robot simulation with minimal-coordinate dynamics
 // (Kang & Freeman, loop constraints by PCDM, HOCM and ICTM).
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -25,9 +30,34 @@ const char* kUsage =
     "  loopsim <command> --help   options of a command\n"
     "  loopsim --version          version\n";
 
-}  // namespace
+// Closed standard descriptors are reopened on /dev/null (stdout read-only, so
+// that writing to it fails) lest an output file be opened as one of them.
+// A file-size limit and a closed pipe fail the write (EFBIG, EPIPE) that the
+// command reports, instead of killing the process by SIGXFSZ or SIGPIPE.
+void prepare_process() {
+  for (int fd = 0; fd <= 2; ++fd)
+    if (::fcntl(fd, F_GETFD) < 0 && errno == EBADF) {
+      const int n = ::open("/dev/null", fd == 2 ? O_WRONLY : O_RDONLY);
+      if (n >= 0 && n != fd) {
+        ::dup2(n, fd);
+        ::close(n);
+      }
+    }
+  std::signal(SIGXFSZ, SIG_IGN);
+  std::signal(SIGPIPE, SIG_IGN);
+}
 
-int main(int argc, char** argv) {
+// What the command printed must have reached stdout (a full disk, a closed
+// pipe): otherwise exit 1 with a line on stderr.
+int check_stdout(int code) {
+  errno = 0;
+  if (std::fflush(stdout) == 0 && !std::ferror(stdout)) return code;
+  const int err = errno;
+  std::fprintf(stderr, "loopsim: error: stdout: write failed: %s\n", err ? std::strerror(err) : "unknown error");
+  return code == 0 ? 1 : code;
+}
+
+int run(int argc, char** argv) {
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
     std::fputs(kUsage, argc < 2 ? stderr : stdout);
     return argc < 2 ? 2 : 0;
@@ -58,4 +88,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "loopsim: internal error: %s\n", one_line(e.what()).c_str());
     return 1;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  prepare_process();
+  const int code = run(argc, argv);
+  return check_stdout(code);
 }

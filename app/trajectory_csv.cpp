@@ -3,13 +3,16 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 
 #include "sim/error.hpp"
 #include "sim/ode_compare.hpp"
+#include "sim/output_file.hpp"
 
 namespace loopsim {
 
@@ -25,10 +28,10 @@ void body_header(std::string& out, const std::string& prefix, const std::vector<
 
 }  // namespace
 
-TrajectoryCsv::TrajectoryCsv(const std::string& path, int n, const std::vector<std::string>& bodies, bool with_ode)
+TrajectoryCsv::TrajectoryCsv(const std::string& path, int n, const std::vector<std::string>& bodies, bool with_ode,
+                             const std::string& flag)
     : path_(path), n_(n), n_bodies_(bodies.size()), with_ode_(with_ode) {
-  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw InputError(path + ": cannot write: " + std::strerror(errno));
+  fd_ = open_in_place(path, true, flag);
   buf_.reserve(2 * kBuffer);
   row_end_.reserve(1024);
   row_t_.reserve(1024);
@@ -40,6 +43,10 @@ TrajectoryCsv::TrajectoryCsv(const std::string& path, int n, const std::vector<s
   if (with_ode_) {
     body_header(buf_, "ode.", bodies);
     buf_ += ",ode.closure_pos,ode.energy,dev_pos,dev_rot";
+  }
+  for (std::size_t a = 0, b; a <= buf_.size(); a = b + 1) {
+    b = std::min(buf_.find(',', a), buf_.size());
+    columns_.push_back(buf_.substr(a, b - a));
   }
   buf_ += '\n';
   // the header counts as "row 0": a failure in it names row 0
@@ -57,6 +64,8 @@ TrajectoryCsv::~TrajectoryCsv() {
 
 // %.17g, locale-independent (std::to_chars with a precision is printf's %g)
 void TrajectoryCsv::cell(double v) {
+  if (!std::isfinite(v) && bad_col_ < 0) bad_col_ = static_cast<long>(col_);
+  ++col_;
   char s[40];
   const std::to_chars_result r = std::to_chars(s, s + sizeof s, v, std::chars_format::general, 17);
   buf_.append(s, r.ptr);
@@ -74,6 +83,9 @@ void TrajectoryCsv::end_row(double t) {
 void TrajectoryCsv::write(const Snapshot& s, const Snapshot* ode) {
   if (failed_) return;
   if (with_ode_ && !ode) throw InputError(path_ + ": a row without the ODE world's state");
+  const std::size_t row_start = buf_.size();
+  col_ = 0;
+  bad_col_ = -1;
   auto body_row = [this](const Snapshot& x) {
     for (size_t b = 0; b < n_bodies_; ++b) {
       const BodyState& bs = x.bodies[b];
@@ -97,6 +109,12 @@ void TrajectoryCsv::write(const Snapshot& s, const Snapshot* ode) {
     body_row(*ode);
     const Deviation d = platform_deviation(s, *ode);
     for (double v : {ode->closure_pos, ode->energy, d.pos, d.rot}) cell(v);
+  }
+  if (bad_col_ >= 0) {
+    buf_.resize(row_start);
+    char t[40];
+    std::snprintf(t, sizeof t, "%.9g", s.t);
+    throw SimulationError(path_ + ": t = " + t + " s: diverged: column '" + columns_[bad_col_] + "' is not finite");
   }
   end_row(s.t);
 }

@@ -1,5 +1,7 @@
 #include "render/frame_writer.hpp"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <ctime>
 #include <cstdio>
@@ -7,6 +9,7 @@
 #include <stdexcept>
 
 #include "render/image.hpp"
+#include "sim/output_file.hpp"
 
 namespace loopsim::render {
 namespace {
@@ -83,7 +86,7 @@ void FrameWriter::work() {
       not_full_.notify_one();
     }
     const std::string path = dir_.empty() ? "" : dir_ + "/" + file_name(f->index);
-    const std::string tmp = path + ".tmp";
+    std::string tmp;
     try {
       double t0 = thread_cpu();
       for (int y = 0; y < f->height; ++y) f->rgb[f->stride() * y] = 0;  // PNG filter "none"
@@ -96,12 +99,15 @@ void FrameWriter::work() {
         png = encode_png_scanlines(f->rgb.data(), f->width, f->height, png_);
         t_encode = thread_cpu() - t0;
         t0 = thread_cpu();
-        std::FILE* out = std::fopen(tmp.c_str(), "wb");
-        if (!out) throw std::runtime_error(tmp + ": cannot write: " + std::strerror(errno));
-        const bool ok = std::fwrite(png.data(), 1, png.size(), out) == png.size();
-        const int err = errno;
-        if (std::fclose(out) != 0 || !ok)
-          throw std::runtime_error(tmp + ": write failed: " + std::strerror(ok ? errno : err));
+        const TempFile t = create_temp_beside(path);  // exclusively, a name of this process
+        tmp = t.path;
+        try {
+          write_all(t.fd, png.data(), png.size(), path);
+        } catch (...) {
+          ::close(t.fd);
+          throw;
+        }
+        close_checked(t.fd, path);
         t_write = thread_cpu() - t0;
       }
       thread_local std::vector<std::uint8_t> packed;  // for ffmpeg: the scanlines without their filter bytes
@@ -118,13 +124,16 @@ void FrameWriter::work() {
       times_.encode += t_encode;
       committed_cv_.wait(lock, [&] { return next_commit_ == f->index || failed_; });
       if (failed_) {
-        if (!path.empty()) std::remove(tmp.c_str());
+        if (!tmp.empty()) std::remove(tmp.c_str());
         return;
       }
       lock.unlock();  // this worker holds the turn until next_commit_ moves on
       t0 = thread_cpu();
-      if (!path.empty() && std::rename(tmp.c_str(), path.c_str()) != 0)
-        throw std::runtime_error(path + ": cannot rename into place: " + std::strerror(errno));
+      if (!path.empty()) {
+        const std::string from = tmp;
+        tmp.clear();
+        publish(from, path);  // only over a regular file or nothing
+      }
       if (video_) video_->write(packed.data(), packed.size());
       t_write += thread_cpu() - t0;
       lock.lock();
@@ -134,7 +143,7 @@ void FrameWriter::work() {
       bytes_ += static_cast<long>(png.size());
       committed_cv_.notify_all();
     } catch (const std::exception& e) {
-      if (!path.empty()) std::remove(tmp.c_str());
+      if (!tmp.empty()) std::remove(tmp.c_str());
       fail(e.what());
       return;
     }

@@ -11,6 +11,8 @@
 
 #include <stb_image.h>
 
+#include "sim/output_file.hpp"
+
 // PNG's deflate through libdeflate (stb_image_write's own costs ~50 ms per
 // 720p frame, zlib's at level 1 ~11 ms), one compressor per thread (the
 // writer threads encode at the same time). libdeflate's output depends only
@@ -363,19 +365,7 @@ std::vector<std::uint8_t> encode_png(const std::uint8_t* rgb, int w, int h) {
 }
 
 void write_file_atomic(const std::string& path, const std::vector<std::uint8_t>& bytes) {
-  const std::string tmp = path + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw std::runtime_error(tmp + ": cannot write: " + std::strerror(errno));
-  const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-  const int err = errno;
-  if (std::fclose(f) != 0 || !ok) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(tmp + ": write failed: " + std::strerror(ok ? errno : err));
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot rename into place: " + std::strerror(errno));
-  }
+  loopsim::write_file_atomic(path, bytes.data(), bytes.size());
 }
 
 void write_png(const std::string& path, const Image& im) {

@@ -1,6 +1,7 @@
 #include "render/video.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -13,6 +14,9 @@
 #include <sstream>
 #include <stdexcept>
 #include <vector>
+
+#include "sim/error.hpp"
+#include "sim/output_file.hpp"
 
 extern char** environ;
 
@@ -38,13 +42,37 @@ std::string find_ffmpeg() {
 
 VideoPipe::VideoPipe(const std::string& ffmpeg, const std::string& path, int width, int height, double fps,
                      const std::string& log_path)
-    : path_(path), log_path_(log_path) {
+    : path_(output_target(path)), log_path_(log_path) {
   ::signal(SIGPIPE, SIG_IGN);  // a dead ffmpeg shows as EPIPE on write, not as a killed loopsim
+  check_replaceable("", path_);
+  partial_ = path_ + "." + std::to_string(::getpid()) + ".partial";
+  struct stat st;
+  if (::lstat(partial_.c_str(), &st) == 0 && S_ISREG(st.st_mode)) ::unlink(partial_.c_str());  // a dead run's
+  const int made = ::open(partial_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+  if (made < 0) {
+    const int err = errno;
+    throw InputError(partial_ + ": cannot create: " + std::strerror(err));
+  }
+  ::close(made);
   // an older video of that name must not pass for this run's (it appears only on success)
-  if (::unlink(path.c_str()) != 0 && errno != ENOENT && errno != ENOTDIR)
-    throw std::runtime_error(path + ": cannot replace the older video: " + std::strerror(errno));
+  if (::lstat(path_.c_str(), &st) == 0 && S_ISREG(st.st_mode) && ::unlink(path_.c_str()) != 0 && errno != ENOENT) {
+    const int err = errno;
+    ::unlink(partial_.c_str());
+    throw std::runtime_error(path_ + ": cannot replace the older video: " + std::strerror(err));
+  }
+  int log_fd = -1;
+  try {
+    log_fd = open_in_place(log_path, false);
+  } catch (...) {
+    ::unlink(partial_.c_str());
+    throw;
+  }
   int fds[2];
-  if (::pipe(fds) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  if (::pipe(fds) != 0) {
+    const int err = errno;
+    ::close(log_fd);
+    throw std::runtime_error(std::string("pipe: ") + std::strerror(err));
+  }
   ::fcntl(fds[1], F_SETFD, FD_CLOEXEC);
   char size[32], rate[32];
   std::snprintf(size, sizeof size, "%dx%d", width, height);
@@ -54,7 +82,7 @@ VideoPipe::VideoPipe(const std::string& ffmpeg, const std::string& path, int wid
                                    "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", size, "-r", rate, "-i", "pipe:0",
                                    "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264",
                                    "-preset", "veryfast", "-crf", "20", "-pix_fmt", "yuv420p",
-                                   "-movflags", "+faststart", "-f", "mp4", path + ".partial"};
+                                   "-movflags", "+faststart", "-f", "mp4", partial_};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -63,8 +91,8 @@ VideoPipe::VideoPipe(const std::string& ffmpeg, const std::string& path, int wid
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_adddup2(&fa, fds[0], 0);
   posix_spawn_file_actions_addclose(&fa, fds[0]);
-  posix_spawn_file_actions_addopen(&fa, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  posix_spawn_file_actions_adddup2(&fa, log_fd, 1);
+  posix_spawn_file_actions_adddup2(&fa, log_fd, 2);
   posix_spawnattr_t at;
   posix_spawnattr_init(&at);
   posix_spawnattr_setflags(&at, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF);
@@ -79,8 +107,10 @@ VideoPipe::VideoPipe(const std::string& ffmpeg, const std::string& path, int wid
   posix_spawn_file_actions_destroy(&fa);
   posix_spawnattr_destroy(&at);
   ::close(fds[0]);
+  ::close(log_fd);
   if (rc != 0) {
     ::close(fds[1]);
+    ::unlink(partial_.c_str());
     throw std::runtime_error(ffmpeg + ": cannot start: " + std::strerror(rc));
   }
   fd_ = fds[1];
@@ -133,8 +163,7 @@ void VideoPipe::finish() {
     why = "ffmpeg stopped taking frames after " + std::to_string(frames_);
   if (!why.empty())
     throw std::runtime_error(why + "; see " + log_path_ + "; " + leftover(partial_path()));
-  if (std::rename(partial_path().c_str(), path_.c_str()) != 0)
-    throw std::runtime_error(partial_path() + ": cannot rename to " + path_ + ": " + std::strerror(errno));
+  publish(partial_, path_);
 }
 
 }  // namespace loopsim::render

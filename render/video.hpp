@@ -3,11 +3,14 @@
 // a Ctrl-C in the terminal reaches loopsim only: loopsim then closes the pipe
 // and ffmpeg finishes a valid file with the frames it got.
 //
-// ffmpeg writes NAME.partial (any old NAME is removed at the start); finish()
-// renames it to NAME only when ffmpeg exited 0 and took every frame written to
-// the pipe. Otherwise NAME.partial stays (a failed finish() says so) and NAME
-// does not exist: no unplayable file looks finished. ffmpeg's stdout and
-// stderr go to the log file.
+// ffmpeg writes NAME.<pid>.partial, a file this process created exclusively
+// (any old NAME, if a regular file, is removed at the start); finish() renames
+// it to NAME only when ffmpeg exited 0 and took every frame written to the
+// pipe, and only over a regular file or nothing (sim/output_file.hpp), so two
+// runs writing one NAME each leave a whole video. Otherwise the .partial file
+// stays (a failed finish() says so) and NAME does not exist: no unplayable
+// file looks finished. ffmpeg's stdout and stderr go to the log file (a
+// regular file). A symbolic link NAME is written through to its target.
 #pragma once
 
 #include <cstddef>
@@ -23,7 +26,8 @@ std::string find_ffmpeg();
 
 class VideoPipe {
  public:
-  // Starts `ffmpeg` writing `path`.partial; its messages go to `log_path`.
+  // Starts `ffmpeg` writing partial_path(); its messages go to `log_path`.
+  // Throws InputError when either cannot be created.
   VideoPipe(const std::string& ffmpeg, const std::string& path, int width, int height, double fps,
             const std::string& log_path);
   ~VideoPipe();
@@ -36,10 +40,10 @@ class VideoPipe {
   void finish();
   long frames() const { return frames_; }
   const std::string& path() const { return path_; }
-  std::string partial_path() const { return path_ + ".partial"; }
+  const std::string& partial_path() const { return partial_; }
 
  private:
-  std::string path_, log_path_;
+  std::string path_, partial_, log_path_;
   pid_t pid_ = -1;
   int fd_ = -1;
   long frames_ = 0;

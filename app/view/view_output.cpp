@@ -1,14 +1,17 @@
 // loopsim view: what it writes: saved scenes, screenshots, recordings, the
-// script's state dumps (viewer.hpp).
+// script's state dumps (viewer.hpp). Scenes, screenshots and dumps are written
+// whole to a temporary file and renamed into place only over a regular file or
+// nothing (sim/output_file.hpp); a failure leaves no file, names the path on
+// stderr and makes a script's exit code 1.
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <thread>
 
 #include "app/view/viewer.hpp"
 #include "render/image.hpp"
 #include "render/postprocess.hpp"
+#include "sim/output_file.hpp"
 #include "sim/scene_writer.hpp"
 
 namespace loopsim::view {
@@ -28,7 +31,7 @@ void Viewer::save_scene(const std::string& path) {
   s.render.camera.azimuth_deg = draw_->camera().azimuth_deg;
   s.render.camera.elevation_deg = draw_->camera().elevation_deg;
   try {
-    loopsim::save_scene(s, p);
+    write_file_atomic(p, scene_to_json(s).dump(2) + "\n", true);
     message_ = "saved " + p + (restart_pending() ? " (with the settings that wait for a restart)" : "");
   } catch (const std::exception& e) {
     message_ = std::string("save failed: ") + e.what();
@@ -69,11 +72,19 @@ void Viewer::toggle_record(const std::string& dir) {
     return;
   }
   const std::string ffmpeg = render::find_ffmpeg();
-  if (!ffmpeg.empty())
-    video_ = std::make_unique<render::VideoPipe>(ffmpeg, record_dir_ + ".mp4", draw_->width(), draw_->height(),
-                                                 opt_.fps_cap > 0 ? opt_.fps_cap : 60.0, record_dir_ + "/ffmpeg.log");
-  const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  writer_ = std::make_unique<render::FrameWriter>(record_dir_, video_.get(), threads, 2 * threads + 2);
+  try {
+    if (!ffmpeg.empty())
+      video_ = std::make_unique<render::VideoPipe>(ffmpeg, record_dir_ + ".mp4", draw_->width(), draw_->height(),
+                                                   opt_.fps_cap > 0 ? opt_.fps_cap : 60.0, record_dir_ + "/ffmpeg.log");
+    const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    writer_ = std::make_unique<render::FrameWriter>(record_dir_, video_.get(), threads, 2 * threads + 2);
+  } catch (const std::exception& e) {
+    video_.reset();
+    message_ = std::string("cannot record: ") + e.what();
+    write_failed_ = true;
+    std::fprintf(stderr, "loopsim view: %s\n", message_.c_str());
+    return;
+  }
   record_frames_ = 0;
   record_w_ = draw_->width();
   record_h_ = draw_->height();
@@ -84,7 +95,6 @@ void Viewer::write_state(const std::string& path) { pending_dumps_.push_back(pat
 
 // After the frame's steps, like a screenshot: the state the frame shows.
 void Viewer::dump_state(const std::string& path) {
-  std::ofstream f(path);
   char buf[1024];
   const Eigen::Vector3d& x = snap_.bodies[0].x;
   std::snprintf(buf, sizeof buf,
@@ -95,9 +105,10 @@ void Viewer::dump_state(const std::string& path) {
                 perturbing_ ? (spring_k_ * (grab_target_ - (x + snap_.bodies[0].q * (anchor_body_ - running_.mechanism.platform.com)))).norm() : 0.0,
                 speed, stopped() ? "true" : "false", stats_.fps, stats_.rtf, stats_.ns_per_step,
                 stats_.behind ? "true" : "false");
-  f << buf;
-  if (!f) {
-    message_ = "cannot write " + path;
+  try {
+    write_file_atomic(path, std::string(buf), true);
+  } catch (const std::exception& e) {
+    message_ = std::string("dump failed: ") + e.what();
     write_failed_ = true;
     std::fprintf(stderr, "loopsim view: %s\n", message_.c_str());
   }
