@@ -53,3 +53,4 @@ loopsim_test(test_chain_pack)
 add_test(NAME ChainPack.IsaObjectsExportOnlyTheirEntryPoints
          COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DOBJECTS=$<TARGET_OBJECTS:loopsim_sim>"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_isa_objects.cmake)
+loopsim_test(test_output_paths)

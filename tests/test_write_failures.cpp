@@ -1,11 +1,15 @@
 // Write failures are failures: a trajectory CSV that cannot be written (a full
-// disk, /dev/full, a file-size limit) gives exit 1 and a message naming the
-// file and the row, never the success line; what was written stays; a video
-// whose ffmpeg fails leaves no file under its final name, and the log the
-// message points to holds ffmpeg's stderr.
+// disk, a file-size limit) gives exit 1 and a message naming the file and the
+// row, never the success line; what was written stays; a video whose ffmpeg
+// fails leaves no file under its final name, and the log the message points to
+// holds ffmpeg's stderr. A full disk is a small tmpfs filled up (skipped where
+// mount is not allowed); /dev/full itself is refused as an output
+// (test_output_paths). A row with a non-finite cell is never written.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/mount.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 
@@ -14,7 +18,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
+#include <optional>
 
 #include "app/trajectory_csv.hpp"
 #include "fixtures.hpp"
@@ -43,7 +49,22 @@ class WriteFailure : public ::testing::Test {
     fs::create_directories(dir);
   }
   void TearDown() override {
+    if (full_disk_) ::umount2(full_disk_->c_str(), MNT_DETACH);
     if (!HasFailure()) fs::remove_all(dir);
+  }
+  // A tmpfs of 64 KiB, filled up: every write into it fails with ENOSPC.
+  std::optional<fs::path> full_disk_;
+  bool mount_full_disk() {
+    const fs::path at = dir / "full";
+    fs::create_directories(at);
+    if (::mount("tmpfs", at.c_str(), "tmpfs", 0, "size=64k") != 0) return false;
+    full_disk_ = at;
+    const int fd = ::open((at / "filler").c_str(), O_WRONLY | O_CREAT, 0644);
+    const std::vector<char> block(4096, 'x');
+    while (::write(fd, block.data(), block.size()) > 0) {
+    }
+    ::close(fd);
+    return true;
   }
   RunResult run(const std::vector<std::string>& args, const char* path_env = nullptr,
                 const std::function<void()>& in_child = {}) {
@@ -57,6 +78,13 @@ class WriteFailure : public ::testing::Test {
     EXPECT_NE(r.err.find("write failed at row "), std::string::npos) << r.err;
     EXPECT_EQ(r.out.find(" -> "), std::string::npos) << "no success line: " << r.out;
   }
+  // The unfinished videos (NAME.<pid>.partial) in `d`.
+  std::vector<fs::path> partials(const fs::path& d) {
+    std::vector<fs::path> out;
+    for (const auto& e : fs::directory_iterator(d))
+      if (e.path().extension() == ".partial") out.push_back(e.path());
+    return out;
+  }
   int frames_in(const fs::path& d) {
     int n = 0;
     while (fs::exists(d / render::FrameWriter::file_name(n))) ++n;
@@ -66,14 +94,16 @@ class WriteFailure : public ::testing::Test {
 
 // [SECTION] simulate -------------------------------------------------------------
 
-TEST_F(WriteFailure, SimulateToDevFullIsExitOne) {
+TEST_F(WriteFailure, SimulateToAFullDiskIsExitOne) {
+  if (!mount_full_disk()) GTEST_SKIP() << "mount is not allowed here";
   // 0.02 s: the whole CSV fits the buffer, the failure is seen at the close;
   // 0.5 s: it is seen in the stepping loop
   for (const char* duration : {"0.02", "0.5"}) {
-    const RunResult r = run({"simulate", test::scene_path(test::stewart), "--duration", duration, "--out", "/dev/full"});
-    expect_write_error(r, "/dev/full");
+    const std::string out = (*full_disk_ / "o.csv").string();
+    const RunResult r = run({"simulate", test::scene_path(test::stewart), "--duration", duration, "--out", out});
+    expect_write_error(r, out);
     EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("row 0 (the header)"), std::string::npos) << "nothing reached /dev/full: " << r.err;
+    EXPECT_NE(r.err.find("row 0 (the header)"), std::string::npos) << "nothing reached the disk: " << r.err;
   }
 }
 
@@ -114,20 +144,22 @@ TEST_F(WriteFailure, SimulateFailingMidwayKeepsTheRowsBeforeAndNamesTheRow) {
 
 // [SECTION] TrajectoryCsv itself ------------------------------------------------------
 
-TEST(TrajectoryCsvWrite, DevFullThrowsWriteErrorNamingFileAndRow) {
+TEST_F(WriteFailure, TrajectoryCsvOnAFullDiskThrowsWriteErrorNamingFileAndRow) {
+  if (!mount_full_disk()) GTEST_SKIP() << "mount is not allowed here";
+  const std::string full = (*full_disk_ / "t.csv").string();
   const Scene scene = test::scene(test::stewart);
   auto sim = make_simulation(scene);
   Snapshot s;
   sim->observe(s);
   // a short file: the failure is seen by close()
   {
-    TrajectoryCsv csv("/dev/full", sim->dof(), sim->body_names());
+    TrajectoryCsv csv(full, sim->dof(), sim->body_names());
     csv.write(s);
     try {
       csv.close();
-      ADD_FAILURE() << "close() on /dev/full did not throw";
+      ADD_FAILURE() << "close() on a full disk did not throw";
     } catch (const WriteError& e) {
-      EXPECT_NE(std::string(e.what()).find("/dev/full: write failed at row 0 (the header): No space left on device"),
+      EXPECT_NE(std::string(e.what()).find(full + ": write failed at row 0 (the header): No space left on device"),
                 std::string::npos)
           << e.what();
     }
@@ -136,7 +168,7 @@ TEST(TrajectoryCsvWrite, DevFullThrowsWriteErrorNamingFileAndRow) {
   }
   // a long one: write() throws once the buffer is due, long before the end
   {
-    TrajectoryCsv csv("/dev/full", sim->dof(), sim->body_names());
+    TrajectoryCsv csv(full, sim->dof(), sim->body_names());
     long thrown_at = -1;
     for (long k = 0; k < 10000 && thrown_at < 0; ++k) {
       s.t = 1e-3 * static_cast<double>(k);
@@ -144,15 +176,15 @@ TEST(TrajectoryCsvWrite, DevFullThrowsWriteErrorNamingFileAndRow) {
         csv.write(s);
       } catch (const WriteError& e) {
         thrown_at = k;
-        EXPECT_NE(std::string(e.what()).find("/dev/full: write failed at row 0"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find(full + ": write failed at row 0"), std::string::npos) << e.what();
       }
     }
     EXPECT_GE(thrown_at, 0);
     EXPECT_LT(thrown_at * 1000L, 4L * static_cast<long>(TrajectoryCsv::kBuffer)) << "rows are ~3 kB: within the first buffer";
   }
-  // destroyed unclosed on /dev/full: no exception escapes the destructor
+  // destroyed unclosed on a full disk: no exception escapes the destructor
   EXPECT_NO_THROW({
-    TrajectoryCsv csv("/dev/full", sim->dof(), sim->body_names());
+    TrajectoryCsv csv(full, sim->dof(), sim->body_names());
     csv.write(s);
   });
 }
@@ -161,12 +193,52 @@ TEST(TrajectoryCsvWrite, UnopenableFileIsInputError) {
   EXPECT_THROW(TrajectoryCsv("/nonexistent-dir/x.csv", 3, {"platform"}), InputError);
 }
 
+TEST(TrajectoryCsvWrite, DeviceNodeIsRefusedUntouched) {
+  EXPECT_THROW(TrajectoryCsv("/dev/full", 3, {"platform"}), InputError);
+  struct stat st {};
+  ASSERT_EQ(::stat("/dev/full", &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode));
+}
+
+// A non-finite cell stops the run (SimulationError, exit 3) naming the time
+// and the column; the rows before it stay, complete.
+TEST_F(WriteFailure, NonFiniteCellIsNeverWritten) {
+  const Scene scene = test::scene(test::stewart);
+  auto sim = make_simulation(scene);
+  Snapshot s;
+  sim->observe(s);
+  const std::string path = (dir / "t.csv").string();
+  {
+    TrajectoryCsv csv(path, sim->dof(), sim->body_names());
+    csv.write(s);
+    s.t = 0.25;
+    s.energy = std::numeric_limits<double>::infinity();
+    try {
+      csv.write(s);
+      ADD_FAILURE() << "a row with energy = inf was accepted";
+    } catch (const SimulationError& e) {
+      EXPECT_EQ(std::string(e.what()), path + ": t = 0.25 s: diverged: column 'energy' is not finite");
+    }
+    s.energy = 0;
+    s.closure_pos = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_THROW(csv.write(s), SimulationError);
+    EXPECT_EQ(csv.rows(), 1);
+    csv.close();
+  }
+  const std::string text = test::slurp(path);
+  EXPECT_EQ(count_lines(text), 2) << "the header and the t = 0 row";
+  EXPECT_EQ(text.find("inf"), std::string::npos);
+  EXPECT_EQ(text.find("nan"), std::string::npos);
+}
+
 // [SECTION] render --------------------------------------------------------------------
 
-TEST_F(WriteFailure, RenderTrajectoryCsvToDevFull) {
+TEST_F(WriteFailure, RenderTrajectoryCsvToAFullDisk) {
+  if (!mount_full_disk()) GTEST_SKIP() << "mount is not allowed here";
   const fs::path out = dir / "frames";
   fs::create_directories(out);
-  fs::create_symlink("/dev/full", out / "trajectory.csv");
+  std::ofstream(*full_disk_ / "t.csv").close();  // an empty file fits; its first write does not
+  fs::create_symlink(*full_disk_ / "t.csv", out / "trajectory.csv");
   const RunResult r = run({"render", test::scene_path(test::shoulder), "--out", out.string(), "--size", "160x120",
                            "--fps", "10", "--duration", "0.2"});
   EXPECT_EQ(r.code, 1) << r.out << r.err;
@@ -215,21 +287,26 @@ TEST_F(WriteFailure, FailingFfmpegLeavesNoFinishedLookingVideo) {
     EXPECT_NE(test::slurp(log).find("fake ffmpeg: encoder exploded"), std::string::npos)
         << "the log holds ffmpeg's stderr: " << test::slurp(log);
     // what ffmpeg made is only ever the .partial file, and the message says so
-    const fs::path partial = sub / "v.mp4.partial";
-    if (fs::exists(partial)) EXPECT_NE(r.err.find(partial.string()), std::string::npos) << r.err;
-    else EXPECT_NE(r.err.find("no video was written"), std::string::npos) << r.err;
+    const std::vector<fs::path> left = partials(sub);
+    ASSERT_LE(left.size(), 1u);
+    if (!left.empty()) {
+      EXPECT_EQ(left[0].filename().string().rfind("v.mp4.", 0), 0u) << left[0];
+      EXPECT_NE(r.err.find(left[0].string()), std::string::npos) << r.err;
+    } else {
+      EXPECT_NE(r.err.find("no video was written"), std::string::npos) << r.err;
+    }
   }
 }
 
+// A place no file can be created in is refused before any work (exit 2).
 TEST_F(WriteFailure, VideoToAnUnwritablePlace) {
   ASSERT_FALSE(render::find_ffmpeg().empty()) << "ffmpeg is not on PATH (scripts/deps.sh installs it)";
-  // /dev/full is not a directory: ffmpeg cannot create the file
   const RunResult r = run({"render", test::scene_path(test::shoulder), "--out", (dir / "f").string(), "--size",
                            "160x120", "--fps", "10", "--duration", "1", "--video", "/dev/full/v.mp4"});
-  EXPECT_EQ(r.code, 1) << r.out << r.err;
-  EXPECT_FALSE(fs::exists("/dev/full/v.mp4.partial"));
-  EXPECT_NE(r.err.find("ffmpeg"), std::string::npos) << r.err;
-  EXPECT_FALSE(test::slurp(dir / "f" / "ffmpeg.log").empty()) << "ffmpeg's complaint is in the log";
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_EQ(count_lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("--video: '/dev/full/v.mp4'"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "f" / "trajectory.csv")) << "nothing was done";
 }
 
 TEST_F(WriteFailure, SuccessfulVideoIsRenamedIntoPlace) {
@@ -240,7 +317,7 @@ TEST_F(WriteFailure, SuccessfulVideoIsRenamedIntoPlace) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::exists(mp4));
   EXPECT_GT(fs::file_size(mp4), 0u);
-  EXPECT_FALSE(fs::exists(dir / "v.mp4.partial"));
+  EXPECT_TRUE(partials(dir).empty());
 }
 
 }  // namespace
