@@ -43,9 +43,10 @@ Model<N> build_model(const MechanismDesc& desc, PackIsa pack_isa) {
         }
         jm.R0_permutation = perm;
       }
+      // +-e_a only when the axis is exactly that: (1e-8, 0, 1) is no coordinate axis
       jm.axis_index = -1;
       for (int a = 0; a < 3; ++a)
-        if (std::abs(std::abs(jm.axis[a]) - 1.0) == 0.0) {
+        if (std::abs(jm.axis[a]) == 1.0 && jm.axis[(a + 1) % 3] == 0.0 && jm.axis[(a + 2) % 3] == 0.0) {
           jm.axis_index = a;
           jm.axis_sign = jm.axis[a] > 0 ? 1.0 : -1.0;
         }

@@ -28,7 +28,8 @@ struct JointModel {
   Eigen::Matrix3d R0 = Eigen::Matrix3d::Identity();  // parent link -> joint frame rotation
   Eigen::Vector3d t0 = Eigen::Vector3d::Zero();      // parent link -> joint frame offset
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();   // unit axis in the joint frame
-  // derived, for the fast paths of chain_frames
+  // derived, for the fast paths of chain_frames: each set only where the data
+  // is exactly of its form (a shortcut's products with 0 and +-1 are then exact)
   bool R0_identity = true;
   // R0 a signed permutation other than the identity: column k of R0 is
   // R0_sign[k] e_{R0_column[k]}, so R R0 permutes and negates R's columns
@@ -37,7 +38,7 @@ struct JointModel {
   std::array<double, 3> R0_sign{1.0, 1.0, 1.0};
   bool t0_zero = true;
   int t0_axis = -1;  // t0 along e_{t0_axis} only (R t0 is one column scaled), or -1
-  int axis_index = 2;      // the axis is +-e_{axis_index}, or -1 for a general axis
+  int axis_index = 2;      // the axis is exactly +-e_{axis_index}, or -1 for a general axis
   double axis_sign = 1.0;
 };
 
