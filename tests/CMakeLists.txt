@@ -54,3 +54,4 @@ add_test(NAME ChainPack.IsaObjectsExportOnlyTheirEntryPoints
          COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DOBJECTS=$<TARGET_OBJECTS:loopsim_sim>"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_isa_objects.cmake)
 loopsim_test(test_output_paths)
+loopsim_test(test_invariance)
