@@ -292,18 +292,23 @@ Deviation deviation(const Scene& scene, const Run& a, const Run& b, const RunMap
   return dev;
 }
 
-// Round-off of a run: an rk4 step's rounding, grown over the run. Below it
-// any two ways of writing a mechanism agree; a shortcut off by 1e-8 (an axis
-// taken for a coordinate axis) or a threshold in absolute units is above it.
-constexpr double kRoundOff = 1e-10;
+// Round-off of a run: an rk4 step's rounding, grown over the run (measured
+// up to 1e-11; shoulder-coast's three passes through full extension amplify
+// it to 2.5e-10). Below it any two ways of writing a mechanism agree; a
+// shortcut off by 1e-8 (an axis taken for a coordinate axis) or a threshold
+// in absolute units is above it.
+constexpr double kRoundOff = 1e-10, kRoundOffThroughExtensions = 1e-9;
 
-// A test case: a scene and how long to run it.
+// A test case: a scene, how long to run it, its round-off.
 struct Case {
   std::string name;
   double duration;
   std::function<Scene()> load;
+  double round_off = kRoundOff;
 };
-Case asset(const char* name, double duration) { return {name, duration, [=] { return test::scene(name); }}; }
+Case asset(const char* name, double duration, double round_off = kRoundOff) {
+  return {name, duration, [=] { return test::scene(name); }, round_off};
+}
 
 // The Stewart platform coasting in pure yaw into the neighbourhood of its
 // type-2 singularity (issue 18's scene): the leg rates of a yaw rate of
@@ -324,16 +329,16 @@ Scene stewart_yaw(bool adaptive) {
 // shoulder-coast switches its independent joints through three full
 // extensions; stewart-spin turns every leg fast in 3-D, stewart-yaw nears a
 // type-2 singularity; the track scenes hold the mechanisms under gravity and PD.
-const std::vector<Case> kPlanar = {asset("shoulder-coast", 5.0), asset("shoulder-track", 1.0), asset("rpr-track", 1.0)};
+const std::vector<Case> kPlanar = {asset("shoulder-coast", 5.0, kRoundOffThroughExtensions), asset("shoulder-track", 1.0), asset("rpr-track", 1.0)};
 const std::vector<Case> kSpatial = {{"stewart-spin", 0.2, [] { return load_scene(test::data_path("stewart-spin")); }},
                                     {"stewart-yaw", 0.6, [] { return stewart_yaw(true); }},
                                     {"stewart-yaw, actuated partition", 0.3, [] { return stewart_yaw(false); }},
                                     asset("stewart-track", 0.5),
                                     asset("hexapod-track", 0.5)};
 
-// Runs the original and the transformed scene and expects the same motion.
-void expect_invariant(const Case& c, const std::function<Transformed(const Scene&)>& transform,
-                      double tolerance = kRoundOff) {
+// Runs the original and the transformed scene and expects the same motion,
+// its independent joints switched as often.
+void expect_invariant(const Case& c, const std::function<Transformed(const Scene&)>& transform) {
   const Scene original = c.load();
   const Transformed t = transform(original);
   const Run a = record(original, c.duration), b = record(t.scene, c.duration * t.map.time);
@@ -341,7 +346,8 @@ void expect_invariant(const Case& c, const std::function<Transformed(const Scene
   ASSERT_EQ(b.error, "") << c.name << " transformed";
   ASSERT_EQ(a.samples.size(), b.samples.size()) << c.name;
   const Deviation d = deviation(original, a, b, t.map);
-  EXPECT_LE(d.worst(), tolerance) << c.name << " (chain pack " << a.pack << " / " << b.pack << ", partition switches "
+  EXPECT_EQ(a.switches, b.switches) << c.name << ": partition switches";
+  EXPECT_LE(d.worst(), c.round_off) << c.name << " (chain pack " << a.pack << " / " << b.pack << ", partition switches "
                                   << a.switches << " / " << b.switches << "): " << d;
 }
 
