@@ -54,6 +54,9 @@ void print_warnings(const Simulation& sim) {
   if (w.defect_steps > 0)
     std::fprintf(stderr, "loopsim: warning: %ld steps with an energy defect above solver.defect_max; the first: %s\n",
                  w.defect_steps, w.first_defect.c_str());
+  if (w.balance_steps > 0)
+    std::fprintf(stderr, "loopsim: warning: %ld steps with the run's energy balance above its limit; the first: %s\n",
+                 w.balance_steps, w.first_balance.c_str());
   if (w.limit_steps > 0)
     std::fprintf(stderr, "loopsim: warning: %ld steps with a joint outside its range; the first: %s\n", w.limit_steps,
                  w.first_limit.c_str());
@@ -135,11 +138,12 @@ int cmd_simulate(int argc, char** argv) {
   sim->observe(snap);
   std::printf(
       "simulate %s: %s %s dt=%g projection=%s simd=%s: %ld steps, wall %.3f s, %.0f ns/step, final closure %.2e m, "
-      "energy change %.6g J (actuator work %.6g J, balance error %.2e J), largest step energy defect %.2e, "
+      "energy change %.6g J (actuator work %.6g J, balance error %.2e J, largest %.2e of the motion's energy), "
+      "largest step energy defect %.2e, "
       "ictm fallbacks %ld, partition switches %ld",
       scene.name.c_str(), method_name(scene.solver.method), integrator_name(scene.solver.integrator), scene.solver.dt,
       scene.solver.projection ? "on" : "off", sim->chain_pack(), n_steps, wall, 1e9 * step_seconds / std::max(1L, n_steps),
-      snap.closure_pos, snap.energy - e0, snap.work, snap.energy - e0 - snap.work, sim->defect_worst(),
+      snap.closure_pos, snap.energy - e0, snap.work, snap.energy - e0 - snap.work, sim->balance_worst(), sim->defect_worst(),
       sim->fallbacks(), sim->partition_switches());
   if (scene.solver.integrator == Integrator::Rk45)
     std::printf(", rk45 tol=%g: %ld steps, %ld rejected", scene.solver.tol, sim->rk45_steps(), sim->rk45_rejected());

@@ -13,23 +13,26 @@
 #pragma once
 
 #include "sim/forward_dynamics.hpp"
+#include "sim/scale.hpp"
 
 namespace loopsim {
 
 struct ClosureResult {
   bool converged = false;
   int iterations = 0;
-  double residual = 0.0;  // largest |f_i| at exit
+  double residual = 0.0;  // largest |f_i| at exit, positions in units of Model::length (scale.hpp)
 };
 
+// Largest closure residual over the cut joints, positions in units of the
+// mechanism's length (scale.hpp), orientations in rad.
 template <int N>
 double closure_residual_norm(const Model<N>& model, const Data<N>& d, Eigen::Matrix<double, Dims<N>::NP, 1>* f = nullptr) {
-  (void)model;
   double worst = 0.0;
   for (int r = 1; r < N; ++r) {
     const Eigen::Matrix<double, N, 1> e = closure_residual<double, N>(d.frames[r], d.frames[0]);
     if (f) f->template segment<N>((r - 1) * N) = e;
-    worst = std::max(worst, e.cwiseAbs().maxCoeff());
+    const double size = residual_size(model, e);
+    if (!(size <= worst)) worst = size;  // NaN propagates
   }
   return worst;
 }
@@ -138,10 +141,12 @@ ClosureResult project_to_closure(const Model<N>& model, Data<N>& d, PhiVector<N>
   return res;
 }
 
-// Newton on one chain's joints so that it carries the platform to pose X.
+// Newton on chain r's joints so that it carries the platform to pose X
+// (tolerances in the units of scale.hpp).
 template <int N>
-ClosureResult solve_chain_ik(const ChainModel<N>& c, const Pose& X, Eigen::Matrix<double, N, 1>& q,
+ClosureResult solve_chain_ik(const Model<N>& model, int r, const Pose& X, Eigen::Matrix<double, N, 1>& q,
                              double tol = 1e-14, int max_iterations = 100) {
+  const ChainModel<N>& c = model.chains[r];
   ClosureResult res;
   ChainFrames<double, N> f, target;
   ChainMotion<double, N> m;
@@ -151,15 +156,19 @@ ClosureResult solve_chain_ik(const ChainModel<N>& c, const Pose& X, Eigen::Matri
   for (int it = 0; it <= max_iterations; ++it) {
     chain_frames<double, N>(c, q, f);
     const Eigen::Matrix<double, N, 1> e = closure_residual<double, N>(f, target);
-    res.residual = e.cwiseAbs().maxCoeff();
+    res.residual = residual_size(model, e);
     res.iterations = it;
     if (!(res.residual == res.residual)) return res;
     if (res.residual <= tol) { res.converged = true; return res; }
     chain_jacobian(c, f, m, J);
     Eigen::Matrix<double, N, 1> dq = J.fullPivLu().solve(e);
-    const double step = dq.cwiseAbs().maxCoeff();
+    double step = 0.0;
+    for (int j = 0; j < N; ++j) {
+      const double a = std::abs(dq[j]) / joint_unit(model, r, j);
+      if (!(a <= step)) step = a;  // NaN propagates
+    }
     if (!(step == step)) return res;
-    if (step > 0.3) dq *= 0.3 / step;  // damped far from the solution
+    if (step > 0.3) dq *= 0.3 / step;  // damped far from the solution: 0.3 rad, 0.3 L
     q -= dq;
   }
   res.converged = res.residual < 1e-12;

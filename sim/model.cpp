@@ -1,4 +1,5 @@
 #include "sim/model.hpp"
+#include "sim/scale.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -76,6 +77,7 @@ Model<N> build_model(const MechanismDesc& desc, PackIsa pack_isa) {
       c.n_massive = std::max(c.n_massive, cd.bodies[b].link + 1);
     }
   }
+  m.length = mechanism_length(m);
   if (const PackKernels<N>* k = pack_kernels<N>(pack_isa); k && k->prepare(m)) m.pack = k;
   return m;
 }

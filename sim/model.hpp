@@ -75,6 +75,9 @@ struct Model {
   std::array<ChainModel<N>, N> chains;
   BodyModel platform;  // link unused; com/inertia in the platform frame
   Pose home;
+  // The mechanism's own length scale in m (scale.hpp: mechanism_length); its
+  // thresholds count lengths in units of it.
+  double length = 1.0;
   const MechanismDesc* desc = nullptr;  // names, for output only
   // The chains side by side in SIMD lanes (chain_pack.hpp), or nullptr: one
   // chain at a time. pack_model holds the kernels' lane parameters.

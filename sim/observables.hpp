@@ -3,6 +3,7 @@
 // the total energy. Needs kinematics() at the state.
 #pragma once
 
+#include <cmath>
 #include <stdexcept>
 
 #include "sim/data.hpp"
@@ -92,6 +93,45 @@ void fill_observables(const Model<N>& model, const Data<N>& d, const Eigen::Vect
   s.closure_rot = gap_rot;
   s.closure_vel = gap_vel;
   s.energy = energy;
+}
+
+// The first quantity of s that is not finite ("energy", "a body's position",
+// ...), or nullptr.
+inline const char* non_finite_field(const Snapshot& s) {
+  auto finite = [](const std::vector<double>& v) {
+    for (double x : v)
+      if (!std::isfinite(x)) return false;
+    return true;
+  };
+  if (!std::isfinite(s.t)) return "the time";
+  if (!finite(s.q_a)) return "an actuated position";
+  if (!finite(s.qd_a)) return "an actuated rate";
+  if (!finite(s.tau_a)) return "an actuator effort";
+  for (const BodyState& b : s.bodies) {
+    if (!b.x.allFinite()) return "a body's position";
+    if (!b.v.allFinite() || !b.w.allFinite()) return "a body's velocity";
+    if (!b.q.coeffs().allFinite()) return "a body's orientation";
+  }
+  for (const JointState& j : s.joints)
+    if (!j.p.allFinite() || !j.axis.allFinite()) return "a joint's position or axis";
+  for (const Eigen::Vector3d& e : s.chain_ends)
+    if (!e.allFinite()) return "a chain's end";
+  if (!std::isfinite(s.closure_pos) || !std::isfinite(s.closure_rot) || !std::isfinite(s.closure_vel))
+    return "the loop-closure residual";
+  if (!std::isfinite(s.energy)) return "the energy";
+  if (!std::isfinite(s.work)) return "the work";
+  return nullptr;
+}
+
+// The potential energy of a snapshot's bodies (platform first, then each
+// chain's, as fill_observables orders them).
+template <int N>
+double snapshot_potential(const Model<N>& model, const Eigen::Vector3d& gravity, const Snapshot& s) {
+  double v = -model.platform.mass * gravity.dot(s.bodies[0].x);
+  int k = 1;
+  for (const auto& c : model.chains)
+    for (int bi = 0; bi < c.n_bodies; ++bi) v -= c.bodies[bi].mass * gravity.dot(s.bodies[k++].x);
+  return v;
 }
 
 }  // namespace loopsim

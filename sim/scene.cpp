@@ -164,6 +164,7 @@ SolverSettings read_solver(JsonObject o) {
   if (o.has("on_defect") && !parse_policy(o.string("on_defect"), s.on_defect))
     o.fail("on_defect", "expected \"stop\", \"warn\" or \"ignore\", got '" + o.string("on_defect") + "'");
   if (o.has("defect_max")) s.defect_max = o.positive("defect_max");
+  if (o.has("balance_max")) s.balance_max = o.positive("balance_max");
   o.finish();
   return s;
 }

@@ -3,6 +3,8 @@
 // default solver settings. Read from assets/scenes/<name>.json.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -38,8 +40,34 @@ struct SolverSettings {
   double singular_rcond_min = 1e-10;
   double tol = 1e-9;                 // rk45: absolute error per step, positions (m, rad) and rates (m/s, rad/s)
   Policy on_defect = Policy::Stop;   // energy change of a step against its actuator work (simulator.hpp)
-  double defect_max = 1e-2;          // relative defect that counts (simulator.hpp, step_defect)
+  double defect_max = 1e-2;          // a step's energy defect against the motion's energy (simulator.hpp)
+  double balance_max = 0.0;          // the run's energy balance against it; 0: balance_limit's default
 };
+
+// The order of accuracy of a fixed-step integrator (rk45: its 5th order).
+inline int integrator_order(Integrator i) {
+  switch (i) {
+    case Integrator::Euler: return 1;
+    case Integrator::SymplecticEuler: return 1;
+    case Integrator::Heun: return 2;
+    case Integrator::Bs3: return 3;
+    case Integrator::Rk4: return 4;
+    case Integrator::Rk45: return 5;
+  }
+  return 1;
+}
+
+// The largest energy balance error a run may reach, relative to the motion's
+// energy (simulator.hpp): solver.balance_max where set, else by the
+// integrator's order p, c_p at least 25 times the worst of the six reference
+// scenes at dt = 1 ms (docs/accuracy.md); rk45 1e3 tol / L (tol in m, L the
+// mechanism's length), within [1e-9, 5e-2]. A pure number, like the balance.
+inline double balance_limit(const SolverSettings& s, double length) {
+  if (s.balance_max > 0.0) return s.balance_max;
+  if (s.integrator == Integrator::Rk45) return std::clamp(1e3 * s.tol / length, 1e-9, 5e-2);
+  const int p = integrator_order(s.integrator);
+  return p == 1 ? 5e-2 : p == 2 ? 5e-4 : p == 3 ? 3e-4 : 1e-5;
+}
 
 struct InitialState {
   bool home = true;                          // start at the mechanism's home pose

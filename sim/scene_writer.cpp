@@ -106,6 +106,7 @@ json scene_to_json(const Scene& s) {
                  {"tol", v.tol},
                  {"on_defect", policy_name(v.on_defect)},
                  {"defect_max", v.defect_max}};
+  if (v.balance_max > 0.0) j["solver"]["balance_max"] = v.balance_max;
   j["limits"] = policy_name(s.limits);
   json ode = {{"stepper", ode_stepper_name(s.ode.stepper)}, {"iterations", s.ode.iterations}, {"erp", s.ode.erp},
               {"cfm", s.ode.cfm}, {"drive", ode_drive_name(s.ode.drive)}};

@@ -21,9 +21,10 @@ class SimulationN final : public Simulation {
   long evaluations() const override { return const_cast<Simulator<N>&>(sim_).data().evaluations; }
   Warnings warnings() const override {
     const auto& w = sim_.warnings();
-    return {w.defect_steps, w.limit_steps, w.first_defect, w.first_limit};
+    return {w.defect_steps, w.limit_steps, w.balance_steps, w.first_defect, w.first_limit, w.first_balance};
   }
   double defect_worst() const override { return sim_.defect_worst(); }
+  double balance_worst() const override { return sim_.balance_worst(); }
   long rk45_steps() const override { return sim_.rk45_accepted(); }
   long rk45_rejected() const override { return sim_.rk45_rejected(); }
   double worst_rcond_chain() const override { return sim_.worst_rcond_chain(); }

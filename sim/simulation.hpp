@@ -38,11 +38,12 @@ class Simulation {
   virtual long partition_switches() const = 0;  // changes of the independent joints (partition.hpp)
   // The checks of simulator.hpp that warned instead of stopping.
   struct Warnings {
-    long defect_steps = 0, limit_steps = 0;
-    std::string first_defect, first_limit;  // the first message of each
+    long defect_steps = 0, limit_steps = 0, balance_steps = 0;
+    std::string first_defect, first_limit, first_balance;  // the first message of each
   };
   virtual Warnings warnings() const = 0;
   virtual double defect_worst() const = 0;  // largest relative energy defect of a step so far
+  virtual double balance_worst() const = 0;  // largest relative energy balance error of the run so far
   virtual long rk45_steps() const = 0;      // accepted rk45 steps (rejected ones in rk45_rejected)
   virtual long rk45_rejected() const = 0;
   virtual double worst_rcond_chain() const = 0;

@@ -13,13 +13,18 @@
 //   - divergence: a state, rate or effort that is not finite or beyond
 //     kMaxRate;
 //   - the energy defect: E(t_k+1) - E(t_k) - W_k, the energy change of a step
-//     against the actuator work done in it (exact for a held effort, since
-//     the model has no other non-conservative force), relative to the
-//     energy scale (the kinetic energies at both ends, the work, and the
-//     mechanism's own scale m g L); above solver.defect_max (1e-2) the step is
-//     wrong whatever the condition numbers say (solver.on_defect: stop, warn,
-//     ignore). rk4 at 1 ms stays near 1e-10 on the reference scenes, explicit
-//     Euler below 5e-3, a step through a type-2 singularity loses 1e-2 and more;
+//     against the work done in it (exact for a held effort, since the model
+//     has no other non-conservative force), relative to the motion's own
+//     energy M = the largest kinetic energy so far + the work of the step;
+//     above solver.defect_max the step is wrong whatever the condition
+//     numbers say. A step through a type-2 singularity loses 1e-2 and more;
+//   - the energy balance of the run: E(t_k) - E(0) - W(0, t_k) against the
+//     motion's energy of the run (the largest kinetic energy + the sum of
+//     |W_k|), above solver.balance_max (by default what the integrator's
+//     order keeps at dt: balance_limit, scene.hpp). Both checks
+//     stop, warn or are ignored by solver.on_defect, and both are pure
+//     numbers: a change of units, frames or chain order changes only
+//     round-off in them;
 //   - joint ranges: a joint whose "range" limits the motion leaving it
 //     (scene "limits": stop, warn, ignore).
 #pragma once
@@ -65,11 +70,12 @@ class Simulator {
   bool independent_is_actuated() const { return data_.indep == actuated_partition_; }
   // Checks that warned instead of stopping (Policy::Warn), and the largest defect seen.
   struct Warnings {
-    long defect_steps = 0, limit_steps = 0;
-    std::string first_defect, first_limit;  // each with its time
+    long defect_steps = 0, limit_steps = 0, balance_steps = 0;
+    std::string first_defect, first_limit, first_balance;  // each with its time
   };
   const Warnings& warnings() const { return warnings_; }
   double defect_worst() const { return defect_worst_; }
+  double balance_worst() const { return balance_worst_; }
   long rk45_accepted() const { return rk45_accepted_; }
   long rk45_rejected() const { return rk45_rejected_; }
   // Rates of the actuated joints, whatever the independent ones are.
@@ -151,7 +157,17 @@ class Simulator {
     return wrench_.force.dot(point(to) - point(from));
   }
   void check_divergence();
-  void check_defect(double e_now);
+  void check_defect(double e_now, double ke_now);
+  void check_balance(double e_now);
+  // What a step or run may get wrong in J by round-off of energies of size |e|.
+  static double roundoff(double e) { return 1e4 * std::numeric_limits<double>::epsilon() * std::abs(e); }
+  // An energy error beyond its round-off, relative to the motion's energy
+  // (0 within round-off, infinite where nothing moves and it is beyond).
+  static double relative(double error, double roundoff, double motion) {
+    const double beyond = std::abs(error) - roundoff;
+    if (!(beyond > 0.0)) return error == error ? 0.0 : std::numeric_limits<double>::infinity();
+    return motion > 0.0 ? beyond / motion : std::numeric_limits<double>::infinity();
+  }
   void check_limits();
   // Moves phi_a away from a singularity of the current choice (partition.hpp).
   void update_partition();
@@ -180,9 +196,13 @@ class Simulator {
   double e_prev_ = 0.0, ke_prev_ = 0.0, w_prev_ = 0.0;
   bool have_prev_ = false;
   bool first_eval_ = false;  // the next evaluation is the step's first, at its start
-  double e_scale_ = 1.0;  // J: the mechanism's energy scale (assemble)
-  double e_size_ = 1.0;   // m: its size
-  double defect_worst_ = 0.0;
+  double e0_ = 0.0;        // J: E(0)
+  double ke_peak_ = 0.0;   // J: the largest kinetic energy at a step's end so far
+  double work_abs_ = 0.0;  // J: sum of |W_k| so far
+  double force_g_ = 0.0;   // N: m |g|, the mechanism's weight
+  long balance_checked_ = -1;  // the step whose end state the balance was last checked at
+  long defect_checked_ = -1;   // likewise the energy defect
+  double defect_worst_ = 0.0, balance_worst_ = 0.0;
   Warnings warnings_;
   PhiVector<N> phi_;
   JointVector<N> qd_, tau_, q_home_;
@@ -241,10 +261,12 @@ void Simulator<N>::assemble() {
     for (int r = 0; r < N; ++r) {
       JointVector<N> q;
       for (int j = 0; j < N; ++j) q[j] = md.chains[r].joints[j].seed;
-      const ClosureResult res = solve_chain_ik(model_.chains[r], X, q);
-      if (!res.converged)
-        throw InputError(field + ": unreachable: chain '" + md.chains[r].name +
-                         "' cannot reach the platform pose (residual " + std::to_string(res.residual) + ")");
+      const ClosureResult res = solve_chain_ik(model_, r, X, q);
+      if (!res.converged) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "(residual %.3g of the mechanism's length %.3g m)", res.residual, model_.length);
+        throw InputError(field + ": unreachable: chain '" + md.chains[r].name + "' cannot reach the platform pose " + buf);
+      }
       for (int j = 0; j < N; ++j) phi_[Model<N>::phi_index(r, j)] = q[j];
     }
     check_ranges(field + ": unreachable");
@@ -271,19 +293,21 @@ void Simulator<N>::assemble() {
   if (!qd_.allFinite() || qd_.cwiseAbs().maxCoeff() > kMaxRate)
     throw InputError(scene_.file + ": field 'initial.actuated_velocities': each rate must be finite and at most 1e6");
   kinematics(model_, data_, cs_, phi_, qd_);
-  // The energy scale of the mechanism: lifting it by its own size L (the
-  // spread of its bodies at the start) under gravity, at least 1 m/s^2.
   Snapshot start;
   fill_observables(model_, data_, scene_.gravity, start);
-  double mass = model_.platform.mass, size = 0.1;
+  if (const char* what = non_finite_field(start)) {
+    throw InputError(scene_.file + ": the start state is not finite (" + what +
+                     "): 'gravity', a mass or a length of '" + md.file + "' is too large");
+  }
+  double mass = model_.platform.mass;
   for (const auto& c : model_.chains)
     for (int bi = 0; bi < c.n_bodies; ++bi) mass += c.bodies[bi].mass;
-  for (const BodyState& a : start.bodies)
-    for (const BodyState& b : start.bodies) size = std::max(size, (a.x - b.x).norm());
-  e_scale_ = mass * std::max(1.0, scene_.gravity.norm()) * size;
-  e_size_ = size;
-  g_home_ = std::max(1.0, data_.G_ap.cwiseAbs().maxCoeff());
-  g_last_ = data_.G_ap.cwiseAbs().maxCoeff();
+  force_g_ = mass * scene_.gravity.norm();
+  e0_ = start.energy;
+  // The partition rule's scores are pure numbers (partition.hpp); a score of
+  // 1 (a dependent rate per independent rate) is the least that counts as home.
+  g_home_ = std::max(1.0, rate_map_size(model_, data_));
+  g_last_ = rate_map_size(model_, data_);
   g_search_ = scene_.solver.partition_search * g_home_;
   if (!(data_.rcond_mech >= cs_.singular_rcond_min)) {
     char buf[128];
@@ -296,7 +320,7 @@ template <int N>
 void Simulator<N>::derivative(const PhiVector<N>& phi, const JointVector<N>& qd, PhiVector<N>& phid,
                               JointVector<N>& qdd) {
   forward_dynamics(model_, data_, cs_, scene_.gravity, phi, qd, tau_, &wrench_);
-  if (&phi == &phi_) g_last_ = data_.G_ap.cwiseAbs().maxCoeff();
+  if (&phi == &phi_) g_last_ = rate_map_size(model_, data_);
   if (first_eval_) {  // the first evaluation of a step: its start
     first_eval_ = false;
     ke_stage1_ = 0.5 * qd.dot(data_.I_aa * qd);
@@ -331,28 +355,57 @@ void Simulator<N>::check_divergence() {
 
 // Called at the start of step k+1 with E(t_k+1), for the step k -> k+1.
 template <int N>
-void Simulator<N>::check_defect(double e_now) {
+void Simulator<N>::check_defect(double e_now, double ke_now) {
+  if (defect_checked_ == steps_) return;  // observe() checked this state already
+  defect_checked_ = steps_;
+  ke_peak_ = std::max(ke_peak_, ke_now);
   if (have_prev_) {
     const double defect = e_now - e_prev_ - w_prev_;
-    const double scale = ke_prev_ + ke_stage1_ + std::abs(w_prev_) + e_scale_;
-    const double rel = std::abs(defect) / scale;
+    const double scale = ke_peak_ + std::abs(w_prev_);
+    const double rel = relative(defect, roundoff(e_now) + roundoff(e_prev_), scale);
     if (!(rel <= defect_worst_)) defect_worst_ = rel;
-    if (!(rel <= scene_.solver.defect_max) && scene_.solver.on_defect != Policy::Ignore) {
+    const double start =
+        integrator_order(scene_.solver.integrator) == 1 ? 1.0 / static_cast<double>(steps_) : 0.0;  // as check_balance
+    if (!(rel <= scene_.solver.defect_max + start) && scene_.solver.on_defect != Policy::Ignore) {
       char buf[400];
       std::snprintf(buf, sizeof buf,
-                    "energy defect: the step from t = %.6f s changed the energy by %.4g J against %.4g J of actuator "
-                    "work (defect %.3g J, %.3g of the step's energy scale %.3g J; limit %.3g); %s",
+                    "energy defect: the step from t = %.6f s changed the energy by %.4g J against %.4g J of work "
+                    "(defect %.3g J, %.3g of the motion's energy %.3g J; limit %.3g); %s",
                     stage_time_ - scene_.solver.dt, e_now - e_prev_, w_prev_, defect, rel, scale,
-                    scene_.solver.defect_max, conditioning().c_str());
+                    scene_.solver.defect_max + start, conditioning().c_str());
       if (scene_.solver.on_defect == Policy::Stop) fail(buf);
-      if (warnings_.defect_steps++ == 0) {
-        warnings_.first_defect = at_time(buf);
-      }
+      if (warnings_.defect_steps++ == 0) warnings_.first_defect = at_time(buf);
     }
+    check_balance(e_now);
   }
   e_prev_ = e_now;
-  ke_prev_ = ke_stage1_;
+  ke_prev_ = ke_now;
   have_prev_ = true;
+}
+
+// The run's balance E(t_k) - E(0) - W(0, t_k) at the state of step steps_.
+template <int N>
+void Simulator<N>::check_balance(double e_now) {
+  if (balance_checked_ == steps_) return;
+  balance_checked_ = steps_;
+  const double balance = e_now - e0_ - work_;
+  const double scale = ke_peak_ + work_abs_;
+  const double rel = relative(balance, roundoff(e_now) + roundoff(e0_) + roundoff(work_abs_), scale);
+  if (!(rel <= balance_worst_)) balance_worst_ = rel;
+  // a first-order step from rest adds energy of the order of the kinetic
+  // energy it builds: after k steps its allowance is 1/k of the motion's
+  const double start = integrator_order(scene_.solver.integrator) == 1 ? 1.0 / static_cast<double>(steps_) : 0.0;
+  const double limit = balance_limit(scene_.solver, model_.length) + start;
+  if (!(rel <= limit) && scene_.solver.on_defect != Policy::Ignore) {
+    char buf[400];
+    std::snprintf(buf, sizeof buf,
+                  "energy balance: since t = 0 the energy changed by %.4g J against %.4g J of work (balance error "
+                  "%.3g J, %.3g of the motion's energy %.3g J; limit %.3g for %s, solver.balance_max); %s",
+                  e_now - e0_, work_, balance, rel, scale, limit, integrator_name(scene_.solver.integrator),
+                  conditioning().c_str());
+    if (scene_.solver.on_defect == Policy::Stop) fail(buf);
+    if (warnings_.balance_steps++ == 0) warnings_.first_balance = at_time(buf);
+  }
 }
 
 template <int N>
@@ -419,22 +472,24 @@ void Simulator<N>::step() {
   };
   if (scene_.solver.integrator == Integrator::Rk45) {
     // The energy balance of every step, from the evaluation at its new state
-    // (already done: it is the next step's first stage), to tol times the
-    // mechanism's force scale m g.
+    // (already done: it is the next step's first stage), to tol / L times the
+    // energy of the mechanism's weight over its length and of the motion.
     double e_old = std::numeric_limits<double>::quiet_NaN();  // E at the step's start: its first stage's
     double e_new = 0.0;
-    const double tol_energy = scene_.solver.tol * e_scale_ / e_size_;
+    const double tol_energy =
+        scene_.solver.tol / model_.length * (force_g_ * model_.length + ke_peak_ + std::max(ke_prev_, ke_stage1_) + work_abs_);
     auto energy_check = [&](const PhiVector<N>& p_old, const PhiVector<N>& p_new, const JointVector<N>& v_new) {
       if (e_old != e_old) e_old = e_stage1_;
       e_new = 0.5 * v_new.dot(data_.I_aa * v_new) + potential_energy(model_, data_, scene_.gravity);
       const double w = tau_.dot(actuated(p_new) - actuated(p_old)) + wrench_work(p_old, p_new);
-      return std::abs(e_new - e_old - w) / tol_energy;
+      const double defect = e_new - e_old - w;
+      return defect == 0.0 ? 0.0 : std::abs(defect) / (tol_energy + roundoff(e_new) + roundoff(e_old));
     };
     const Dopri5Result res = dopri5_advance<N>(dopri_, phi_, qd_, scene_.solver.dt, scene_.solver.tol, deriv,
                                                energy_check, [&] {
                                                  e_old = e_new;
                                                  // the partition may move inside the interval too
-                                                 g_last_ = data_.G_ap.cwiseAbs().maxCoeff();
+                                                 g_last_ = rate_map_size(model_, data_);
                                                  const long before = switches_;
                                                  update_partition();
                                                  return switches_ != before;
@@ -455,7 +510,7 @@ void Simulator<N>::step() {
                         pd = data_.phid;
                       });
   }
-  check_defect(e_stage1_);  // E(t_k) is known now: the check of the step before
+  check_defect(e_stage1_, ke_stage1_);  // E(t_k) is known now: the check of the step before
   ++steps_;
   stage_time_ = time();
   check_divergence();
@@ -463,7 +518,11 @@ void Simulator<N>::step() {
     const ClosureResult res = project_to_closure(model_, data_, phi_);
     if (!res.converged) {
       char buf[96];
-      std::snprintf(buf, sizeof buf, "loop-closure projection failed (residual %.3g)", res.residual);
+      char cond[128];
+      std::snprintf(buf, sizeof buf, "loop-closure projection failed (residual %.3g of the mechanism's length); ",
+                    res.residual);
+      std::snprintf(cond, sizeof cond, "%s", conditioning().c_str());
+      fail(buf + std::string(cond));
       fail(buf);
     }
     if (res.iterations > proj_iter_max_) proj_iter_max_ = res.iterations;
@@ -471,6 +530,7 @@ void Simulator<N>::step() {
   check_limits();
   w_prev_ = tau_.dot(actuated(phi_) - q_before) + (wrench_.active() ? wrench_work(phi_before_, phi_) : 0.0);
   work_ += w_prev_;
+  work_abs_ += std::abs(w_prev_);
   if (steps_ % steps_per_control_ == 0) update_control();  // the effort held from t_k on
 }
 
@@ -490,6 +550,9 @@ void Simulator<N>::observe(Snapshot& s) {
   }
   fill_observables(model_, data_, scene_.gravity, s);
   s.work = work_;
+  if (const char* what = non_finite_field(s)) fail(std::string("diverged: ") + what + " is not finite");
+  // the last step's checks, which the next step would otherwise make
+  if (steps_ > 0) check_defect(s.energy, s.energy - snapshot_potential(model_, scene_.gravity, s));
 }
 
 }  // namespace loopsim
