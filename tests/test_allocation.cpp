@@ -35,6 +35,7 @@ void check_no_allocation(const std::string& name) {
       Scene s = test::scene(name);
       s.solver.method = method;
       s.solver.integrator = integ;
+      s.solver.on_defect = Policy::Ignore;  // explicit Euler at 1 ms does not hold stewart-track's energy
       auto sim = make_simulation(s);
       sim->step();  // warm-up outside the count
       const long before = g_allocations.load();

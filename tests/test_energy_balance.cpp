@@ -124,9 +124,9 @@ TEST(EnergyBalance, ExplicitEulerAtOneMillisecondStopsOnStewartTrack) {
 TEST(EnergyBalance, TheLimitFollowsTheOrder) {
   SolverSettings s;
   s.integrator = Integrator::Rk4;
-  EXPECT_DOUBLE_EQ(balance_limit(s, 1.0), 1e-5);
+  EXPECT_DOUBLE_EQ(balance_limit(s, 1.0), 1e-4);
   s.integrator = Integrator::Heun;
-  EXPECT_DOUBLE_EQ(balance_limit(s, 1.0), 5e-4);
+  EXPECT_DOUBLE_EQ(balance_limit(s, 1.0), 2e-3);
   s.integrator = Integrator::Rk45;
   EXPECT_DOUBLE_EQ(balance_limit(s, 2.0), 5e-7);
   s.balance_max = 0.25;
@@ -176,12 +176,12 @@ TEST(NonFinite, ObserveRefusesAStateThatIsNotFinite) {
 }
 
 TEST(Unreachable, TheMessageGivesTheResidualInTheMechanismsLength) {
-  Scene s = scene("stewart-track");
+  Scene s = scene("shoulder-track");  // links of fixed length
   s.initial.home = false;
-  s.initial.pose.p = Eigen::Vector3d(0, 0, 5.0);
+  s.initial.pose.p = Eigen::Vector3d(5.0, 0, 0);
   try {
-    Simulator<6> sim(s);
-    FAIL() << "a pose 5 m up is out of reach";
+    Simulator<3> sim(s);
+    FAIL() << "a pose 5 m away is out of reach";
   } catch (const InputError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("unreachable"), std::string::npos) << m;

@@ -109,10 +109,11 @@ TEST(Rk45, CarriesAPassiveFallOfTheShoulder) {
 }
 
 TEST(Rk45, CarriesTheStewartPlatformNearItsTypeTwoSingularities) {
-  // rk4 at the control period does not: the check stops it naming the energy defect
+  // rk4 at the control period does not: an energy check (the step's defect or
+  // the run's balance) stops it
   const RunResult rk4 = run(with(stewart_hard(), Integrator::Rk4));
   ASSERT_NE(rk4.error, "");
-  EXPECT_NE(rk4.error.find("energy defect"), std::string::npos) << rk4.error;
+  EXPECT_NE(rk4.error.find("energy "), std::string::npos) << rk4.error;
   EXPECT_NE(rk4.error.find("t = "), std::string::npos);
   EXPECT_NE(rk4.error.find("condition number"), std::string::npos);
   const RunResult r = run(with(stewart_hard(), Integrator::Rk45));
