@@ -175,6 +175,23 @@ TEST(NonFinite, ObserveRefusesAStateThatIsNotFinite) {
   EXPECT_THROW(sim.observe(s), SimulationError);
 }
 
+// A step far too coarse for a fast spin leaves the loops too open for the
+// projection to close: the stop names the time and the condition numbers.
+TEST(Projection, AFailureNamesTheTimeAndTheConditionNumbers) {
+  Scene s = load_scene(test::data_path("stewart-spin"));
+  for (double& v : s.initial.actuated_velocities) v *= 20.0;
+  s.limits = Policy::Ignore;
+  s.solver.dt = 0.01;
+  s.solver.on_defect = Policy::Ignore;
+  s.solver.adaptive_partition = false;
+  s.duration = 1.0;
+  const Outcome o = run(s);
+  ASSERT_NE(o.error.find("loop-closure projection failed"), std::string::npos) << o.error;
+  EXPECT_NE(o.error.find("t = "), std::string::npos) << o.error;
+  EXPECT_NE(o.error.find("condition number of [G_u^a]"), std::string::npos) << o.error;
+  EXPECT_NE(o.error.find("chain Jacobians"), std::string::npos) << o.error;
+}
+
 TEST(Unreachable, TheMessageGivesTheResidualInTheMechanismsLength) {
   Scene s = scene("shoulder-track");  // links of fixed length
   s.initial.home = false;
