@@ -90,3 +90,63 @@ TEST(SceneWriter, ConstantLawRoundTrips) {
 TEST(SceneWriter, AnUnwritablePathIsAWriteError) {
   EXPECT_THROW(save_scene(test::scene("stewart-track"), "/nonexistent-dir/x.json"), WriteError);
 }
+
+// Each solver, limits and ODE setting set away from its default is written and
+// read back (compared field by field, not through the writer itself).
+TEST(SceneWriter, EverySettingAwayFromItsDefaultSurvives) {
+  Scene s = test::scene("stewart-track");
+  s.name = "every-setting";
+  SolverSettings& v = s.solver;
+  v.method = Method::Hocm;
+  v.integrator = Integrator::Bs3;
+  v.dt = 5e-4;
+  v.projection = false;
+  v.adaptive_partition = false;
+  v.partition_search = 5.5;
+  v.partition_return = 2.25;
+  v.ictm_rcond_min = 3e-7;
+  v.singular_rcond_min = 4e-11;
+  v.tol = 2e-10;
+  v.on_defect = Policy::Warn;
+  v.defect_max = 3e-2;
+  v.balance_max = 7e-3;
+  s.limits = Policy::Ignore;
+  s.ode.stepper = OdeStepper::Quick;
+  s.ode.iterations = 37;
+  s.ode.erp = 0.31;
+  s.ode.cfm = 2e-9;
+  s.ode.dt = 2.5e-4;
+  s.ode.drive = OdeDrive::Replay;
+  const std::string path = temp_file("every");
+  save_scene(s, path);
+  const Scene back = load_scene(path);
+  std::remove(path.c_str());
+  const SolverSettings d;
+  const SolverSettings& b = back.solver;
+#define LOOPSIM_EXPECT_KEPT(field) \
+  EXPECT_NE(v.field, d.field) << #field " is at its default"; \
+  EXPECT_EQ(b.field, v.field) << #field;
+  LOOPSIM_EXPECT_KEPT(method);
+  LOOPSIM_EXPECT_KEPT(integrator);
+  LOOPSIM_EXPECT_KEPT(dt);
+  LOOPSIM_EXPECT_KEPT(projection);
+  LOOPSIM_EXPECT_KEPT(adaptive_partition);
+  LOOPSIM_EXPECT_KEPT(partition_search);
+  LOOPSIM_EXPECT_KEPT(partition_return);
+  LOOPSIM_EXPECT_KEPT(ictm_rcond_min);
+  LOOPSIM_EXPECT_KEPT(singular_rcond_min);
+  LOOPSIM_EXPECT_KEPT(tol);
+  LOOPSIM_EXPECT_KEPT(on_defect);
+  LOOPSIM_EXPECT_KEPT(defect_max);
+  LOOPSIM_EXPECT_KEPT(balance_max);
+#undef LOOPSIM_EXPECT_KEPT
+  EXPECT_EQ(back.limits, Policy::Ignore);
+  const OdeSettings o;
+  EXPECT_NE(s.ode.stepper, o.stepper);
+  EXPECT_EQ(back.ode.stepper, s.ode.stepper);
+  EXPECT_EQ(back.ode.iterations, s.ode.iterations);
+  EXPECT_EQ(back.ode.erp, s.ode.erp);
+  EXPECT_EQ(back.ode.cfm, s.ode.cfm);
+  EXPECT_EQ(back.ode.dt, s.ode.dt);
+  EXPECT_EQ(back.ode.drive, s.ode.drive);
+}
