@@ -208,6 +208,32 @@ TEST(JointRanges, ACoastingSliderStopsAtItsStroke) {
   EXPECT_EQ(run(scene("shoulder-coast")).error, "");
 }
 
+// Every state a run hands out before it stops at a stroke is within the
+// stroke: the check comes in the step that leaves it, not one later.
+TEST(JointRanges, NoStateHandedOutIsBeyondTheStroke) {
+  Scene s = scene("stewart-sway");
+  s.actuator.kind = ActuatorLaw::Kind::None;
+  s.gravity.setZero();
+  s.initial.actuated_velocities = {0.5, 0.5, 0.5, 0.5, 0.5, 0.5};
+  std::unique_ptr<Simulation> sim = make_simulation(s);
+  Snapshot snap;
+  double highest = 0.0;
+  bool stopped = false;
+  for (int i = 0; i < 2000 && !stopped; ++i) {
+    try {
+      sim->step();
+    } catch (const SimulationError&) {
+      stopped = true;
+      break;
+    }
+    sim->observe(snap);
+    for (double q : snap.q_a) highest = std::max(highest, q);
+  }
+  ASSERT_TRUE(stopped);
+  EXPECT_LE(highest, 1.5);
+  EXPECT_GT(highest, 1.5 - 0.5 * 2 * s.solver.dt) << "the last state handed out is within a step of the stroke";
+}
+
 TEST(JointRanges, InitialActuatedPositionsOutsideTheStrokeAreBadInput) {
   Scene s = scene("stewart-track");
   s.initial.actuated_positions.assign(6, 1.55);  // stroke 0.9 .. 1.5
