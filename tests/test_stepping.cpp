@@ -254,6 +254,38 @@ TEST(PartitionRule, RK4KeepsItsAccuracyThroughTheSwitches) {
   EXPECT_GT(std::abs(run(old).balance), 10 * std::abs(r.balance));
 }
 
+// The rule of partition.hpp, step by step through shoulder-coast's seven
+// switches: a return to the actuated joints happens only where their score is
+// below partition_return x its start value, never between that and the search
+// threshold.
+TEST(PartitionRule, ReturnsToTheActuatedJointsOnlyBelowTheReturnThreshold) {
+  const Scene s = scene("shoulder-coast");
+  Simulator<3> sim(s);
+  const Model<3>& m = sim.model();
+  auto actuated_score = [&] {
+    Data<3> d = sim.data();
+    for (int r = 0; r < 3; ++r) d.indep[r] = m.chains[r].actuated;
+    open_chain_positions(m, d, sim.phi());
+    return partition_score(m, d);
+  };
+  const double home = std::max(1.0, actuated_score());
+  int returns = 0, kept_between = 0;
+  for (long k = 0; k < std::lround(s.duration / s.solver.dt); ++k) {
+    const bool was_actuated = sim.independent_is_actuated();
+    const double score = actuated_score() / home;
+    sim.step();
+    if (was_actuated) continue;
+    if (sim.independent_is_actuated()) {
+      ++returns;
+      EXPECT_LT(score, s.solver.partition_return) << "t = " << sim.time();
+    } else if (score >= s.solver.partition_return && score < s.solver.partition_search) {
+      ++kept_between;
+    }
+  }
+  EXPECT_GT(returns, 0);
+  EXPECT_GT(kept_between, 0) << "states between the thresholds were seen";
+}
+
 // Row k of the effort is the effort held from t_k on: a run driven by the
 // efforts of another run's rows (law "csv") is the same run, to round-off.
 TEST(ZeroOrderHold, ReplayingTheEffortRowsReproducesTheRun) {
