@@ -100,9 +100,8 @@ void compare_on(const char* scene_name, bool from_tests_data = false) {
 TEST(ChainPack, RowKernelsGiveTheSameBitsAsTheDoubleCode) {
   const PackKernels<6>* k = pack_kernels<6>(PackIsa::Avx512);
   if (!k || !k->invert) {
-    std::printf("no AVX-512 on this CPU: the row kernels are not used here\n");
     EXPECT_TRUE(!k || k->isa != PackIsa::Avx512);
-    return;
+    GTEST_SKIP() << "no AVX-512 on this CPU: the row kernels are neither used nor tested here";
   }
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1.0, 1.0);

@@ -24,9 +24,12 @@ struct Result {
   std::string out, err;
 };
 
+// Where run() keeps each command's stderr (removed by the fixture's TearDown).
+fs::path stderr_dir() { return fs::temp_directory_path() / ("loopsim_cli_" + std::to_string(getpid())); }
+
 Result run(const std::string& args) {
   static int counter = 0;
-  const fs::path dir = fs::temp_directory_path() / ("loopsim_cli_" + std::to_string(getpid()));
+  const fs::path dir = stderr_dir();
   fs::create_directories(dir);
   const std::string err_file = (dir / ("stderr" + std::to_string(counter++) + ".txt")).string();
   const std::string cmd = std::string(LOOPSIM_BIN) + " " + args + " 2>" + err_file;
@@ -53,6 +56,10 @@ class Cli : public ::testing::Test {
     fs::create_directories(dir);
     fs::copy(std::string(LOOPSIM_ASSETS) + "/mechanisms", dir / "mechanisms");
     fs::create_directories(dir / "scenes");
+  }
+  void TearDown() override {
+    fs::remove_all(dir);
+    fs::remove_all(stderr_dir());
   }
   nlohmann::json read(const std::string& rel) {
     std::ifstream in(std::string(LOOPSIM_ASSETS) + "/" + rel);
