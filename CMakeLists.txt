@@ -115,7 +115,7 @@ target_link_libraries(loopsim_ode PUBLIC loopsim_sim PRIVATE PkgConfig::ODE)
 # current. Why two executables (loopsim with OSMesa, loopsim-view with GLFW and
 # libGL) rather than one: both libraries export the same gl* symbols, and a
 # process that links both sends every call to whichever the linker met first
-# (../shared/guides/render-notes.md: shaders then "fail" with garbage logs).
+# (shaders then "fail" with garbage logs).
 # Resolving every entry point at run time (OSMesaGetProcAddress or
 # glfwGetProcAddress into a table) would also work, but needs a loader for each
 # gl* call of render/ and of ImGui's backend; linking the same static library

@@ -1,5 +1,5 @@
 // `loopsim bench`: the work-precision sweep of the reference scenarios
-// (shared/spec/scenarios.md) over method x integrator x projection x dt and
+// (assets/scenes/) over method x integrator x projection x dt and
 // the ODE world, against a reference solution computed by loopsim itself.
 #pragma once
 

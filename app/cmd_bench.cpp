@@ -26,7 +26,7 @@ const char* kHelp =
     "usage: loopsim bench [--scenarios a,b,..] [--quick] [--out DIR] [--assets DIR]\n"
     "       loopsim bench --op-counts\n"
     "\n"
-    "Runs every reference scenario (shared/spec/scenarios.md) with each method\n"
+    "Runs every reference scenario (assets/scenes/) with each method\n"
     "(pcdm, hocm, ictm) x integrator (euler, symplectic-euler, rk4) x projection\n"
     "(on, off) x dt, heun and bs3 (ictm, projection on, off) x dt, rk45 (ictm,\n"
     "projection on, off) x tol at the control period,\n"

@@ -1,4 +1,4 @@
-// The actuator law of a scene (shared/spec/scenarios.md): a digital controller
+// The actuator law of a scene (assets/scenes/): a digital controller
 // sampled at a fixed control period and held in between (zero-order hold).
 //   pd:   tau_i = Kp (r_i(t_k) - q_i(t_k)) - Kd qdot_i(t_k),
 //         r_i(t) = q_home_i + amplitude_i sin(2 pi f t + phase_i)

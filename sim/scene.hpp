@@ -1,4 +1,4 @@
-// A scene: one complete experiment on a mechanism (shared/spec/scenarios.md):
+// A scene: one complete experiment on a mechanism (assets/scenes/):
 // the mechanism, gravity, initial state, actuator law, duration and the
 // default solver settings. Read from assets/scenes/<name>.json.
 #pragma once

@@ -1,5 +1,5 @@
-// The committed mechanism files and scenes carry exactly the numbers of
-// shared/spec/mechanisms.md and scenarios.md.
+// The committed mechanism files and scenes carry exactly the reference
+// numbers (every mass, inertia and length) that all comparisons use.
 #include <gtest/gtest.h>
 
 #include <cmath>
