@@ -30,12 +30,13 @@ template <int N>
 double rate_map_size(const Model<N>& model, const Data<N>& d) {
   std::array<double, N> u_indep;
   for (int c = 0; c < N; ++c) u_indep[c] = joint_unit(model, c, d.indep[c]);
+  const double inv_length = 1.0 / model.length;
   double worst = 0.0;
   for (int r = 0; r < N; ++r)
     for (int j = 0; j < N; ++j) {
       if (j == d.indep[r]) continue;
       const int i = d.passive_index(r, j);
-      const double inv_u = 1.0 / joint_unit(model, r, j);
+      const double inv_u = model.chains[r].joints[j].type == JointType::Prismatic ? inv_length : 1.0;
       for (int c = 0; c < N; ++c) {
         const double g = std::abs(d.G_ap(i, c)) * u_indep[c] * inv_u;
         if (!(g <= worst)) worst = g;

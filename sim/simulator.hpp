@@ -163,6 +163,11 @@ class Simulator {
   static double roundoff(double e) { return 1e4 * std::numeric_limits<double>::epsilon() * std::abs(e); }
   // An energy error beyond its round-off, relative to the motion's energy
   // (0 within round-off, infinite where nothing moves and it is beyond).
+  // A first-order step from rest adds energy of the order of the kinetic
+  // energy it builds: after k steps both checks allow 1/k of the motion's more.
+  double start_allowance() const {
+    return integrator_order(scene_.solver.integrator) == 1 ? 1.0 / static_cast<double>(steps_) : 0.0;
+  }
   static double relative(double error, double roundoff, double motion) {
     const double beyond = std::abs(error) - roundoff;
     if (!(beyond > 0.0)) return error == error ? 0.0 : std::numeric_limits<double>::infinity();
@@ -364,15 +369,14 @@ void Simulator<N>::check_defect(double e_now, double ke_now) {
     const double scale = ke_peak_ + std::abs(w_prev_);
     const double rel = relative(defect, roundoff(e_now) + roundoff(e_prev_), scale);
     if (!(rel <= defect_worst_)) defect_worst_ = rel;
-    const double start =
-        integrator_order(scene_.solver.integrator) == 1 ? 1.0 / static_cast<double>(steps_) : 0.0;  // as check_balance
-    if (!(rel <= scene_.solver.defect_max + start) && scene_.solver.on_defect != Policy::Ignore) {
+    const double limit = scene_.solver.defect_max + start_allowance();
+    if (!(rel <= limit) && scene_.solver.on_defect != Policy::Ignore) {
       char buf[400];
       std::snprintf(buf, sizeof buf,
                     "energy defect: the step from t = %.6f s changed the energy by %.4g J against %.4g J of work "
                     "(defect %.3g J, %.3g of the motion's energy %.3g J; limit %.3g); %s",
                     stage_time_ - scene_.solver.dt, e_now - e_prev_, w_prev_, defect, rel, scale,
-                    scene_.solver.defect_max + start, conditioning().c_str());
+                    limit, conditioning().c_str());
       if (scene_.solver.on_defect == Policy::Stop) fail(buf);
       if (warnings_.defect_steps++ == 0) warnings_.first_defect = at_time(buf);
     }
@@ -392,10 +396,7 @@ void Simulator<N>::check_balance(double e_now) {
   const double scale = ke_peak_ + work_abs_;
   const double rel = relative(balance, roundoff(e_now) + roundoff(e0_) + roundoff(work_abs_), scale);
   if (!(rel <= balance_worst_)) balance_worst_ = rel;
-  // a first-order step from rest adds energy of the order of the kinetic
-  // energy it builds: after k steps its allowance is 1/k of the motion's
-  const double start = integrator_order(scene_.solver.integrator) == 1 ? 1.0 / static_cast<double>(steps_) : 0.0;
-  const double limit = balance_limit(scene_.solver, model_.length) + start;
+  const double limit = balance_limit(scene_.solver, model_.length) + start_allowance();
   if (!(rel <= limit) && scene_.solver.on_defect != Policy::Ignore) {
     char buf[400];
     std::snprintf(buf, sizeof buf,

@@ -15,12 +15,24 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 namespace loopsim::test {
 
 struct RunResult {
   int code = -1;  // exit status, or 128 + signal
   std::string out, err;
 };
+
+// An empty folder of the running test's own: TMPDIR/PREFIX_<test name>_<pid>.
+inline std::filesystem::path fresh_test_dir(const std::string& prefix) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      (prefix + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
 
 inline std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);

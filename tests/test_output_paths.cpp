@@ -77,11 +77,7 @@ class OutputPaths : public ::testing::Test {
   std::vector<fs::path> mounts;
 
   void SetUp() override {
-    dir = fs::temp_directory_path() /
-          ("loopsim_op_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
-           std::to_string(getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    dir = loopsim::test::fresh_test_dir("loopsim_op");
   }
   void TearDown() override {
     for (const fs::path& m : mounts) ::umount2(m.c_str(), MNT_DETACH);

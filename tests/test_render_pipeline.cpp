@@ -251,11 +251,7 @@ class RenderCli : public ::testing::Test {
  protected:
   fs::path dir;
   void SetUp() override {
-    dir = fs::temp_directory_path() /
-          ("loopsim_render_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
-           std::to_string(getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    dir = loopsim::test::fresh_test_dir("loopsim_render");
   }
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(dir);

@@ -42,11 +42,7 @@ class WriteFailure : public ::testing::Test {
  protected:
   fs::path dir;
   void SetUp() override {
-    dir = fs::temp_directory_path() /
-          ("loopsim_wf_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
-           std::to_string(getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    dir = loopsim::test::fresh_test_dir("loopsim_wf");
   }
   void TearDown() override {
     if (full_disk_) ::umount2(full_disk_->c_str(), MNT_DETACH);
