@@ -12,9 +12,11 @@ namespace loopsim {
 #if defined(LOOPSIM_PACK_AVX2)
 const PackKernels<3>* pack_kernels_avx2_3();
 const PackKernels<6>* pack_kernels_avx2_6();
+const PackKernels<6>* pack_kernels_avx2_6_rows();
 #endif
 #if defined(LOOPSIM_PACK_AVX512)
 const PackKernels<6>* pack_kernels_avx512_6();
+const PackKernels<6>* pack_kernels_avx512_6_rows();
 #endif
 
 namespace {
@@ -78,6 +80,17 @@ const PackKernels<6>* pack_kernels<6>(PackIsa isa) {
 #endif
 #if defined(LOOPSIM_PACK_AVX2)
   if (isa != PackIsa::Off && cpu_has(PackIsa::Avx2)) return same_layout(pack_kernels_avx2_6());
+#endif
+  (void)isa;
+  return nullptr;
+}
+
+const PackKernels<6>* pack_kernels_with_rows(PackIsa isa) {
+#if defined(LOOPSIM_PACK_AVX512)
+  if (isa == PackIsa::Avx512 && cpu_has(PackIsa::Avx512)) return same_layout(pack_kernels_avx512_6_rows());
+#endif
+#if defined(LOOPSIM_PACK_AVX2)
+  if (isa == PackIsa::Avx2 && cpu_has(PackIsa::Avx2)) return same_layout(pack_kernels_avx2_6_rows());
 #endif
   (void)isa;
   return nullptr;

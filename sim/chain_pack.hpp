@@ -56,7 +56,8 @@ struct PackKernels {
   void (*second_order)(const Model<N>& model, Data<N, double>& d);
   // [rI*] and rC of every chain (eq 4) into d.M / d.C, the bodies' centres of mass into d.body_com.
   void (*dynamics)(const Model<N>& model, Data<N, double>& d, const double* gravity);
-  // For N = 6 where a row fits in one register (else nullptr): ICTM's
+  // For N = 6 where a row of 6 fits in one register (AVX-512; else nullptr,
+  // and pack_kernels_with_rows has them for AVX2 too): ICTM's
   // mechanism-level first order, [G_a^u] = [G_u^a]^-1 with d.rcond_mech and
   // [G_a^p] = [G_u^p][G_a^u] (eqs 41, 45), the same bits as
   // ictm_first_order_mechanism; and SmallLU::invert, the same bits.
@@ -69,6 +70,11 @@ struct PackKernels {
 
 // The kernels for isa, or nullptr (Off, or the CPU lacks it).
 template <int N> const PackKernels<N>* pack_kernels(PackIsa isa);
+// The 6-chain kernels of exactly isa with the row kernels set, also where
+// forward dynamics does not use them (AVX2, where two registers per row are
+// slower than the double code), so that their arithmetic is tested on any
+// x86-64; nullptr where the CPU lacks isa.
+const PackKernels<6>* pack_kernels_with_rows(PackIsa isa);
 // The widest instruction set this CPU has, unless LOOPSIM_SIMD says otherwise.
 PackIsa default_pack_isa();
 const char* pack_isa_name(PackIsa isa);

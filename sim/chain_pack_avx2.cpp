@@ -7,5 +7,6 @@
 namespace loopsim {
 const PackKernels<3>* pack_kernels_avx2_3() { return kernels<3, 4>(PackIsa::Avx2); }
 const PackKernels<6>* pack_kernels_avx2_6() { return kernels<6, 4>(PackIsa::Avx2); }
+const PackKernels<6>* pack_kernels_avx2_6_rows() { return kernels_with_rows<6, 4>(PackIsa::Avx2); }
 }  // namespace loopsim
 #endif

@@ -8,5 +8,6 @@
 
 namespace loopsim {
 const PackKernels<6>* pack_kernels_avx512_6() { return kernels<6, 8>(PackIsa::Avx512); }
+const PackKernels<6>* pack_kernels_avx512_6_rows() { return kernels_with_rows<6, 8>(PackIsa::Avx512); }
 }  // namespace loopsim
 #endif

@@ -282,8 +282,11 @@ void dynamics(const Model<N>& model, Data<N, double>& d, const double* gravity) 
   }
 }
 
-// SmallLU::invert's Gauss-Jordan for double with each row of A in one vector
-// register: the same operations element by element, so the same bits.
+// The row kernels' vector width, whatever the chains' lanes: 8 (a row of the
+// 6 x 6 matrices with two spare lanes).
+constexpr int kRowLanes = 8;
+
+// SmallLU::invert's Gauss-Jordan for double with each row of A in one vector: the same operations element by element, so the same bits.
 // Returns the exact reciprocal 1-norm condition number, 0 when singular.
 template <int N, int W>
 double invert_by_rows(const Eigen::Matrix<double, N, N>& A, Eigen::Matrix<double, N, N>& inv) {
@@ -382,19 +385,34 @@ void closed_chain_rows(const Model<N>& model, Data<N, double>& d) {
 }
 
 template <int N, int W>
-const PackKernels<N>* kernels(PackIsa isa) {
-  static const PackKernels<N> k = [isa] {
-    PackKernels<N> t{isa, sizeof(Model<N>), sizeof(Data<N, double>), &prepare<N, W>, &first_order<N, W>,
-                     &second_order<N, W>, &dynamics<N, W>, nullptr, nullptr, nullptr};
-    // the mechanism-level kernels hold a row in one register; the 3 x 3
-    // [G_u^a] is inverted by cofactors (small_inverse), cheaply enough
-    if constexpr (N == 6 && N <= W) {
-      t.first_order_mechanism = &first_order_mechanism<N, W>;
-      t.invert = &invert_by_rows<N, W>;
-      t.closed_chain = &closed_chain_rows<N, W>;
+PackKernels<N> make_kernels(PackIsa isa, bool rows) {
+  PackKernels<N> t{isa, sizeof(Model<N>), sizeof(Data<N, double>), &prepare<N, W>, &first_order<N, W>,
+                   &second_order<N, W>, &dynamics<N, W>, nullptr, nullptr, nullptr};
+  // the mechanism-level kernels hold a row of 6 in one vector of 8; the
+  // 3 x 3 [G_u^a] is inverted by cofactors (small_inverse), cheaply enough
+  if constexpr (N == 6) {
+    if (rows) {
+      t.first_order_mechanism = &first_order_mechanism<N, kRowLanes>;
+      t.invert = &invert_by_rows<N, kRowLanes>;
+      t.closed_chain = &closed_chain_rows<N, kRowLanes>;
     }
-    return t;
-  }();
+  }
+  return t;
+}
+
+// What forward dynamics runs: the row kernels only where a row fits one
+// register (AVX-512). In AVX2's two registers they are slower than the
+// double code.
+template <int N, int W>
+const PackKernels<N>* kernels(PackIsa isa) {
+  static const PackKernels<N> k = make_kernels<N, W>(isa, W >= kRowLanes);
+  return &k;
+}
+// The same with the row kernels set on any instruction set, so that their
+// arithmetic is tested on every CPU (tests/test_chain_pack.cpp).
+template <int N, int W>
+const PackKernels<N>* kernels_with_rows(PackIsa isa) {
+  static const PackKernels<N> k = make_kernels<N, W>(isa, true);
   return &k;
 }
 

@@ -32,9 +32,50 @@ std::vector<PackIsa> isas_here() {
   return out;
 }
 
+// Every chain made unlike the others in everything a lane reads from its own
+// chain (masses, centres of mass, inertias, base and platform anchors), with
+// the joint types and axes kept, so the chains still pack: a lane that reads
+// another chain's parameter, or a chain's result stored at a lane's index,
+// changes the numbers. The odd chains' inertias are turned off their axes
+// (not diagonal), so the pack takes the general product for some lanes only.
+Scene distinct_chains(Scene s) {
+  MechanismDesc& m = s.mechanism;
+  const bool planar = m.task == TaskSpace::Planar;
+  for (size_t r = 0; r < m.chains.size(); ++r) {
+    ChainDesc& c = m.chains[r];
+    const double k = 1.0 + 0.09 * static_cast<double>(r + 1), e = 1e-3 * static_cast<double>(r + 1);
+    for (BodyDesc& b : c.bodies) {
+      if (b.mass == 0.0) continue;
+      b.mass *= k;
+      b.com += Eigen::Vector3d(2.0 * e, -1.5 * e, planar ? 0.0 : 3.0 * e);
+      Eigen::Matrix3d I = b.inertia * k;
+      if (r % 2 == 1) {
+        const Eigen::Vector3d axis = planar ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d(1.0, 2.0, 0.5).normalized();
+        const Eigen::Matrix3d R = Eigen::AngleAxisd(0.3 * static_cast<double>(r), axis).toRotationMatrix();
+        I = R * I * R.transpose();
+      }
+      b.inertia = I;
+    }
+    c.joints[0].origin.p += Eigen::Vector3d(1.5 * e, e, 0.0);
+    c.platform_frame.p += Eigen::Vector3d(-e, 0.5 * e, 0.0);
+  }
+  return s;
+}
+
+// An independent coordinate per chain: the actuated joint for about half of
+// the chains, another joint of the chain for the rest, drawn so that the
+// moved chains rarely line up with the lanes of a pack.
 template <int N>
-void compare_on(const char* scene_name, bool from_tests_data = false) {
-  Simulator<N> sim(from_tests_data ? load_scene(test::data_path(scene_name)) : test::scene(scene_name));
+std::array<int, N> random_partition(const Model<N>& m, std::mt19937& rng) {
+  std::uniform_int_distribution<int> coin(0, 1), other(1, N - 1);
+  std::array<int, N> indep;
+  for (int r = 0; r < N; ++r) indep[r] = coin(rng) ? m.chains[r].actuated : (m.chains[r].actuated + other(rng)) % N;
+  return indep;
+}
+
+template <int N>
+void compare_on(const Scene& scene, const std::string& label) {
+  Simulator<N> sim(scene);
   const MechanismDesc& desc = sim.scene().mechanism;
   const Model<N> one = build_model<N>(desc, PackIsa::Off);
   ASSERT_EQ(one.pack, nullptr);
@@ -42,29 +83,31 @@ void compare_on(const char* scene_name, bool from_tests_data = false) {
   const PackKernels<N>* done = nullptr;
   for (PackIsa isa : isas_here()) {
     const Model<N> packed = build_model<N>(desc, isa);
-    ASSERT_NE(packed.pack, nullptr);
+    ASSERT_NE(packed.pack, nullptr) << label << ": the chains no longer pack";
     if (packed.pack == done) continue;  // the planar mechanisms take AVX2's kernels for both
     done = packed.pack;
     isa = packed.pack->isa;
-    SCOPED_TRACE(std::string(scene_name) + " " + pack_isa_name(isa));
+    SCOPED_TRACE(label + " " + pack_isa_name(isa));
     Data<N> da(one), db(packed);
     std::mt19937 rng(11);
     ConstraintSettings cs;
     double worst = 0.0;
     const char* worst_what = "";
-    for (int trial = 0; trial < 25; ++trial) {
+    int compared = 0, moved = 0;
+    for (int trial = 0; trial < 40; ++trial) {
       const PhiVector<N> phi = test::random_closed_state(sim, rng, 0.12);
       const JointVector<N> qd = test::random_vector<N>(rng, 1.5), tau = test::random_vector<N>(rng, 20.0);
-      // the partition away from the actuated joints too: the rows land where Data says
-      if (trial % 3 == 2)
-        for (int r = 0; r < N; r += 2) da.indep[r] = db.indep[r] = (one.chains[r].actuated + 1) % N;
-      else
-        da.indep = db.indep = sim.data().indep;
+      // the rows land where Data says, for any partition
+      const std::array<int, N> indep = trial < 5 ? sim.data().indep : random_partition(one, rng);
+      for (int r = 0; r < N; ++r) da.indep[r] = db.indep[r] = indep[r];
       forward_dynamics(one, da, cs, g, phi, qd, tau);
+      if (da.fell_back || !(da.rcond_mech > 1e-6)) continue;  // a partition singular here: nothing to compare
       forward_dynamics(packed, db, cs, g, phi, qd, tau);
       ASSERT_FALSE(da.packed);
       ASSERT_TRUE(db.packed) << "trial " << trial;
       ASSERT_FALSE(db.fell_back);
+      ++compared;
+      for (int r = 0; r < N; ++r) moved += indep[r] != one.chains[r].actuated;
       auto note = [&](const char* what, double gap) {
         if (gap > worst) { worst = gap; worst_what = what; }
       };
@@ -72,37 +115,66 @@ void compare_on(const char* scene_name, bool from_tests_data = false) {
       // [I_aa] (a partition far from the actuated joints) amplifies rounding
       const JointVector<N> residual = da.I_aa * (db.qdd_a - da.qdd_a);
       note("qdd_a", residual.cwiseAbs().maxCoeff() / std::max(1.0, (tau - da.C_a).cwiseAbs().maxCoeff()));
-      note("I_aa", relative_gap(db.I_aa, da.I_aa));
-      note("C_a", relative_gap(db.C_a, da.C_a));
-      note("G_ap", relative_gap(db.G_ap, da.G_ap));
-      note("G_au", relative_gap(db.G_au, da.G_au));
-      note("Gd_p", relative_gap(db.Gd_p, da.Gd_p));
-      note("H_a", relative_gap(db.H_a, da.H_a));
-      note("V_p", relative_gap(db.V_p, da.V_p));
+      // the mechanism-level terms are sums of products with [G_a^p] (the
+      // second-order ones and [I_aa], C_a with it twice): where a partition is
+      // far from the actuated joints, |G_a^p| amplifies the rounding
+      const double amp = std::max(1.0, da.G_ap.cwiseAbs().maxCoeff()), amp2 = amp * amp;
+      note("I_aa / |G_ap|^2", relative_gap(db.I_aa, da.I_aa) / amp2);
+      note("C_a / |G_ap|^2", relative_gap(db.C_a, da.C_a) / amp2);
+      note("G_ap / |G_ap|", relative_gap(db.G_ap, da.G_ap) / amp);
+      note("G_au / |G_ap|", relative_gap(db.G_au, da.G_au) / amp);
+      note("Gd_p / |G_ap|^2", relative_gap(db.Gd_p, da.Gd_p) / amp2);
+      note("H_a / |G_ap|^2", relative_gap(db.H_a, da.H_a) / amp2);
+      note("V_p / |G_ap|^2", relative_gap(db.V_p, da.V_p) / amp2);  // quadratic in the joint rates
       for (int r = 0; r < N; ++r) {
         note("M", relative_gap(db.M[r], da.M[r]));
-        note("C", relative_gap(db.C[r], da.C[r]));
+        note("C / |G_ap|^2", relative_gap(db.C[r], da.C[r]) / amp2);  // quadratic in the joint rates
+        note("platform frame", relative_gap(db.frames[r].o_P, da.frames[r].o_P));
+        note("platform frame", relative_gap(db.frames[r].R_P, da.frames[r].R_P));
       }
       note("rcond_chain_min", std::abs(db.rcond_chain_min - da.rcond_chain_min) / da.rcond_chain_min);
       note("rcond_mech", std::abs(db.rcond_mech - da.rcond_mech) / da.rcond_mech);
+      // the bodies' centres (the pack's own, one chain at a time's from the frames)
       const double ea = potential_energy(one, da, g), eb = potential_energy(packed, db, g);
       note("potential energy", std::abs(ea - eb) / std::max(1.0, std::abs(ea)));
       EXPECT_EQ(da.evaluations, db.evaluations);
     }
+    EXPECT_GE(compared, 20) << "too few usable partitions";
+    EXPECT_GE(4 * moved, N * compared) << "too few chains away from their actuated joint";
     EXPECT_LT(worst, kAgreement) << worst_what;
-    std::printf("%s %s: largest relative difference %.2e (%s) over 25 states\n", scene_name, pack_isa_name(isa), worst,
-                worst_what);
+    std::printf("%s %s: largest relative difference %.2e (%s) over %d states and partitions\n", label.c_str(),
+                pack_isa_name(isa), worst, worst_what, compared);
   }
 }
 
-// The mechanism-level kernels (a row per register) do SmallLU::invert's and
-// the double product's operations element by element: the same bits.
+template <int N>
+void compare_on(const char* scene_name) {
+  compare_on<N>(test::scene(scene_name), scene_name);
+  compare_on<N>(distinct_chains(test::scene(scene_name)), std::string(scene_name) + " (every chain distinct)");
+}
+
+// The mechanism-level kernels (a row of 6 per vector of 8) do SmallLU::invert's
+// and the double product's operations element by element: the same bits, on
+// every instruction set this CPU has (forward dynamics uses them on AVX-512
+// only; AVX2 builds them for this test).
+void check_row_kernels(const PackKernels<6>* k);
+
 TEST(ChainPack, RowKernelsGiveTheSameBitsAsTheDoubleCode) {
-  const PackKernels<6>* k = pack_kernels<6>(PackIsa::Avx512);
-  if (!k || !k->invert) {
-    EXPECT_TRUE(!k || k->isa != PackIsa::Avx512);
-    GTEST_SKIP() << "no AVX-512 on this CPU: the row kernels are neither used nor tested here";
+  int tested = 0;
+  for (PackIsa isa : {PackIsa::Avx2, PackIsa::Avx512}) {
+    const PackKernels<6>* k = pack_kernels_with_rows(isa);
+    if (!k) continue;
+    SCOPED_TRACE(pack_isa_name(isa));
+    ASSERT_EQ(k->isa, isa);
+    ASSERT_TRUE(k->invert && k->first_order_mechanism && k->closed_chain);
+    ASSERT_NO_FATAL_FAILURE(check_row_kernels(k));
+    std::printf("row kernels on %s: the same bits as the double code over 200 cases\n", pack_isa_name(isa));
+    ++tested;
   }
+  if (tested == 0) GTEST_SKIP() << "no AVX2 on this CPU: there are no row kernels to test";
+}
+
+void check_row_kernels(const PackKernels<6>* k) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   Simulator<6> sim(test::scene(test::stewart));
@@ -220,6 +292,10 @@ TEST(ChainPack, StewartMatchesOneChainAtATime) { compare_on<6>("stewart-track");
 TEST(ChainPack, HexapodMatchesOneChainAtATime) { compare_on<6>("hexapod-track"); }
 TEST(ChainPack, ShoulderMatchesOneChainAtATime) { compare_on<3>("shoulder-track"); }
 TEST(ChainPack, PlanarRprMatchesOneChainAtATime) { compare_on<3>("rpr-track"); }
+TEST(ChainPack, OffsetCentresOfMassMatchOneChainAtATime) {
+  compare_on<6>(load_scene(test::data_path("stewart-offset-track")), "stewart-offset-track");
+  compare_on<3>(load_scene(test::data_path("shoulder-offset-track")), "shoulder-offset-track");
+}
 
 using test::shell;
 

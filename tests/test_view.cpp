@@ -125,10 +125,15 @@ TEST(View, BadScriptAndSceneAreExitTwoNamingTheField) {
   r = view(d.path(), scene, json::array({{{"at", 0}, {"set", "kp"}, {"value", -5}}, {{"at", 1}, {"quit", true}}}));
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("'kp'"), std::string::npos) << r.err;
-  // a scripted save that cannot be written: exit 1 with the file named
-  r = view(d.path(), scene, json::array({{{"at", 0}, {"save", "/proc/no/such/dir/tuned.json"}}, {{"at", 0.1}, {"quit", true}}}));
-  EXPECT_EQ(r.code, 1) << r.err;
-  EXPECT_NE(r.err.find("/proc/no/such/dir/tuned.json"), std::string::npos) << r.err;
+  // every scripted output that cannot be written, one per run: exit 1 with
+  // the path named, and the run itself goes on to its quit
+  for (const char* what : {"save", "screenshot", "dump", "record"}) {
+    const std::string out = std::string("/proc/no/such/dir/") + what + (std::string(what) == "record" ? "" : ".out");
+    r = view(d.path(), scene, json::array({{{"at", 0}, {what, out}}, {{"at", 0.1}, {"quit", true}}}));
+    EXPECT_EQ(r.code, 1) << what << ": " << r.err;
+    EXPECT_NE(r.err.find(out), std::string::npos) << what << ": " << r.err;
+    EXPECT_NE(r.err.find("could not be written"), std::string::npos) << what << ": " << r.err;
+  }
   r = run_loopsim({"view", scene.string(), "--speed", "40"}, d.path());
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("--speed"), std::string::npos) << r.err;

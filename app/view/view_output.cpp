@@ -69,6 +69,7 @@ void Viewer::toggle_record(const std::string& dir) {
   if (!std::filesystem::is_directory(record_dir_)) {
     message_ = "cannot record: cannot create " + record_dir_;
     write_failed_ = true;
+    std::fprintf(stderr, "loopsim view: %s\n", message_.c_str());
     return;
   }
   const std::string ffmpeg = render::find_ffmpeg();
