@@ -43,7 +43,7 @@ if(LOOPSIM_LTO AND NOT DEFINED CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELEASE)
 endif()
 add_compile_options(-Wall -Wextra)
 # Eigen's small fixed-size kernels (a 3x3 copy, a 3x3 product) forced inline
-# like loopsim's own helpers (sim/spatial.hpp): GCC otherwise keeps some out
+# like loopsim's own helpers (sim/math/spatial.hpp): GCC otherwise keeps some out
 # of line inside the larger per-chain functions (8% of a planar evaluation's
 # samples in one 3x3 copy). Measured (microbenchmark, interleaved): Stewart
 # ictm evaluation 2.90 -> 2.79 us, rk4 step 12.8 -> 12.4 us, shoulder
@@ -58,23 +58,23 @@ find_package(PkgConfig REQUIRED)
 
 # --- sim: the paper's method, no graphics ------------------------------------
 add_library(loopsim_sim STATIC
-  sim/actuator.cpp
-  sim/json_reader.cpp
-  sim/mechanism_io.cpp
-  sim/model.cpp
-  sim/output_file.cpp
-  sim/ode_settings.cpp
-  sim/render_settings.cpp
-  sim/scene.cpp
-  sim/scene_writer.cpp
-  sim/simulation.cpp
-  sim/chain_pack.cpp
-  sim/chain_pack_avx2.cpp
-  sim/chain_pack_avx512.cpp)
+  sim/model/actuator.cpp
+  sim/io/json_reader.cpp
+  sim/io/mechanism_io.cpp
+  sim/model/model.cpp
+  sim/io/output_file.cpp
+  sim/io/ode_settings_file.cpp
+  sim/io/render_settings_file.cpp
+  sim/io/scene_file.cpp
+  sim/io/scene_writer.cpp
+  sim/step/simulation.cpp
+  sim/pack/chain_pack.cpp
+  sim/pack/chain_pack_avx2.cpp
+  sim/pack/chain_pack_avx512.cpp)
 target_include_directories(loopsim_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(loopsim_sim PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 
-# The chain pack (sim/chain_pack.hpp): the per-chain stages of an ICTM
+# The chain pack (sim/pack/chain_pack.hpp): the per-chain stages of an ICTM
 # evaluation on 4 (AVX2) or 8 (AVX-512) chains at once, one translation unit
 # per instruction set, picked at run time from the CPU (the rest of the
 # project stays at the baseline x86-64 instruction set). -ffp-contract=off:
@@ -92,21 +92,21 @@ include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag("-mavx2" LOOPSIM_HAVE_AVX2)
 check_cxx_compiler_flag("-mavx512f" LOOPSIM_HAVE_AVX512)
 if(LOOPSIM_HAVE_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  set_source_files_properties(sim/chain_pack_avx2.cpp PROPERTIES
+  set_source_files_properties(sim/pack/chain_pack_avx2.cpp PROPERTIES
     COMPILE_OPTIONS "-mavx2;-ffp-contract=off" COMPILE_DEFINITIONS LOOPSIM_PACK_AVX2)
-  set_property(SOURCE sim/chain_pack.cpp APPEND PROPERTY COMPILE_DEFINITIONS LOOPSIM_PACK_AVX2)
+  set_property(SOURCE sim/pack/chain_pack.cpp APPEND PROPERTY COMPILE_DEFINITIONS LOOPSIM_PACK_AVX2)
   if(LOOPSIM_HAVE_AVX512)
-    set_source_files_properties(sim/chain_pack_avx512.cpp PROPERTIES
+    set_source_files_properties(sim/pack/chain_pack_avx512.cpp PROPERTIES
       COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma;-ffp-contract=off" COMPILE_DEFINITIONS LOOPSIM_PACK_AVX512)
-    set_property(SOURCE sim/chain_pack.cpp APPEND PROPERTY COMPILE_DEFINITIONS LOOPSIM_PACK_AVX512)
+    set_property(SOURCE sim/pack/chain_pack.cpp APPEND PROPERTY COMPILE_DEFINITIONS LOOPSIM_PACK_AVX512)
   endif()
 endif()
 
 # --- ode: the ODE comparison world (maximal coordinates), no graphics ---------
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 add_library(loopsim_ode STATIC
-  sim/ode_compare.cpp
-  sim/ode_world.cpp)
+  sim/ode/ode_compare.cpp
+  sim/ode/ode_world.cpp)
 target_link_libraries(loopsim_ode PUBLIC loopsim_sim PRIVATE PkgConfig::ODE)
 
 # --- draw: the drawing shared by every front end -------------------------------

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "sim/simulator.hpp"
+#include "sim/step/simulator.hpp"
 
 namespace loopsim {
 namespace {
@@ -309,7 +309,7 @@ Why the figures differ from the paper's:
   3x3, 210 / 150 for 6x6). A Stewart leg ends in a spherical joint (three
   revolutes meeting at one point, found from the mechanism data): moving its
   twist to that point makes its Jacobian block triangular, and it is inverted
-  by two 3x3 cofactor inverses and four 3x3 products (sim/chain_inverse.hpp):
+  by two 3x3 cofactor inverses and four 3x3 products (sim/algorithm/chain_inverse.hpp):
   177 / 115 and 2 divisions per leg instead of 210 / 150 and 6, so the six
   leg inversions count 1062 / 690 (was 1260 / 900) and Stewart ICTM's paper
   steps 2532 / 1920 (was 2730 / 2130), below Table 1's 2772 / 1836 in mults;
@@ -320,7 +320,7 @@ Why the figures differ from the paper's:
   frame that turns nothing, and joint offsets along one axis as one
   scaled column). The
   planar chains and the planar [G_u^a] are 3x3: inverted by cofactors
-  (30 mults, 11 adds, 1 division each, sim/chain_inverse.hpp) instead of
+  (30 mults, 11 adds, 1 division each, sim/algorithm/chain_inverse.hpp) instead of
   Gauss-Jordan's 24 / 12 / 3; more mults, but no pivot search, row swaps or
   dependent divisions, and a quarter of the time. The shoulder's ICTM steps
   therefore count 192 / 98 against Table 1's 180 / 108. Every other ICTM step ([G_u^p][G_u^a]^-1:

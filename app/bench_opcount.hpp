@@ -1,12 +1,12 @@
 // Operation counts of the loop-constraint methods (the paper's Tables 1 and 2)
 // measured by running the simulation's own templated code with the counting
-// scalar (sim/op_count.hpp).
+// scalar (sim/math/op_count.hpp).
 #pragma once
 
 #include <string>
 #include <vector>
 
-#include "sim/op_count.hpp"
+#include "sim/math/op_count.hpp"
 
 namespace loopsim {
 

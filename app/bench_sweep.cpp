@@ -17,9 +17,9 @@
 
 #include "app/bench_plot.hpp"
 #include "app/interrupt.hpp"
-#include "sim/error.hpp"
-#include "sim/ode_world.hpp"
-#include "sim/simulation.hpp"
+#include "sim/model/error.hpp"
+#include "sim/ode/ode_world.hpp"
+#include "sim/step/simulation.hpp"
 
 namespace loopsim {
 namespace {

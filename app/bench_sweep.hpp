@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "sim/scene.hpp"
+#include "sim/model/scene.hpp"
 
 namespace loopsim {
 

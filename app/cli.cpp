@@ -10,7 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "sim/error.hpp"
+#include "sim/model/error.hpp"
 
 namespace loopsim::cli {
 

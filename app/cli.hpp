@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/scene.hpp"
+#include "sim/model/scene.hpp"
 
 namespace loopsim::cli {
 
@@ -40,7 +40,7 @@ struct SolverFlags {
 SolverFlags read_solver_flags(Args& a);
 void apply_solver_flags(const SolverFlags& f, Scene& s);
 
-// --compare-ode and the --ode-* flags (sim/ode_settings.hpp), shared by
+// --compare-ode and the --ode-* flags (sim/model/ode_settings.hpp), shared by
 // simulate and render: read before the scene is loaded, applied after.
 struct OdeCliFlags {
   bool compare = false;

@@ -11,9 +11,9 @@
 #include "app/cli.hpp"
 #include "app/commands.hpp"
 #include "app/interrupt.hpp"
-#include "sim/chain_pack.hpp"
-#include "sim/error.hpp"
-#include "sim/output_file.hpp"
+#include "sim/pack/chain_pack.hpp"
+#include "sim/model/error.hpp"
+#include "sim/io/output_file.hpp"
 
 #ifndef LOOPSIM_ASSETS_DIR
 #define LOOPSIM_ASSETS_DIR "assets"

@@ -9,8 +9,8 @@
 
 #include "app/cli.hpp"
 #include "app/commands.hpp"
-#include "sim/error.hpp"
-#include "sim/simulation.hpp"
+#include "sim/model/error.hpp"
+#include "sim/step/simulation.hpp"
 
 namespace loopsim {
 

@@ -21,10 +21,10 @@
 #include "render/plot_history.hpp"
 #include "render/frame_writer.hpp"
 #include "render/video.hpp"
-#include "sim/error.hpp"
-#include "sim/ode_compare.hpp"
-#include "sim/output_file.hpp"
-#include "sim/simulation.hpp"
+#include "sim/model/error.hpp"
+#include "sim/ode/ode_compare.hpp"
+#include "sim/io/output_file.hpp"
+#include "sim/step/simulation.hpp"
 
 namespace loopsim {
 namespace {

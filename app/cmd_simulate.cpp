@@ -9,10 +9,10 @@
 #include "app/commands.hpp"
 #include "app/interrupt.hpp"
 #include "app/trajectory_csv.hpp"
-#include "sim/error.hpp"
-#include "sim/ode_compare.hpp"
-#include "sim/output_file.hpp"
-#include "sim/simulation.hpp"
+#include "sim/model/error.hpp"
+#include "sim/ode/ode_compare.hpp"
+#include "sim/io/output_file.hpp"
+#include "sim/step/simulation.hpp"
 
 namespace loopsim {
 namespace {

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "app/commands.hpp"
-#include "sim/error.hpp"
+#include "sim/model/error.hpp"
 
 namespace loopsim {
 

@@ -12,7 +12,7 @@
 
 #include "app/cli.hpp"
 #include "app/commands.hpp"
-#include "sim/error.hpp"
+#include "sim/model/error.hpp"
 
 namespace {
 

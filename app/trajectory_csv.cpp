@@ -10,9 +10,9 @@
 #include <cstdio>
 #include <cstring>
 
-#include "sim/error.hpp"
-#include "sim/ode_compare.hpp"
-#include "sim/output_file.hpp"
+#include "sim/model/error.hpp"
+#include "sim/ode/ode_compare.hpp"
+#include "sim/io/output_file.hpp"
 
 namespace loopsim {
 

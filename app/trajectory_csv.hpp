@@ -14,7 +14,7 @@
 //
 // The file must be a regular file (or nothing): it is locked (flock) before
 // it is truncated, so a second writer of the same file is refused naming the
-// first one's pid (sim/output_file.hpp). A row with a non-finite cell is never
+// first one's pid (sim/io/output_file.hpp). A row with a non-finite cell is never
 // written: write() throws SimulationError "FILE: t = X s: diverged: column
 // 'NAME' is not finite" and the rows before it stay.
 #pragma once
@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/snapshot.hpp"
+#include "sim/model/snapshot.hpp"
 
 namespace loopsim {
 

@@ -19,7 +19,7 @@
 #include <Eigen/Geometry>
 
 #include "render/mechanism_view.hpp"
-#include "sim/render_settings.hpp"
+#include "sim/model/render_settings.hpp"
 
 namespace loopsim::render {
 

@@ -18,7 +18,7 @@
 #include "render/overlay.hpp"
 #include "render/postprocess.hpp"
 #include "render/scene_draw.hpp"
-#include "sim/render_settings.hpp"
+#include "sim/model/render_settings.hpp"
 
 namespace loopsim::render {
 

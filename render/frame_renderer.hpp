@@ -25,7 +25,7 @@
 #include "render/mechanism_view.hpp"
 #include "render/overlay.hpp"
 #include "render/postprocess.hpp"
-#include "sim/render_settings.hpp"
+#include "sim/model/render_settings.hpp"
 
 namespace loopsim::render {
 

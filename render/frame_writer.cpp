@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "render/image.hpp"
-#include "sim/output_file.hpp"
+#include "sim/io/output_file.hpp"
 
 namespace loopsim::render {
 namespace {

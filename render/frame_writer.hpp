@@ -6,7 +6,7 @@
 // - The queue is bounded: push() blocks while `capacity` frames wait.
 // - Every PNG appears complete: written to a temporary file of this process
 //   first (.NAME.<pid>.<n>.tmp, created exclusively), then renamed, and only
-//   over a regular file or nothing (sim/output_file.hpp).
+//   over a regular file or nothing (sim/io/output_file.hpp).
 // - Frames appear in order: frame k is renamed (and piped) only after frame
 //   k-1, so the files on disk are always frame_00000 .. frame_K without gaps,
 //   whenever the process stops.

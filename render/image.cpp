@@ -11,7 +11,7 @@
 
 #include <stb_image.h>
 
-#include "sim/output_file.hpp"
+#include "sim/io/output_file.hpp"
 
 // PNG's deflate through libdeflate (stb_image_write's own costs ~50 ms per
 // 720p frame, zlib's at level 1 ~11 ms), one compressor per thread (the

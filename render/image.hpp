@@ -25,7 +25,7 @@ std::vector<std::uint8_t> encode_png(const std::uint8_t* rgb_top_down, int width
 // 3 * width bytes (frame.hpp), compressed as they are, with no copy.
 std::vector<std::uint8_t> encode_png_scanlines(const std::uint8_t* rows, int width, int height,
                                                PngCompression how = PngCompression::Fast);
-// Writes `path` atomically (sim/output_file.hpp: a temporary of this process,
+// Writes `path` atomically (sim/io/output_file.hpp: a temporary of this process,
 // renamed only over a regular file or nothing). Throws InputError or WriteError.
 void write_png(const std::string& path, const Image& image);
 void write_file_atomic(const std::string& path, const std::vector<std::uint8_t>& bytes);

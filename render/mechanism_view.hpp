@@ -3,7 +3,7 @@
 // under model matrices, each with a material.
 //
 // Geometry comes from the mechanism itself, unless its file gives a "visual"
-// (sim/mechanism.hpp: a shape, its size and colour per body and joint, in the
+// (sim/model/mechanism.hpp: a shape, its size and colour per body and joint, in the
 // spirit of URDF's <visual>):
 // - a link body is a rod from its link frame origin through its centre of
 //   mass, twice as long as the origin-to-COM distance (uniform rod), with the
@@ -27,8 +27,8 @@
 
 #include <Eigen/Core>
 
-#include "sim/mechanism.hpp"
-#include "sim/snapshot.hpp"
+#include "sim/model/mechanism.hpp"
+#include "sim/model/snapshot.hpp"
 
 namespace loopsim::render {
 

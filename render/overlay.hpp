@@ -10,8 +10,8 @@
 #include "render/mechanism_view.hpp"
 #include "render/plot_history.hpp"
 #include "render/postprocess.hpp"
-#include "sim/render_settings.hpp"
-#include "sim/scene.hpp"
+#include "sim/model/render_settings.hpp"
+#include "sim/model/scene.hpp"
 
 struct ImGuiContext;
 struct ImFont;

@@ -1,12 +1,12 @@
-// The time series behind the overlay plots (sim/render_settings.hpp): one
+// The time series behind the overlay plots (sim/model/render_settings.hpp): one
 // sample per recorded snapshot, plain data, no GL.
 #pragma once
 
 #include <string>
 #include <vector>
 
-#include "sim/scene.hpp"
-#include "sim/snapshot.hpp"
+#include "sim/model/scene.hpp"
+#include "sim/model/snapshot.hpp"
 
 namespace loopsim::render {
 

@@ -15,8 +15,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "sim/error.hpp"
-#include "sim/output_file.hpp"
+#include "sim/model/error.hpp"
+#include "sim/io/output_file.hpp"
 
 extern char** environ;
 

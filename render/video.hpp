@@ -6,7 +6,7 @@
 // ffmpeg writes NAME.<pid>.partial, a file this process created exclusively
 // (any old NAME, if a regular file, is removed at the start); finish() renames
 // it to NAME only when ffmpeg exited 0 and took every frame written to the
-// pipe, and only over a regular file or nothing (sim/output_file.hpp), so two
+// pipe, and only over a regular file or nothing (sim/io/output_file.hpp), so two
 // runs writing one NAME each leave a whole video. Otherwise the .partial file
 // stays (a failed finish() says so) and NAME does not exist: no unplayable
 // file looks finished. ffmpeg's stdout and stderr go to the log file (a

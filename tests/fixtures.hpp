@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "sim/simulator.hpp"
+#include "sim/step/simulator.hpp"
 
 namespace loopsim::test {
 

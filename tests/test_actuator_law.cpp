@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "fixtures.hpp"
-#include "sim/simulation.hpp"
+#include "sim/step/simulation.hpp"
 
 namespace loopsim {
 namespace {

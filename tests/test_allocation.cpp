@@ -7,7 +7,7 @@
 #include <new>
 
 #include "fixtures.hpp"
-#include "sim/simulation.hpp"
+#include "sim/step/simulation.hpp"
 
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 

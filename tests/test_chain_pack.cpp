@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "fixtures.hpp"
-#include "sim/observables.hpp"
+#include "sim/algorithm/observables.hpp"
 
 namespace loopsim {
 namespace {

@@ -38,7 +38,7 @@
 
 #include "fixtures.hpp"
 #include "run_loopsim.hpp"
-#include "sim/mechanism_io.hpp"
+#include "sim/io/mechanism_io.hpp"
 
 namespace loopsim {
 namespace {

@@ -1,4 +1,4 @@
-// The step-size controller of dopri5_advance (sim/dormand_prince.hpp), pinned
+// The step-size controller of dopri5_advance (sim/step/dormand_prince.hpp), pinned
 // on a state that moves at a constant rate (the 5th - 4th order difference is
 // then zero, so the error is what the check says): a rejected try shrinks h by
 // 0.9 err^-1/5 within [0.1, 0.9] and does not advance; an accepted try grows
@@ -8,7 +8,7 @@
 #include <cmath>
 #include <vector>
 
-#include "sim/dormand_prince.hpp"
+#include "sim/step/dormand_prince.hpp"
 
 namespace loopsim {
 namespace {

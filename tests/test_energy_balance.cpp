@@ -15,7 +15,7 @@
 
 #include "fixtures.hpp"
 #include "run_loopsim.hpp"
-#include "sim/simulation.hpp"
+#include "sim/step/simulation.hpp"
 
 namespace loopsim {
 namespace {

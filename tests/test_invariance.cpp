@@ -28,8 +28,8 @@
 #include <Eigen/Geometry>
 
 #include "fixtures.hpp"
-#include "sim/chain_dynamics.hpp"
-#include "sim/simulation.hpp"
+#include "sim/algorithm/chain_dynamics.hpp"
+#include "sim/step/simulation.hpp"
 
 namespace loopsim {
 namespace {

@@ -1,4 +1,4 @@
-// The optional "visual" of a mechanism file (sim/mechanism.hpp) and the
+// The optional "visual" of a mechanism file (sim/model/mechanism.hpp) and the
 // defaults for mechanisms without one (render/mechanism_view.hpp): bad visual
 // fields are refused naming the file and the field; the example mechanisms
 // (assets: a planar 3-RPR, a 6-PUS hexapod) get rails, carriages and joint
@@ -17,9 +17,9 @@
 #include "render/camera.hpp"
 #include "render/mechanism_view.hpp"
 #include "run_loopsim.hpp"
-#include "sim/error.hpp"
-#include "sim/mechanism_io.hpp"
-#include "sim/simulation.hpp"
+#include "sim/model/error.hpp"
+#include "sim/io/mechanism_io.hpp"
+#include "sim/step/simulation.hpp"
 
 namespace loopsim::render {
 namespace {

@@ -1,4 +1,4 @@
-// The ODE comparison world (sim/ode_world.hpp, sim/ode_compare.hpp): it is the
+// The ODE comparison world (sim/ode/ode_world.hpp, sim/ode/ode_compare.hpp): it is the
 // minimal model's mechanism at the start, tracks it within a derived bound,
 // converges to it with dt, measures its own loop-closure violation correctly,
 // and `loopsim simulate --compare-ode` adds its columns without touching the
@@ -36,8 +36,8 @@
 #include <nlohmann/json.hpp>
 
 #include "fixtures.hpp"
-#include "sim/ode_compare.hpp"
-#include "sim/simulation.hpp"
+#include "sim/ode/ode_compare.hpp"
+#include "sim/step/simulation.hpp"
 
 namespace loopsim {
 namespace {

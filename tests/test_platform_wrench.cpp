@@ -1,4 +1,4 @@
-// The external wrench on the platform (sim/platform_wrench.hpp): statics by
+// The external wrench on the platform (sim/algorithm/platform_wrench.hpp): statics by
 // virtual work through the loop-closure solve (not through G), and the energy
 // balance of a run that it works on.
 #include <gtest/gtest.h>
@@ -6,7 +6,7 @@
 #include <random>
 
 #include "fixtures.hpp"
-#include "sim/simulation.hpp"
+#include "sim/step/simulation.hpp"
 
 using namespace loopsim;
 

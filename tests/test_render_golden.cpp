@@ -38,7 +38,7 @@
 #include "fixtures.hpp"
 #include "render/frame_renderer.hpp"
 #include "render/image.hpp"
-#include "sim/simulation.hpp"
+#include "sim/step/simulation.hpp"
 
 namespace loopsim::render {
 namespace {

@@ -26,7 +26,7 @@
 #include "render/plot_history.hpp"
 #include "render/video.hpp"
 #include "run_loopsim.hpp"
-#include "sim/simulation.hpp"
+#include "sim/step/simulation.hpp"
 
 namespace loopsim::render {
 namespace {

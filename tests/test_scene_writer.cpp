@@ -1,4 +1,4 @@
-// save_scene (sim/scene_writer.hpp): a saved scene loads back into the same
+// save_scene (sim/io/scene_writer.hpp): a saved scene loads back into the same
 // settings and simulates to the same bits.
 #include <gtest/gtest.h>
 
@@ -7,8 +7,8 @@
 #include <cstdio>
 
 #include "fixtures.hpp"
-#include "sim/scene_writer.hpp"
-#include "sim/simulation.hpp"
+#include "sim/io/scene_writer.hpp"
+#include "sim/step/simulation.hpp"
 
 using namespace loopsim;
 

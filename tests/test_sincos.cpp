@@ -1,4 +1,4 @@
-// sim/sincos.hpp against long-double sinl/cosl: within 2 ulp over the range
+// sim/math/sincos.hpp against long-double sinl/cosl: within 2 ulp over the range
 // joint angles take, bit for bit the same in the vector loop as one by one,
 // odd and even exactly, and std::sin/cos beyond the reduction's range.
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "sim/sincos.hpp"
+#include "sim/math/sincos.hpp"
 
 namespace loopsim {
 namespace {

@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "fixtures.hpp"
-#include "sim/torque_distribution.hpp"
+#include "sim/algorithm/torque_distribution.hpp"
 
 namespace loopsim {
 namespace {

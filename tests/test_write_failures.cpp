@@ -27,8 +27,8 @@
 #include "render/frame_writer.hpp"
 #include "render/video.hpp"
 #include "run_loopsim.hpp"
-#include "sim/error.hpp"
-#include "sim/simulation.hpp"
+#include "sim/model/error.hpp"
+#include "sim/step/simulation.hpp"
 
 namespace loopsim {
 namespace {

@@ -8,7 +8,7 @@
 #include "app/cli.hpp"
 #include "app/view/view_options.hpp"
 #include "app/view/viewer.hpp"
-#include "sim/error.hpp"
+#include "sim/model/error.hpp"
 
 namespace {
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "app/cli.hpp"
-#include "sim/error.hpp"
+#include "sim/model/error.hpp"
 
 namespace loopsim::view {
 

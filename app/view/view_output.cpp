@@ -1,7 +1,7 @@
 // loopsim view: what it writes: saved scenes, screenshots, recordings, the
 // script's state dumps (viewer.hpp). Scenes, screenshots and dumps are written
 // whole to a temporary file and renamed into place only over a regular file or
-// nothing (sim/output_file.hpp); a failure leaves no file, names the path on
+// nothing (sim/io/output_file.hpp); a failure leaves no file, names the path on
 // stderr and makes a script's exit code 1.
 #include <cstdio>
 #include <cstring>
@@ -11,8 +11,8 @@
 #include "app/view/viewer.hpp"
 #include "render/image.hpp"
 #include "render/postprocess.hpp"
-#include "sim/output_file.hpp"
-#include "sim/scene_writer.hpp"
+#include "sim/io/output_file.hpp"
+#include "sim/io/scene_writer.hpp"
 
 namespace loopsim::view {
 namespace {

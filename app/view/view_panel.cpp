@@ -8,7 +8,7 @@
 
 #include "app/view/view_script.hpp"
 #include "app/view/viewer.hpp"
-#include "sim/error.hpp"
+#include "sim/model/error.hpp"
 
 namespace loopsim::view {
 namespace {

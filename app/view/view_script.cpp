@@ -4,10 +4,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sim/error.hpp"
-#include "sim/json_reader.hpp"
-#include "sim/render_settings.hpp"
-#include "sim/scene.hpp"
+#include "sim/model/error.hpp"
+#include "sim/io/json_reader.hpp"
+#include "sim/model/render_settings.hpp"
+#include "sim/model/scene.hpp"
 
 namespace loopsim::view {
 namespace {

@@ -14,7 +14,7 @@
 
 #include "app/interrupt.hpp"
 #include "app/view/view_panel.hpp"
-#include "sim/error.hpp"
+#include "sim/model/error.hpp"
 
 namespace loopsim::view {
 namespace {

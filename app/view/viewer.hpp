@@ -27,8 +27,8 @@
 #include "render/frame_writer.hpp"
 #include "render/plot_history.hpp"
 #include "render/video.hpp"
-#include "sim/ode_compare.hpp"
-#include "sim/simulation.hpp"
+#include "sim/ode/ode_compare.hpp"
+#include "sim/step/simulation.hpp"
 
 struct ImGuiContext;
 

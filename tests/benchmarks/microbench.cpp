@@ -4,7 +4,7 @@
 // dynamics (step 1) it is said to be dominated by.
 #include <benchmark/benchmark.h>
 
-#include "sim/simulator.hpp"
+#include "sim/step/simulator.hpp"
 
 namespace loopsim {
 namespace {

@@ -19,10 +19,10 @@
 #include "app/cli.hpp"
 #include "app/view/view_options.hpp"
 #include "app/view/view_script.hpp"
-#include "sim/actuator.hpp"
-#include "sim/error.hpp"
-#include "sim/mechanism_io.hpp"
-#include "sim/scene.hpp"
+#include "sim/model/actuator.hpp"
+#include "sim/model/error.hpp"
+#include "sim/io/mechanism_io.hpp"
+#include "sim/model/scene.hpp"
 
 namespace fs = std::filesystem;
 using namespace loopsim;
