@@ -1,12 +1,8 @@
 cmake_minimum_required(VERSION 3.18)
 
-# Release flags: the project's default, set as a cache entry before project()
-# so that CMake's language setup keeps it and a user's
-# -DCMAKE_CXX_FLAGS_RELEASE=... (or an edit in the cache) wins over it.
-# (A plain set() after project() shadowed the user's value.)
-# -O3 rather than -O2: issue 11 measured one Stewart ictm evaluation at
-# 5.07 us (-O2) against 4.04 us (-O3), rk4 step 20.3 -> 16.4 us; with -O3
-# the microbenchmark here gave 4.5 us per evaluation (README "Speed").
+# Release flags: -O3 by default (the step is measurably faster than at -O2:
+# docs/speed.md), a cache entry set before project() so that CMake's language
+# setup keeps it and a user's -DCMAKE_CXX_FLAGS_RELEASE=... wins over it.
 if(NOT DEFINED CACHE{CMAKE_CXX_FLAGS_RELEASE})
   set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG" CACHE STRING
     "Flags used by the CXX compiler during RELEASE builds.")
@@ -21,16 +17,9 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 
-# Link-time optimization (Release only), off by default. Measured on the
-# loaded 2-core machine (stewart-track, rk4 with projection, `loopsim
-# simulate` ns/step, 3 interleaved runs): -O3 25.4-25.6 us, -O3 + LTO
-# 23.6-24.3 us; microbenchmark rk4/projection step 23.9 -> 23.2 us. At -O3
-# the shipped binary is already within 3% of the microbenchmark (the 25% gap
-# of issue 11 was at -O2), so LTO is not needed to inline the small helpers.
-# It stays off because with it test_allocation's CounterSeesAllocations
-# fails (a new/delete pair is elided, so the allocation counter that the
-# no-allocation tests rely on no longer sees it), and the full build takes
-# 9.7 instead of 8.6 min. -DLOOPSIM_LTO=ON turns it on.
+# Link-time optimization (Release only), off by default: at -O3 the binary is
+# already within a few percent of the microbenchmark, and LTO elides the
+# new/delete pair that test_allocation's allocation counter relies on.
 option(LOOPSIM_LTO "Link-time optimization in Release builds" OFF)
 if(LOOPSIM_LTO AND NOT DEFINED CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELEASE)
   include(CheckIPOSupported)
@@ -43,36 +32,19 @@ if(LOOPSIM_LTO AND NOT DEFINED CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELEASE)
 endif()
 add_compile_options(-Wall -Wextra)
 # Eigen's small fixed-size kernels (a 3x3 copy, a 3x3 product) forced inline
-# like loopsim's own helpers (sim/math/spatial.hpp): GCC otherwise keeps some out
-# of line inside the larger per-chain functions (8% of a planar evaluation's
-# samples in one 3x3 copy). Measured (microbenchmark, interleaved): Stewart
-# ictm evaluation 2.90 -> 2.79 us, rk4 step 12.8 -> 12.4 us, shoulder
-# evaluation 0.74 -> 0.69 us.
+# like loopsim's own helpers (sim/math/spatial.hpp): GCC otherwise keeps some
+# out of line inside the larger per-chain functions.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   add_compile_definitions("EIGEN_STRONG_INLINE=inline __attribute__((always_inline))")
 endif()
 
+# LOOPSIM_CORE_ONLY: build the core (sim/{math,model,algorithm,pack,step}),
+# the file readers (sim/io) and their tests only: Eigen, nlohmann-json and
+# GoogleTest, no OpenGL, ODE, ImGui, GLFW or ffmpeg (docs/architecture.md).
+option(LOOPSIM_CORE_ONLY "Only the core, the file readers and their tests" OFF)
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(PkgConfig REQUIRED)
-
-# --- sim: the paper's method, no graphics ------------------------------------
-add_library(loopsim_sim STATIC
-  sim/model/actuator.cpp
-  sim/io/json_reader.cpp
-  sim/io/mechanism_io.cpp
-  sim/model/model.cpp
-  sim/io/output_file.cpp
-  sim/io/ode_settings_file.cpp
-  sim/io/render_settings_file.cpp
-  sim/io/scene_file.cpp
-  sim/io/scene_writer.cpp
-  sim/step/simulation.cpp
-  sim/pack/chain_pack.cpp
-  sim/pack/chain_pack_avx2.cpp
-  sim/pack/chain_pack_avx512.cpp)
-target_include_directories(loopsim_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(loopsim_sim PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 # The chain pack (sim/pack/chain_pack.hpp): the per-chain stages of an ICTM
 # evaluation on 4 (AVX2) or 8 (AVX-512) chains at once, one translation unit
@@ -81,8 +53,8 @@ target_link_libraries(loopsim_sim PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_j
 # no a*b+c fused into one rounding, so every lane computes what the one-chain
 # code does. Eigen needs -mfma beside -mavx512f (its FMA packets are not used
 # there: the kernels do arithmetic only on the lane scalar).
-# test_chain_pack checks that these objects define nothing another unit could
-# link to by mistake (every instantiation in them is in an unnamed namespace).
+# tests/check_isa_objects.cmake checks that these objects define nothing
+# another unit could link to by mistake (every instantiation in them is in an unnamed namespace).
 # Data and Model are shared by those units and the rest: Eigen's alignment
 # of fixed-size members, which follows the instruction set, is held at 16
 # bytes everywhere so that their layout is one (the kernels also compare
@@ -102,12 +74,39 @@ if(LOOPSIM_HAVE_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   endif()
 endif()
 
+# --- core: the paper's algorithms and the stepping, Eigen only -----------------
+add_library(loopsim_core STATIC
+  sim/model/actuator.cpp
+  sim/model/model.cpp
+  sim/model/scene.cpp
+  sim/pack/chain_pack.cpp
+  sim/pack/chain_pack_avx2.cpp
+  sim/pack/chain_pack_avx512.cpp
+  sim/step/simulation.cpp)
+target_include_directories(loopsim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(loopsim_core PUBLIC Eigen3::Eigen)
+
+# --- io: mechanism, scene and torque files, outputs -----------------------------
+add_library(loopsim_io STATIC
+  sim/io/json_reader.cpp
+  sim/io/mechanism_io.cpp
+  sim/io/ode_settings_file.cpp
+  sim/io/output_file.cpp
+  sim/io/render_settings_file.cpp
+  sim/io/scene_file.cpp
+  sim/io/scene_writer.cpp
+  sim/io/torque_csv.cpp)
+target_link_libraries(loopsim_io PUBLIC loopsim_core nlohmann_json::nlohmann_json)
+
+if(NOT LOOPSIM_CORE_ONLY)
+find_package(PkgConfig REQUIRED)
+
 # --- ode: the ODE comparison world (maximal coordinates), no graphics ---------
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 add_library(loopsim_ode STATIC
   sim/ode/ode_compare.cpp
   sim/ode/ode_world.cpp)
-target_link_libraries(loopsim_ode PUBLIC loopsim_sim PRIVATE PkgConfig::ODE)
+target_link_libraries(loopsim_ode PUBLIC loopsim_io PRIVATE PkgConfig::ODE)
 
 # --- draw: the drawing shared by every front end -------------------------------
 # The scene, the overlay and the frame writers, compiled once and linked against
@@ -146,7 +145,7 @@ add_library(loopsim_draw STATIC
   ${IMGUI_OPENGL3_BACKEND})
 target_include_directories(loopsim_draw PRIVATE /usr/include/imgui/backends)
 pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
-target_link_libraries(loopsim_draw PUBLIC loopsim_sim PkgConfig::IMGUI
+target_link_libraries(loopsim_draw PUBLIC loopsim_io PkgConfig::IMGUI
   PRIVATE ZLIB::ZLIB Threads::Threads PkgConfig::LIBDEFLATE)
 
 # --- render: headless frames (OSMesa) -------------------------------------------
@@ -160,7 +159,7 @@ target_link_libraries(loopsim_render PUBLIC loopsim_draw PkgConfig::OSMESA)
 add_library(loopsim_cli STATIC
   app/cli.cpp
   app/trajectory_csv.cpp)
-target_link_libraries(loopsim_cli PUBLIC loopsim_sim loopsim_ode)
+target_link_libraries(loopsim_cli PUBLIC loopsim_io loopsim_ode)
 add_library(loopsim_app STATIC
   app/bench_opcount.cpp
   app/bench_plot.cpp
@@ -170,7 +169,7 @@ add_library(loopsim_app STATIC
   app/cmd_render.cpp
   app/cmd_simulate.cpp
   app/cmd_view.cpp)
-target_link_libraries(loopsim_app PUBLIC loopsim_cli loopsim_sim loopsim_ode loopsim_render)
+target_link_libraries(loopsim_app PUBLIC loopsim_cli loopsim_io loopsim_ode loopsim_render)
 target_include_directories(loopsim_app PRIVATE /usr/include/imgui/backends)
 set_source_files_properties(app/cmd_bench.cpp PROPERTIES
   COMPILE_DEFINITIONS "LOOPSIM_ASSETS_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/assets\"")
@@ -193,6 +192,7 @@ add_executable(loopsim-view
   app/view/view_script.cpp)
 target_include_directories(loopsim-view PRIVATE /usr/include/imgui/backends)
 target_link_libraries(loopsim-view PRIVATE loopsim_cli loopsim_window loopsim_draw)
+endif()
 
 # --- tests and benchmarks -------------------------------------------------------
 option(LOOPSIM_BUILD_TESTS "Build the tests" ON)

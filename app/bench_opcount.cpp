@@ -5,7 +5,9 @@
 #include <cstdio>
 #include <sstream>
 
+#include "app/cli.hpp"
 #include "sim/step/simulator.hpp"
+#include "sim/io/scene_file.hpp"
 
 namespace loopsim {
 namespace {
@@ -233,7 +235,7 @@ template <int N>
 void count_scene(const std::string& path, const std::string& mech, std::vector<MethodOps>& out) {
   Scene s = load_scene(path);
   s.solver.method = Method::Hocm;
-  Simulator<N> sim(s);
+  Simulator<N> sim(s, cli::simd_from_environment());
   for (int i = 0; i < 100; ++i) sim.step();  // a moving, closed state
   for (Method m : {Method::Hocm, Method::Ictm, Method::Pcdm})
     out.push_back(count_one<N>(sim.model(), sim.phi(), sim.qd_a(), m, mech));

@@ -16,6 +16,7 @@
 #include <tuple>
 
 #include "app/bench_plot.hpp"
+#include "app/cli.hpp"
 #include "app/interrupt.hpp"
 #include "sim/model/error.hpp"
 #include "sim/ode/ode_world.hpp"
@@ -214,7 +215,7 @@ Positions run_minimal(const Scene& base, Method m, Integrator in, bool proj, dou
   s.duration = c.duration;
   label(row, base, "loopsim", method_name(m), integrator_name(in), proj ? "on" : "off", dt);
   if (in == Integrator::Rk45) row.tol = tol;
-  return measure(c, dt, ref, repeats, row, [&] { return make_simulation(s); });
+  return measure(c, dt, ref, repeats, row, [&] { return make_simulation(s, cli::simd_from_environment()); });
 }
 
 void run_ode(const Scene& base, OdeStepper stepper, double dt, const BenchConfig& c, const Positions* ref,
@@ -230,7 +231,7 @@ void run_ode(const Scene& base, OdeStepper stepper, double dt, const BenchConfig
   Snapshot start;
   Scene assembled;
   try {
-    std::unique_ptr<Simulation> sim = make_simulation(s);
+    std::unique_ptr<Simulation> sim = make_simulation(s, cli::simd_from_environment());
     sim->observe(start);
     assembled = sim->scene();
   } catch (const std::exception& e) {

@@ -240,4 +240,15 @@ std::string one_line(const std::string& msg) {
 }
 
 
+PackIsa simd_from_environment() {
+  static const PackIsa isa = [] {
+    const char* env = std::getenv("LOOPSIM_SIMD");
+    PackIsa out = widest_pack_isa();
+    if (env && *env && !parse_pack_isa(env, out))
+      throw InputError(std::string("environment variable LOOPSIM_SIMD: expected off, avx2 or avx512, got '") + env + "'");
+    return out;
+  }();
+  return isa;
+}
+
 }  // namespace loopsim::cli

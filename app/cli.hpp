@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "sim/model/scene.hpp"
+#include "sim/pack/chain_pack.hpp"
 
 namespace loopsim::cli {
 
@@ -58,5 +59,10 @@ extern const char* kVersion;
 // Every message is one readable line: control characters in names and values
 // are escaped (\n, \r, \t, \xNN) and very long messages are shortened.
 std::string one_line(const std::string& msg);
+
+// The chain pack's instruction set: LOOPSIM_SIMD=off|avx2|avx512 where set,
+// else the widest this CPU has. Read once; a bad value is an InputError
+// naming the variable.
+PackIsa simd_from_environment();
 
 }  // namespace loopsim::cli

@@ -14,6 +14,7 @@
 #include "sim/pack/chain_pack.hpp"
 #include "sim/model/error.hpp"
 #include "sim/io/output_file.hpp"
+#include "sim/io/scene_file.hpp"
 
 #ifndef LOOPSIM_ASSETS_DIR
 #define LOOPSIM_ASSETS_DIR "assets"
@@ -99,7 +100,7 @@ int cmd_bench(int argc, char** argv) {
   if (names.empty()) throw InputError("--scenarios: no scenario given");
   std::vector<Scene> scenes;
   for (const std::string& n : names) scenes.push_back(load_scene(scene_path(assets, n)));
-  default_pack_isa();  // LOOPSIM_SIMD is checked before any output is made
+  cli::simd_from_environment();  // LOOPSIM_SIMD is checked before any output is made
   const std::string csv_path = out + "/bench.csv", report_path = out + "/report.md";
   check_output_dir("--out", out);
   const DirLock out_lock("--out", out);

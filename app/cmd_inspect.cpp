@@ -11,6 +11,7 @@
 #include "app/commands.hpp"
 #include "sim/model/error.hpp"
 #include "sim/step/simulation.hpp"
+#include "sim/io/scene_file.hpp"
 
 namespace loopsim {
 
@@ -30,7 +31,7 @@ int cmd_inspect(int argc, char** argv) {
   std::unique_ptr<Simulation> sim;
   std::string refused;
   try {
-    sim = make_simulation(probe);
+    sim = make_simulation(probe, cli::simd_from_environment());
   } catch (const InputError& e) {
     if (std::string(e.what()).find("is singular") == std::string::npos) throw;
     refused = e.what();

@@ -25,6 +25,7 @@
 #include "sim/ode/ode_compare.hpp"
 #include "sim/io/output_file.hpp"
 #include "sim/step/simulation.hpp"
+#include "sim/io/scene_file.hpp"
 
 namespace loopsim {
 namespace {
@@ -138,7 +139,7 @@ Eigen::AlignedBox3d motion_bounds(const Scene& scene, const render::MechanismVie
   std::vector<render::DrawItem> items;
   Snapshot s;
   try {
-    std::unique_ptr<Simulation> sim = make_simulation(scene);
+    std::unique_ptr<Simulation> sim = make_simulation(scene, cli::simd_from_environment());
     const auto t0 = std::chrono::steady_clock::now();
     const long stride = std::max(1L, n_frames / 400);
     for (long k = 0; k < n_frames && !g_interrupted; k += stride) {
@@ -238,7 +239,7 @@ int cmd_render(int argc, char** argv) {
   }
   if (!no_png) check_frame_files(out);
 
-  std::unique_ptr<Simulation> sim = make_simulation(scene);
+  std::unique_ptr<Simulation> sim = make_simulation(scene, cli::simd_from_environment());
   const Scene& sc = sim->scene();  // actuator offsets filled at assembly
   render::MechanismView probe(sc.mechanism);
   CameraSettings cs = sc.render.camera;

@@ -13,6 +13,7 @@
 #include "sim/ode/ode_compare.hpp"
 #include "sim/io/output_file.hpp"
 #include "sim/step/simulation.hpp"
+#include "sim/io/scene_file.hpp"
 
 namespace loopsim {
 namespace {
@@ -88,7 +89,7 @@ int cmd_simulate(int argc, char** argv) {
   if (out.empty()) out = scene.name + ".csv";
   check_output_file("--out", out);
 
-  std::unique_ptr<Simulation> sim = make_simulation(scene);
+  std::unique_ptr<Simulation> sim = make_simulation(scene, cli::simd_from_environment());
   std::unique_ptr<OdeComparison> ode;
   if (compare_ode) ode = std::make_unique<OdeComparison>(*sim);
   TrajectoryCsv csv(out, sim->dof(), sim->body_names(), compare_ode, "--out");

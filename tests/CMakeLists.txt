@@ -3,57 +3,58 @@ include(GoogleTest)
 
 set(LOOPSIM_ASSETS ${PROJECT_SOURCE_DIR}/assets)
 
-# One test executable per file: loopsim_test(test_foo) builds tests/test_foo.cpp.
-function(loopsim_test name)
-  add_executable(${name} ${name}.cpp ${ARGN})
-  target_link_libraries(${name} PRIVATE loopsim_app GTest::gtest GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE LOOPSIM_ASSETS="${LOOPSIM_ASSETS}"
-                                             LOOPSIM_BIN="$<TARGET_FILE:loopsim>")
-  add_dependencies(${name} loopsim)
+# One test executable per file, in the folder of the layer it tests, linking
+# only that layer's library: loopsim_test(sim/test_foo loopsim_io) builds
+# tests/sim/test_foo.cpp into test_foo.
+function(loopsim_test path library)
+  get_filename_component(name ${path} NAME)
+  add_executable(${name} ${path}.cpp)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${library} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE LOOPSIM_ASSETS="${LOOPSIM_ASSETS}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
+# A test that runs the shipped binaries.
+function(loopsim_binary_test path library)
+  loopsim_test(${path} ${library})
+  get_filename_component(name ${path} NAME)
+  target_compile_definitions(${name} PRIVATE LOOPSIM_BIN="$<TARGET_FILE:loopsim>")
+  add_dependencies(${name} loopsim)
+endfunction()
 
-loopsim_test(test_assets)
-loopsim_test(test_chain_kinematics)
-loopsim_test(test_loop_constraints)
-loopsim_test(test_closed_chain_dynamics)
-loopsim_test(test_torque_distribution)
-loopsim_test(test_simulation)
-loopsim_test(test_allocation)
-loopsim_test(test_cli)
-loopsim_test(test_ode_world)
-loopsim_test(test_render_golden)
-target_compile_definitions(test_render_golden PRIVATE LOOPSIM_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden")
-loopsim_test(test_render_pipeline)
-loopsim_test(test_op_count)
-loopsim_test(test_bench)
+# --- sim: the core and the file readers (Eigen, nlohmann-json, GoogleTest) ---
+foreach(t actuator_law allocation assets chain_inverse chain_kinematics chain_pack closed_chain_dynamics
+          dormand_prince integrators lagrange loop_constraints platform_wrench scene_writer simulation sincos
+          torque_distribution)
+  loopsim_test(sim/test_${t} loopsim_io)
+endforeach()
+add_test(NAME ChainPack.IsaObjectsExportOnlyTheirEntryPoints
+         COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DOBJECTS=$<TARGET_OBJECTS:loopsim_core>"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_isa_objects.cmake)
+add_test(NAME Layout.SimLayersIncludeOnlyWhatIsBelowThem
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.cmake)
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_executable(loopsim_microbench benchmarks/microbench.cpp)
-  target_link_libraries(loopsim_microbench PRIVATE loopsim_sim benchmark::benchmark)
+  target_link_libraries(loopsim_microbench PRIVATE loopsim_io benchmark::benchmark)
   target_compile_definitions(loopsim_microbench PRIVATE LOOPSIM_ASSETS="${LOOPSIM_ASSETS}")
 endif()
-loopsim_test(test_lagrange)
-loopsim_test(test_write_failures)
-loopsim_test(test_csv_physics)
-loopsim_test(test_bad_input)
-loopsim_test(test_stepping)
-loopsim_test(test_energy_balance)
-loopsim_test(test_dormand_prince)
-loopsim_test(test_platform_wrench)
-loopsim_test(test_scene_writer)
-loopsim_test(test_view)  # starts its own Xvfb (scripts/deps.sh installs xvfb)
+
+if(LOOPSIM_CORE_ONLY)
+  return()
+endif()
+
+# --- ode, render, app -------------------------------------------------------------
+loopsim_binary_test(ode/test_ode_world loopsim_app)
+loopsim_test(render/test_render_golden loopsim_render)
+target_compile_definitions(test_render_golden PRIVATE LOOPSIM_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden")
+loopsim_binary_test(render/test_render_pipeline loopsim_app)
+loopsim_binary_test(render/test_plots loopsim_app)
+loopsim_binary_test(render/test_mechanism_visual loopsim_app)
+foreach(t bad_input bench cli csv_physics energy_balance invariance op_count output_paths simd_environment stepping
+          write_failures)
+  loopsim_binary_test(app/test_${t} loopsim_app)
+endforeach()
+loopsim_binary_test(app/test_view loopsim_app)  # starts its own Xvfb (scripts/deps.sh installs xvfb)
 add_dependencies(test_view loopsim-view)
-loopsim_test(test_chain_inverse)
-loopsim_test(test_mechanism_visual)
-loopsim_test(test_plots)
-loopsim_test(test_integrators)
-loopsim_test(test_actuator_law)
-loopsim_test(test_sincos)
-loopsim_test(test_chain_pack)
-add_test(NAME ChainPack.IsaObjectsExportOnlyTheirEntryPoints
-         COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DOBJECTS=$<TARGET_OBJECTS:loopsim_sim>"
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_isa_objects.cmake)
-loopsim_test(test_invariance)
-loopsim_test(test_output_paths)

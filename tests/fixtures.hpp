@@ -9,6 +9,7 @@
 #include <string>
 
 #include "sim/step/simulator.hpp"
+#include "sim/io/scene_file.hpp"
 
 namespace loopsim::test {
 

@@ -15,6 +15,7 @@
 #include "app/interrupt.hpp"
 #include "app/view/view_panel.hpp"
 #include "sim/model/error.hpp"
+#include "sim/io/scene_file.hpp"
 
 namespace loopsim::view {
 namespace {
@@ -37,7 +38,7 @@ Viewer::Viewer(const ViewOptions& o) : opt_(o) {
   show_panel = o.panel;
   // the scene, the first state and the whole script before the window: bad
   // input is exit 2 without a flash of a window
-  sim_ = make_simulation(tuned);
+  sim_ = make_simulation(tuned, cli::simd_from_environment());
   if (!o.script.empty()) script_ = std::make_unique<Script>(o.script, script_scene());
   std::error_code ec;
   std::filesystem::create_directories(opt_.out_dir, ec);
@@ -93,7 +94,7 @@ void Viewer::start() {
   try {
     Scene s = tuned;
     if (ode_on) (void)ode_step(s, "ode.dt");
-    sim = !sim_started_ && sim_ ? std::move(sim_) : make_simulation(s);
+    sim = !sim_started_ && sim_ ? std::move(sim_) : make_simulation(s, cli::simd_from_environment());
     if (ode_on) ode = std::make_unique<OdeComparison>(*sim);
   } catch (const std::exception& e) {
     if (!sim_) throw;

@@ -11,21 +11,12 @@
 #include <array>
 #include <type_traits>
 
+#include "sim/model/chain_state.hpp"
 #include "sim/model/model.hpp"
 #include "sim/math/sincos.hpp"
 #include "sim/math/spatial.hpp"
 
 namespace loopsim {
-
-// World poses along one chain at joint coordinates q.
-template <class S, int N>
-struct ChainFrames {
-  std::array<Mat3<S>, N> R;     // link j orientation (after joint j)
-  std::array<Vec3<S>, N> p;     // link j origin (on joint j's axis for a revolute)
-  std::array<Vec3<S>, N> axis;  // joint j axis, world
-  Mat3<S> R_P;                  // platform orientation as carried by this chain
-  Vec3<S> o_P;                  // platform origin as carried by this chain
-};
 
 // R <- R * Rot(e_axis, q) with (c, s) = (cos q, sin q): only two columns change.
 template <class S>
@@ -143,15 +134,6 @@ LOOPSIM_INLINE Eigen::Matrix<S, N, 1> task_twist(const Vec6<S>& V, const Vec3<S>
   for (int i = 0; i < N; ++i) u[i] = t[rows[i]];
   return u;
 }
-
-// Velocity-level state of one chain: joint motions S_j, link velocities V_j and
-// velocity-product (bias) accelerations A_j of every link, all spatial, world.
-template <class S, int N>
-struct ChainMotion {
-  std::array<Vec6<S>, N> Sj;
-  std::array<Vec6<S>, N> V;
-  std::array<Vec6<S>, N> A;  // link acceleration at r_phi_ddot = 0, no gravity
-};
 
 // Jacobian [rG_phi^u] (eq 2): column j is the task twist of joint j at o_P.
 template <class S, int N, class Chain>

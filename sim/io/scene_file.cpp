@@ -1,4 +1,4 @@
-#include "sim/model/scene.hpp"
+#include "sim/io/scene_file.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -7,85 +7,9 @@
 #include "sim/model/error.hpp"
 #include "sim/io/json_reader.hpp"
 #include "sim/io/mechanism_io.hpp"
+#include "sim/io/torque_csv.hpp"
 
 namespace loopsim {
-
-const char* method_name(Method m) {
-  switch (m) {
-    case Method::Pcdm: return "pcdm";
-    case Method::Hocm: return "hocm";
-    case Method::Ictm: return "ictm";
-  }
-  return "?";
-}
-
-const char* integrator_name(Integrator i) {
-  switch (i) {
-    case Integrator::Euler: return "euler";
-    case Integrator::SymplecticEuler: return "symplectic-euler";
-    case Integrator::Heun: return "heun";
-    case Integrator::Bs3: return "bs3";
-    case Integrator::Rk4: return "rk4";
-    case Integrator::Rk45: return "rk45";
-  }
-  return "?";
-}
-
-const char* policy_name(Policy p) {
-  switch (p) {
-    case Policy::Stop: return "stop";
-    case Policy::Warn: return "warn";
-    case Policy::Ignore: return "ignore";
-  }
-  return "?";
-}
-
-bool parse_policy(const std::string& s, Policy& p) {
-  if (s == "stop") p = Policy::Stop;
-  else if (s == "warn") p = Policy::Warn;
-  else if (s == "ignore") p = Policy::Ignore;
-  else return false;
-  return true;
-}
-
-bool parse_method(const std::string& s, Method& m) {
-  if (s == "pcdm") m = Method::Pcdm;
-  else if (s == "hocm") m = Method::Hocm;
-  else if (s == "ictm") m = Method::Ictm;
-  else return false;
-  return true;
-}
-
-bool parse_integrator(const std::string& s, Integrator& i) {
-  if (s == "euler") i = Integrator::Euler;
-  else if (s == "symplectic-euler") i = Integrator::SymplecticEuler;
-  else if (s == "heun") i = Integrator::Heun;
-  else if (s == "bs3") i = Integrator::Bs3;
-  else if (s == "rk4") i = Integrator::Rk4;
-  else if (s == "rk45") i = Integrator::Rk45;
-  else return false;
-  return true;
-}
-
-void check_step(const Scene& s, const std::string& what) {
-  const double dt = s.solver.dt;
-  if (!(dt > 0.0) || !std::isfinite(dt)) throw InputError(what + ": time step must be positive, got " + std::to_string(dt));
-  char buf[160];
-  if (!(dt <= s.duration)) {
-    std::snprintf(buf, sizeof buf, ": time step %g s is longer than the duration %g s", dt, s.duration);
-    throw InputError(what + buf);
-  }
-  if (!(s.duration / dt <= kMaxSteps)) {
-    std::snprintf(buf, sizeof buf, ": time step %g s makes %.3g steps over the duration %g s (at most %g)", dt,
-                  s.duration / dt, s.duration, kMaxSteps);
-    throw InputError(what + buf);
-  }
-  if (s.actuator.kind == ActuatorLaw::Kind::None) return;
-  const double n = s.actuator.period / dt;
-  if (std::abs(n - std::round(n)) > 1e-9 * n || std::round(n) < 1)
-    throw InputError(what + ": time step " + std::to_string(dt) + " s must divide the control period " +
-                     std::to_string(s.actuator.period) + " s");
-}
 
 namespace {
 

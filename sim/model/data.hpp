@@ -10,13 +10,13 @@
 
 #include <Eigen/Cholesky>
 
-#include "sim/algorithm/chain_kinematics.hpp"
-#include "sim/model/model.hpp"
 #include "sim/math/small_lu.hpp"
+#include "sim/model/chain_state.hpp"
+#include "sim/model/model.hpp"
+#include "sim/model/solver.hpp"
 
 namespace loopsim {
 
-enum class Method { Pcdm, Hocm, Ictm };
 
 template <int N, class S = double>
 struct Data {

@@ -7,7 +7,7 @@
 namespace loopsim {
 
 template <int N>
-Model<N> build_model(const MechanismDesc& desc, PackIsa pack_isa) {
+Model<N> build_model(const MechanismDesc& desc, const PackKernels<N>* kernels) {
   Model<N> m;
   m.desc = &desc;
   m.home = desc.home;
@@ -78,11 +78,11 @@ Model<N> build_model(const MechanismDesc& desc, PackIsa pack_isa) {
     }
   }
   m.length = mechanism_length(m);
-  if (const PackKernels<N>* k = pack_kernels<N>(pack_isa); k && k->prepare(m)) m.pack = k;
+  if (kernels && kernels->prepare(m)) m.pack = kernels;
   return m;
 }
 
-template Model<3> build_model<3>(const MechanismDesc&, PackIsa);
-template Model<6> build_model<6>(const MechanismDesc&, PackIsa);
+template Model<3> build_model<3>(const MechanismDesc&, const PackKernels<3>*);
+template Model<6> build_model<6>(const MechanismDesc&, const PackKernels<6>*);
 
 }  // namespace loopsim

@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "sim/pack/chain_pack.hpp"
+#include "sim/model/chain_kernels.hpp"
 #include "sim/model/mechanism.hpp"
 
 namespace loopsim {
@@ -79,7 +79,7 @@ struct Model {
   // thresholds count lengths in units of it.
   double length = 1.0;
   const MechanismDesc* desc = nullptr;  // names, for output only
-  // The chains side by side in SIMD lanes (chain_pack.hpp), or nullptr: one
+  // The chains side by side in SIMD lanes (chain_kernels.hpp), or nullptr: one
   // chain at a time. pack_model holds the kernels' lane parameters.
   const PackKernels<N>* pack = nullptr;
   alignas(64) PackModelStorage<N> pack_model;
@@ -92,8 +92,9 @@ struct Model {
   static constexpr int phi_index(int r, int j) { return r * N + j; }
 };
 
-// pack_isa: the instruction set of the chain pack, if the chains are alike.
+// kernels: a chain pack's (sim/pack/chain_pack.hpp: pack_kernels), kept if
+// the chains are alike; nullptr: one chain at a time.
 template <int N>
-Model<N> build_model(const MechanismDesc& desc, PackIsa pack_isa = default_pack_isa());
+Model<N> build_model(const MechanismDesc& desc, const PackKernels<N>* kernels = nullptr);
 
 }  // namespace loopsim

@@ -1,10 +1,7 @@
 #include "sim/pack/chain_pack.hpp"
 
 #include "sim/model/data.hpp"
-#include "sim/model/error.hpp"
 
-#include <cstdlib>
-#include <cstring>
 #include <string>
 
 namespace loopsim {
@@ -47,20 +44,20 @@ const char* pack_isa_name(PackIsa isa) {
   return "off";
 }
 
-PackIsa default_pack_isa() {
-  static const PackIsa isa = [] {
-    const char* env = std::getenv("LOOPSIM_SIMD");
-    if (env && std::strcmp(env, "off") == 0) return PackIsa::Off;
-    if (env && std::strcmp(env, "avx2") == 0) return PackIsa::Avx2;
-    if (env && *env && std::strcmp(env, "avx512") != 0)
-      throw InputError(std::string("environment variable LOOPSIM_SIMD: expected off, avx2 or avx512, got '") + env +
-                       "'");
-    // unset or avx512: the widest the CPU has (pack_kernels narrows further)
-    if (cpu_has(PackIsa::Avx512)) return PackIsa::Avx512;
-    if (cpu_has(PackIsa::Avx2)) return PackIsa::Avx2;
-    return PackIsa::Off;
-  }();
+PackIsa widest_pack_isa() {
+  static const PackIsa isa = cpu_has(PackIsa::Avx512) ? PackIsa::Avx512
+                             : cpu_has(PackIsa::Avx2) ? PackIsa::Avx2
+                                                      : PackIsa::Off;
   return isa;
+}
+
+bool parse_pack_isa(const char* word, PackIsa& isa) {
+  const std::string w = word ? word : "";
+  if (w == "off") isa = PackIsa::Off;
+  else if (w == "avx2") isa = PackIsa::Avx2;
+  else if (w == "avx512") isa = widest_pack_isa();  // pack_kernels narrows further
+  else return false;
+  return true;
 }
 
 template <>

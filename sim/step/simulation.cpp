@@ -8,7 +8,7 @@ namespace {
 template <int N>
 class SimulationN final : public Simulation {
  public:
-  explicit SimulationN(const Scene& s) : sim_(s) {}
+  SimulationN(const Scene& s, PackIsa simd) : sim_(s, simd) {}
   int dof() const override { return N; }
   double time() const override { return sim_.time(); }
   long steps() const override { return sim_.steps(); }
@@ -67,9 +67,9 @@ std::vector<std::string> Simulation::body_names() const {
   return names;
 }
 
-std::unique_ptr<Simulation> make_simulation(const Scene& scene) {
-  if (scene.mechanism.task == TaskSpace::Planar) return std::make_unique<SimulationN<3>>(scene);
-  return std::make_unique<SimulationN<6>>(scene);
+std::unique_ptr<Simulation> make_simulation(const Scene& scene, PackIsa simd) {
+  if (scene.mechanism.task == TaskSpace::Planar) return std::make_unique<SimulationN<3>>(scene, simd);
+  return std::make_unique<SimulationN<6>>(scene, simd);
 }
 
 }  // namespace loopsim

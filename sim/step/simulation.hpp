@@ -9,6 +9,7 @@
 #include "sim/algorithm/platform_wrench.hpp"
 #include "sim/model/scene.hpp"
 #include "sim/model/snapshot.hpp"
+#include "sim/pack/chain_pack.hpp"
 
 namespace loopsim {
 
@@ -58,6 +59,7 @@ class Simulation {
   std::vector<std::string> body_names() const;
 };
 
-std::unique_ptr<Simulation> make_simulation(const Scene& scene);
+// simd: the chain pack's instruction set (Simulator).
+std::unique_ptr<Simulation> make_simulation(const Scene& scene, PackIsa simd = widest_pack_isa());
 
 }  // namespace loopsim

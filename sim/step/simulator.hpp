@@ -33,20 +33,22 @@
 #include <limits>
 #include <string>
 
-#include "sim/step/dormand_prince.hpp"
-#include "sim/model/error.hpp"
-#include "sim/step/integrators.hpp"
 #include "sim/algorithm/loop_closure.hpp"
 #include "sim/algorithm/observables.hpp"
 #include "sim/algorithm/partition.hpp"
+#include "sim/model/error.hpp"
 #include "sim/model/scene.hpp"
+#include "sim/pack/chain_pack.hpp"
+#include "sim/step/dormand_prince.hpp"
+#include "sim/step/integrators.hpp"
 
 namespace loopsim {
 
 template <int N>
 class Simulator {
  public:
-  explicit Simulator(const Scene& scene);
+  // simd: the chain pack's instruction set, used if the chains are alike.
+  explicit Simulator(const Scene& scene, PackIsa simd = widest_pack_isa());
 
   void step();
   double time() const { return static_cast<double>(steps_) * scene_.solver.dt; }
@@ -225,8 +227,8 @@ class Simulator {
 };
 
 template <int N>
-Simulator<N>::Simulator(const Scene& scene)
-    : scene_(scene), model_(build_model<N>(scene_.mechanism)), data_(model_) {
+Simulator<N>::Simulator(const Scene& scene, PackIsa simd)
+    : scene_(scene), model_(build_model<N>(scene_.mechanism, pack_kernels<N>(simd))), data_(model_) {
   model_.desc = &scene_.mechanism;
   cs_.method = scene_.solver.method;
   cs_.ictm_rcond_min = scene_.solver.ictm_rcond_min;

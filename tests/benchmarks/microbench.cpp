@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include "sim/step/simulator.hpp"
+#include "sim/io/scene_file.hpp"
 
 namespace loopsim {
 namespace {

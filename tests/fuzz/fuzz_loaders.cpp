@@ -23,6 +23,8 @@
 #include "sim/model/error.hpp"
 #include "sim/io/mechanism_io.hpp"
 #include "sim/model/scene.hpp"
+#include "sim/io/scene_file.hpp"
+#include "sim/io/torque_csv.hpp"
 
 namespace fs = std::filesystem;
 using namespace loopsim;

@@ -16,6 +16,7 @@
 #include "fixtures.hpp"
 #include "run_loopsim.hpp"
 #include "sim/step/simulation.hpp"
+#include "sim/io/torque_csv.hpp"
 
 using namespace loopsim;
 using loopsim::test::scene;

@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "fixtures.hpp"
+#include "sim/io/scene_file.hpp"
 
 namespace loopsim {
 namespace {

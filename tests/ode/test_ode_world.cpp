@@ -38,6 +38,7 @@
 #include "fixtures.hpp"
 #include "sim/ode/ode_compare.hpp"
 #include "sim/step/simulation.hpp"
+#include "sim/io/scene_file.hpp"
 
 namespace loopsim {
 namespace {

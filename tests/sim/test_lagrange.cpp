@@ -29,6 +29,7 @@
 #include <cstdio>
 
 #include "fixtures.hpp"
+#include "sim/io/scene_file.hpp"
 
 namespace loopsim {
 namespace {

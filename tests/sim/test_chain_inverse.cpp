@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "fixtures.hpp"
+#include "sim/io/scene_file.hpp"
 
 namespace loopsim {
 namespace {

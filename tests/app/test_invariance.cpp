@@ -30,6 +30,7 @@
 #include "fixtures.hpp"
 #include "sim/algorithm/chain_dynamics.hpp"
 #include "sim/step/simulation.hpp"
+#include "sim/io/scene_file.hpp"
 
 namespace loopsim {
 namespace {
@@ -372,7 +373,7 @@ Model<N> without_shortcuts(Model<N> m) {
 // exact, so the two agree to the last bits.
 template <int N>
 double shortcut_gap(const MechanismDesc& desc) {
-  const Model<N> fast = build_model<N>(desc, PackIsa::Off), general = without_shortcuts(fast);
+  const Model<N> fast = build_model<N>(desc), general = without_shortcuts(fast);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1.5, 1.5);
   double gap = 0.0;
@@ -451,11 +452,11 @@ TEST(Shortcuts, HoldExactlyForTheDataTheyAreTakenFor) {
 TEST(Shortcuts, AnAxisNearACoordinateAxisIsNotThatAxis) {
   MechanismDesc m = test::scene("stewart-track").mechanism;
   m.chains[0].joints[3].axis = Eigen::Vector3d(1.0, 1e-8, 0.0);
-  const Model<6> model = build_model<6>(m, PackIsa::Off);
+  const Model<6> model = build_model<6>(m);
   EXPECT_EQ(model.chains[0].joints[3].axis_index, -1);
   EXPECT_EQ(model.chains[1].joints[3].axis_index, 0);
   // the chains are no longer alike: no pack shares chain 1's axis with chain 0
-  EXPECT_EQ(build_model<6>(m).pack, nullptr);
+  EXPECT_EQ(build_model<6>(m, pack_kernels<6>(widest_pack_isa())).pack, nullptr);
 }
 
 // [4] ---------------------------------------------------------------------

@@ -9,6 +9,7 @@
 #include "fixtures.hpp"
 #include "sim/io/scene_writer.hpp"
 #include "sim/step/simulation.hpp"
+#include "sim/io/scene_file.hpp"
 
 using namespace loopsim;
 

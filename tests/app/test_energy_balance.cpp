@@ -16,6 +16,7 @@
 #include "fixtures.hpp"
 #include "run_loopsim.hpp"
 #include "sim/step/simulation.hpp"
+#include "sim/io/scene_file.hpp"
 
 namespace loopsim {
 namespace {

@@ -5,11 +5,10 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
 
 #include "fixtures.hpp"
 #include "sim/algorithm/observables.hpp"
+#include "sim/io/scene_file.hpp"
 
 namespace loopsim {
 namespace {
@@ -77,12 +76,12 @@ template <int N>
 void compare_on(const Scene& scene, const std::string& label) {
   Simulator<N> sim(scene);
   const MechanismDesc& desc = sim.scene().mechanism;
-  const Model<N> one = build_model<N>(desc, PackIsa::Off);
+  const Model<N> one = build_model<N>(desc);
   ASSERT_EQ(one.pack, nullptr);
   const Eigen::Vector3d g = sim.scene().gravity;
   const PackKernels<N>* done = nullptr;
   for (PackIsa isa : isas_here()) {
-    const Model<N> packed = build_model<N>(desc, isa);
+    const Model<N> packed = build_model<N>(desc, pack_kernels<N>(isa));
     ASSERT_NE(packed.pack, nullptr) << label << ": the chains no longer pack";
     if (packed.pack == done) continue;  // the planar mechanisms take AVX2's kernels for both
     done = packed.pack;
@@ -224,26 +223,26 @@ TEST(ChainPack, OnlyChainsAlikeArePacked) {
   }
   Simulator<6> stewart(test::scene(test::stewart));
   const MechanismDesc& base = stewart.scene().mechanism;
-  EXPECT_NE(build_model<6>(base, isa).pack, nullptr);
-  EXPECT_EQ(build_model<6>(base, PackIsa::Off).pack, nullptr);
+  EXPECT_NE(build_model<6>(base, pack_kernels<6>(isa)).pack, nullptr);
+  EXPECT_EQ(build_model<6>(base).pack, nullptr);
   MechanismDesc renamed = base;  // names do not matter
   for (ChainDesc& c : renamed.chains) c.name += "_x";
-  EXPECT_NE(build_model<6>(renamed, isa).pack, nullptr);
+  EXPECT_NE(build_model<6>(renamed, pack_kernels<6>(isa)).pack, nullptr);
   MechanismDesc axis = base;  // one leg's first joint about another axis
   axis.chains[3].joints[0].axis = Eigen::Vector3d::UnitY();
-  EXPECT_EQ(build_model<6>(axis, isa).pack, nullptr);
+  EXPECT_EQ(build_model<6>(axis, pack_kernels<6>(isa)).pack, nullptr);
   MechanismDesc kind = base;  // one leg's slider a revolute
   kind.chains[1].joints[2].type = JointType::Revolute;
-  EXPECT_EQ(build_model<6>(kind, isa).pack, nullptr);
+  EXPECT_EQ(build_model<6>(kind, pack_kernels<6>(isa)).pack, nullptr);
   MechanismDesc body = base;  // one leg's upper body on another link
   body.chains[4].bodies[1].link = 1;
-  EXPECT_EQ(build_model<6>(body, isa).pack, nullptr);
+  EXPECT_EQ(build_model<6>(body, pack_kernels<6>(isa)).pack, nullptr);
   MechanismDesc wrist = base;  // no spherical joint in any leg: SmallLU's pivoting, one chain at a time
   for (ChainDesc& c : wrist.chains) c.joints[4].origin.p = Eigen::Vector3d(0.0, 0.0, 0.01);
-  EXPECT_EQ(build_model<6>(wrist, isa).pack, nullptr);
+  EXPECT_EQ(build_model<6>(wrist, pack_kernels<6>(isa)).pack, nullptr);
   MechanismDesc frames = base;  // another base frame per leg only: packed (the general product)
   frames.chains[2].joints[1].origin.R = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  const Model<6> mixed = build_model<6>(frames, isa), one = build_model<6>(frames, PackIsa::Off);
+  const Model<6> mixed = build_model<6>(frames, pack_kernels<6>(isa)), one = build_model<6>(frames);
   ASSERT_NE(mixed.pack, nullptr);
   // the same arithmetic at a state off the home pose's symmetry (not closed
   // for that mechanism, which does not matter here)
@@ -273,7 +272,7 @@ TEST(ChainPack, GivesWayAtAChainExtension) {
     return;
   }
   const PhiVector<3> phi = test::chain0_straight(sim);
-  const Model<3> one = build_model<3>(sim.scene().mechanism, PackIsa::Off);
+  const Model<3> one = build_model<3>(sim.scene().mechanism);
   Data<3> da(one), db(sim.model());
   const JointVector<3> qd(0.3, -0.2, 0.1), tau(1.0, -2.0, 0.5);
   ConstraintSettings cs;
@@ -295,55 +294,6 @@ TEST(ChainPack, PlanarRprMatchesOneChainAtATime) { compare_on<3>("rpr-track"); }
 TEST(ChainPack, OffsetCentresOfMassMatchOneChainAtATime) {
   compare_on<6>(load_scene(test::data_path("stewart-offset-track")), "stewart-offset-track");
   compare_on<3>(load_scene(test::data_path("shoulder-offset-track")), "shoulder-offset-track");
-}
-
-using test::shell;
-
-std::vector<std::vector<double>> read_platform(const std::string& csv) {
-  std::ifstream in(csv);
-  std::string line;
-  std::getline(in, line);
-  std::vector<int> cols;
-  std::stringstream hs(line);
-  std::string name;
-  for (int c = 0; std::getline(hs, name, ','); ++c)
-    if (name == "platform.x" || name == "platform.y" || name == "platform.z") cols.push_back(c);
-  std::vector<std::vector<double>> rows;
-  while (std::getline(in, line)) {
-    std::stringstream ls(line);
-    std::vector<double> all;
-    for (std::string v; std::getline(ls, v, ',');) all.push_back(std::stod(v));
-    std::vector<double> row;
-    for (int c : cols) row.push_back(all.at(c));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-// The shipped binary with and without the pack: the same trajectory to
-// rounding, `simd=` says which ran, and a bad LOOPSIM_SIMD is refused.
-TEST(ChainPack, SimulateWithAndWithoutThePackAgree) {
-  const std::string scene = test::scene_path(test::stewart), dir = ::testing::TempDir();
-  const std::string bin = LOOPSIM_BIN;
-  const test::ShellResult off = shell("LOOPSIM_SIMD=off " + bin + " simulate " + scene + " --duration 1 --out " + dir + "off.csv");
-  ASSERT_EQ(off.code, 0) << off.out;
-  EXPECT_NE(off.out.find("simd=off"), std::string::npos) << off.out;
-  const test::ShellResult on = shell(bin + " simulate " + scene + " --duration 1 --out " + dir + "on.csv");
-  ASSERT_EQ(on.code, 0) << on.out;
-  const PackKernels<6>* k = pack_kernels<6>(default_pack_isa());
-  EXPECT_NE(on.out.find(std::string("simd=") + (k ? pack_isa_name(k->isa) : "off")), std::string::npos) << on.out;
-  const auto a = read_platform(dir + "off.csv"), b = read_platform(dir + "on.csv");
-  ASSERT_EQ(a.size(), 1001u);
-  ASSERT_EQ(a.size(), b.size());
-  double worst = 0.0;
-  for (size_t i = 0; i < a.size(); ++i)
-    for (size_t c = 0; c < 3; ++c) worst = std::max(worst, std::abs(a[i][c] - b[i][c]));
-  EXPECT_LT(worst, 1e-12);
-  std::printf("stewart-track 1 s: platform position with and without the pack within %.2e m\n", worst);
-  const test::ShellResult bad = shell("LOOPSIM_SIMD=sse9 " + bin + " simulate " + scene + " --duration 0.01 --out " + dir + "bad.csv");
-  EXPECT_EQ(bad.code, 2);
-  EXPECT_NE(bad.out.find("LOOPSIM_SIMD"), std::string::npos) << bad.out;
-  EXPECT_NE(bad.out.find("sse9"), std::string::npos) << bad.out;
 }
 
 }  // namespace
