@@ -28,17 +28,16 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using Positions = std::vector<Eigen::Vector3d>;
 
-const Method kMethods[] = {Method::Pcdm, Method::Hocm, Method::Ictm};
-const Integrator kIntegrators[] = {Integrator::Euler, Integrator::SymplecticEuler, Integrator::Rk4};
+const Method kSweepMethods[] = {Method::Pcdm, Method::Hocm, Method::Ictm};
+const Integrator kSweepIntegrators[] = {Integrator::Euler, Integrator::SymplecticEuler, Integrator::Rk4};
 // Second and third order (heun, bs3), ictm only, projection on and off at every
 // dt: the methods give the same trajectory to round-off, so their cost with
 // hocm or pcdm scales as the fixed-step runs of the other integrators show.
 const Integrator kLowOrder[] = {Integrator::Heun, Integrator::Bs3};
 int integrator_rank(const std::string& name) {
-  const char* order[] = {"euler", "symplectic-euler", "heun", "bs3", "rk4", "rk45"};
-  for (int i = 0; i < 6; ++i)
-    if (name == order[i]) return i;
-  return 6;
+  for (int i = 0; i < static_cast<int>(std::size(kIntegrators)); ++i)
+    if (name == kIntegrators[i].name) return i;
+  return static_cast<int>(std::size(kIntegrators));
 }
 
 bool actuated(const Scene& s) { return s.actuator.kp != 0.0 || s.actuator.kd != 0.0; }
@@ -370,8 +369,8 @@ ScenarioResult run_scenario_bench(const Scene& s, const BenchConfig& c) {
       }
   // the most expensive (smallest dt, rk4, pcdm) first, so the threads finish together
   for (auto dt_it = c.dts.rbegin(); dt_it != c.dts.rend(); ++dt_it)
-    for (Method m : kMethods)
-      for (Integrator in : kIntegrators)
+    for (Method m : kSweepMethods)
+      for (Integrator in : kSweepIntegrators)
         for (bool proj : {true, false}) {
           const double dt = *dt_it;
           BenchRow* row = &out.rows[k++];
@@ -546,10 +545,15 @@ std::string scenario_report(const ScenarioResult& r) {
   // every integrator's cheapest run per target: the front of the schemes
   os << "\nCheapest run of each integrator per target (any method, projection, dt or tol; cost in s per "
         "simulated s):\n\n";
-  os << "| target (m) | euler | symplectic-euler | heun | bs3 | rk4 | rk45 |\n|---|---|---|---|---|---|---|\n";
+  os << "| target (m) |";
+  for (const auto& in : kIntegrators) os << " " << in.name << " |";
+  os << "\n|---|";
+  for (size_t i = 0; i < std::size(kIntegrators); ++i) os << "---|";
+  os << "\n";
   for (double target : targets) {
     os << "| " << g(target) << " |";
-    for (const char* name : {"euler", "symplectic-euler", "heun", "bs3", "rk4", "rk45"}) {
+    for (const auto& in : kIntegrators) {
+      const char* name = in.name;
       const BenchRow* best_row = nullptr;
       for (const BenchRow* row : ok)
         if (row->engine == "loopsim" && row->integrator == name && row->err_pos_max <= target) {

@@ -156,9 +156,9 @@ SolverFlags read_solver_flags(Args& a) {
 
 void apply_solver_flags(const SolverFlags& f, Scene& s) {
   if (!f.method.empty() && !parse_method(f.method, s.solver.method))
-    throw InputError("--method: unknown method '" + f.method + "' (ictm, hocm, pcdm)");
+    throw InputError("--method: unknown method '" + f.method + "' (" + name_list(kMethods) + ")");
   if (!f.integrator.empty() && !parse_integrator(f.integrator, s.solver.integrator))
-    throw InputError("--integrator: unknown integrator '" + f.integrator + "' (euler, symplectic-euler, heun, bs3, rk4, rk45)");
+    throw InputError("--integrator: unknown integrator '" + f.integrator + "' (" + name_list(kIntegrators) + ")");
   if (!f.dt.empty()) s.solver.dt = parse_double("--dt", f.dt);
   if (!f.duration.empty()) {
     s.duration = parse_double("--duration", f.duration);
@@ -177,7 +177,7 @@ void apply_solver_flags(const SolverFlags& f, Scene& s) {
     if (!(s.solver.tol >= 1e-14 && s.solver.tol <= 1.0)) throw InputError("--tol: must be in [1e-14, 1], got '" + f.tol + "'");
   }
   if (!f.on_defect.empty() && !parse_policy(f.on_defect, s.solver.on_defect))
-    throw InputError("--on-defect: expected stop, warn or ignore, got '" + f.on_defect + "'");
+    throw InputError("--on-defect: expected " + name_list(kPolicies) + ", got '" + f.on_defect + "'");
 }
 
 OdeCliFlags read_ode_flags(Args& a) {

@@ -30,7 +30,7 @@
 namespace loopsim {
 namespace {
 
-const char* kHelp =
+const std::string kHelp =
     "usage: loopsim render SCENE --out DIR [options]\n"
     "\n"
     "Simulates SCENE and draws a frame every 1/fps of simulated time (independent\n"
@@ -43,8 +43,8 @@ const char* kHelp =
     "  --size WxH                frame size in pixels (default 1280x720)\n"
     "  --fps N                   frames per second of simulated time (default 60)\n"
     "  --duration SECONDS        simulated time (default: the scene's)\n"
-    "  --method ictm|hocm|pcdm   --integrator euler|symplectic-euler|heun|bs3|rk4   --dt SECONDS\n"
-    "  --integrator rk45 --tol X   --on-defect stop|warn|ignore\n"
+    "  --method " + name_list(kMethods, "|") + "   --integrator " + name_list(kIntegrators, "|") + "\n"
+    "  --dt SECONDS   --tol X (rk45)   --on-defect " + name_list(kPolicies, "|") + "\n"
     "  --projection on|off   --independent adaptive|actuated   as for simulate\n"
     "  --camera AZ,EL,DIST[,TX,TY,TZ]  orbit camera: azimuth and elevation in degrees, distance\n"
     "                            and target in m (default: the whole motion framed beside the plots)\n"
@@ -170,7 +170,7 @@ void check_frame_files(const std::string& dir) {
 int cmd_render(int argc, char** argv) {
   cli::Args args(argc, argv, 2);
   if (args.help()) {
-    std::fputs(kHelp, stdout);
+    std::fputs(kHelp.c_str(), stdout);
     std::fputs(cli::kOdeHelp, stdout);
     return 0;
   }

@@ -18,19 +18,19 @@
 namespace loopsim {
 namespace {
 
-const char* kHelp =
+const std::string kHelp =
     "usage: loopsim simulate SCENE [options]\n"
     "\n"
     "Integrates SCENE (assets/scenes/<name>.json) with the minimal-coordinate\n"
     "forward dynamics and writes the trajectory as CSV.\n"
     "\n"
     "options (defaults from the scene's \"solver\" section):\n"
-    "  --method ictm|hocm|pcdm          loop-constraint method (paper section 3)\n"
-    "  --integrator euler|symplectic-euler|heun|bs3|rk4|rk45\n"
+    "  --method " + name_list(kMethods, "|") + "          loop-constraint method (paper section 3)\n"
+    "  --integrator " + name_list(kIntegrators, "|") + "\n"
     "                                   rk45: Dormand-Prince 5(4), error-controlled steps\n"
     "                                   inside every dt (dt: the output and control grid)\n"
     "  --tol X                          rk45: absolute error per step (m, rad; default 1e-9)\n"
-    "  --on-defect stop|warn|ignore     a step whose energy change misses its actuator work\n"
+    "  --on-defect " + name_list(kPolicies, "|") + "     a step whose energy change misses its actuator work\n"
     "                                   (default stop: exit 3)\n"
     "  --dt SECONDS                     integration step; must divide the control period\n"
     "  --duration SECONDS               simulated time (default: the scene's)\n"
@@ -66,7 +66,7 @@ void print_warnings(const Simulation& sim) {
 int cmd_simulate(int argc, char** argv) {
   cli::Args args(argc, argv, 2);
   if (args.help()) {
-    std::fputs(kHelp, stdout);
+    std::fputs(kHelp.c_str(), stdout);
     std::fputs(cli::kOdeHelp, stdout);
     return 0;
   }

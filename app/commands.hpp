@@ -12,6 +12,22 @@ int cmd_render(int argc, char** argv);
 // Executes loopsim-view (app/view/), the window, with the same arguments.
 int cmd_view(int argc, char** argv);
 
+// Every command: `loopsim --help` lists them from this table and main
+// dispatches through it, so the two cannot drift apart.
+struct Command {
+  const char* name;
+  const char* args;     // what follows the name in the usage line
+  const char* summary;  // one line
+  int (*run)(int argc, char** argv);
+};
+inline constexpr Command kCommands[] = {
+    {"simulate", "SCENE", "integrate a scene and write its trajectory CSV", cmd_simulate},
+    {"inspect", "SCENE", "print the mechanism summary and its conditioning", cmd_inspect},
+    {"render", "SCENE", "simulate a scene and draw its frames (PNG, MP4) off-screen", cmd_render},
+    {"view", "SCENE", "the interactive window: watch, tune and record a scene", cmd_view},
+    {"bench", "", "speed against error of every method, integrator and step; op counts", cmd_bench},
+};
+
 class Simulation;
 // One stderr line per check that warned (simulator.hpp: energy defect, joint ranges).
 void print_warnings(const Simulation& sim);

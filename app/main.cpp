@@ -18,17 +18,15 @@ namespace {
 
 using loopsim::cli::one_line;
 
-const char* kUsage =
-    "usage: loopsim <command> [options]\n"
-    "\n"
-    "commands:\n"
-    "  simulate SCENE   integrate a scene and write its trajectory CSV\n"
-    "  inspect SCENE    print the mechanism summary and its conditioning\n"
-    "  render SCENE     simulate a scene and draw its frames (PNG, MP4) off-screen\n"
-    "  bench            speed against error of every method, integrator and step; op counts\n"
-    "\n"
-    "  loopsim <command> --help   options of a command\n"
-    "  loopsim --version          version\n";
+std::string usage() {
+  std::string out = "usage: loopsim <command> [options]\n\ncommands:\n";
+  for (const loopsim::Command& c : loopsim::kCommands) {
+    char line[160];
+    std::snprintf(line, sizeof line, "  %-16s %s\n", (std::string(c.name) + " " + c.args).c_str(), c.summary);
+    out += line;
+  }
+  return out + "\n  loopsim <command> --help   options of a command\n  loopsim --version          version\n";
+}
 
 // Closed standard descriptors are reopened on /dev/null (stdout read-only, so
 // that writing to it fails) lest an output file be opened as one of them.
@@ -59,7 +57,7 @@ int check_stdout(int code) {
 
 int run(int argc, char** argv) {
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
-    std::fputs(kUsage, argc < 2 ? stderr : stdout);
+    std::fputs(usage().c_str(), argc < 2 ? stderr : stdout);
     return argc < 2 ? 2 : 0;
   }
   if (!std::strcmp(argv[1], "--version")) {
@@ -68,11 +66,8 @@ int run(int argc, char** argv) {
   }
   const std::string cmd = argv[1];
   try {
-    if (cmd == "simulate") return loopsim::cmd_simulate(argc, argv);
-    if (cmd == "inspect") return loopsim::cmd_inspect(argc, argv);
-    if (cmd == "render") return loopsim::cmd_render(argc, argv);
-    if (cmd == "bench") return loopsim::cmd_bench(argc, argv);
-    if (cmd == "view") return loopsim::cmd_view(argc, argv);
+    for (const loopsim::Command& c : loopsim::kCommands)
+      if (cmd == c.name) return c.run(argc, argv);
     std::fprintf(stderr, "loopsim: unknown command '%s' (see loopsim --help)\n", one_line(cmd).c_str());
     return 2;
   } catch (const loopsim::InputError& e) {

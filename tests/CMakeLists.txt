@@ -58,3 +58,4 @@ foreach(t bad_input bench cli csv_physics energy_balance invariance op_count out
 endforeach()
 loopsim_binary_test(app/test_view loopsim_app)  # starts its own Xvfb (scripts/deps.sh installs xvfb)
 add_dependencies(test_view loopsim-view)
+add_dependencies(test_cli loopsim-view)  # `loopsim view --help`

@@ -12,7 +12,7 @@
 
 namespace {
 
-const char* kHelp =
+const std::string kHelp =
     "usage: loopsim view SCENE [options]\n"
     "\n"
     "Opens a window that runs SCENE in real time (needs a display; without one use\n"
@@ -20,9 +20,9 @@ const char* kHelp =
     "loopsim render; a panel tunes the controller live and the solver with a restart.\n"
     "\n"
     "options:\n"
-    "  --method ictm|hocm|pcdm   --integrator euler|symplectic-euler|heun|bs3|rk4|rk45\n"
+    "  --method " + name_list(kMethods, "|") + "   --integrator " + name_list(kIntegrators, "|") + "\n"
     "  --dt SECONDS   --tol X\n"
-    "  --projection on|off   --independent adaptive|actuated   --on-defect stop|warn|ignore\n"
+    "  --projection on|off   --independent adaptive|actuated   --on-defect " + name_list(kPolicies, "|") + "\n"
     "  --size WxH                window size (default 1280x720)\n"
     "  --camera AZ,EL,DIST[,TX,TY,TZ]  start camera (default: the scene's render camera)\n"
     "  --paused                  start paused\n"
@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
   try {
     cli::Args args(argc, argv, 1);
     if (args.help()) {
-      std::fputs(kHelp, stdout);
+      std::fputs(kHelp.c_str(), stdout);
       std::fputs(cli::kOdeHelp, stdout);
       return 0;
     }

@@ -28,11 +28,15 @@ bool drag_double(const char* label, double value, double& out, float speed, cons
 }
 
 void combo(Viewer& v, const char* label, const std::string& field, const std::string& current,
-           std::initializer_list<const char*> choices) {
+           const std::vector<const char*>& choices) {
   if (!ImGui::BeginCombo(label, current.c_str())) return;
   for (const char* c : choices)
     if (ImGui::Selectable(c, current == c)) set(v, field, c);
   ImGui::EndCombo();
+}
+void combo(Viewer& v, const char* label, const std::string& field, const std::string& current,
+           std::initializer_list<const char*> choices) {
+  combo(v, label, field, current, std::vector<const char*>(choices));
 }
 
 bool prismatic(const Scene& s, int i) {
@@ -110,12 +114,10 @@ void law_section(Viewer& v) {
 
 void solver_section(Viewer& v) {
   const Scene& s = v.tuned;
-  combo(v, "method", "method", method_name(s.solver.method), {"ictm", "hocm", "pcdm"});
-  std::vector<const char*> integrators;
-  for (const char* name : {"euler", "symplectic-euler", "heun", "bs3", "rk4", "rk45"}) {
-    Integrator i;
-    if (parse_integrator(name, i)) integrators.push_back(name);
-  }
+  std::vector<const char*> methods, integrators;
+  for (const auto& m : kMethods) methods.push_back(m.name);
+  combo(v, "method", "method", method_name(s.solver.method), methods);
+  for (const auto& i : kIntegrators) integrators.push_back(i.name);
   if (ImGui::BeginCombo("integrator", integrator_name(s.solver.integrator))) {
     for (const char* c : integrators)
       if (ImGui::Selectable(c, std::string(integrator_name(s.solver.integrator)) == c)) set(v, "integrator", c);

@@ -234,11 +234,13 @@ FieldValue check_field(const std::string& name, const json& value, const ScriptS
     index_below(scene.dof);
     f.number = number(value, w);
   } else if (base == "method") {
-    word({"ictm", "hocm", "pcdm"}, "ictm, hocm, pcdm");
+    Method m;
+    f.word = text(value, w);
+    if (!parse_method(f.word, m)) throw InputError(w + ": unknown method '" + f.word + "' (" + name_list(kMethods) + ")");
   } else if (base == "integrator") {
     Integrator i;
     f.word = text(value, w);
-    if (!parse_integrator(f.word, i)) throw InputError(w + ": unknown integrator '" + f.word + "' (euler, symplectic-euler, heun, bs3, rk4, rk45)");
+    if (!parse_integrator(f.word, i)) throw InputError(w + ": unknown integrator '" + f.word + "' (" + name_list(kIntegrators) + ")");
   } else if (base == "dt") {
     f.number = number(value, w);
     if (!(f.number > 0 && f.number <= 0.1)) throw InputError(w + ": must lie in (0, 0.1] s");

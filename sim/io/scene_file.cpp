@@ -63,9 +63,9 @@ ActuatorLaw read_actuator(JsonObject o, int n, const std::string& scene_dir, boo
 SolverSettings read_solver(JsonObject o) {
   SolverSettings s;
   if (o.has("method") && !parse_method(o.string("method"), s.method))
-    o.fail("method", "unknown method '" + o.string("method") + "' (ictm, hocm, pcdm)");
+    o.fail("method", "unknown method '" + o.string("method") + "' (" + name_list(kMethods) + ")");
   if (o.has("integrator") && !parse_integrator(o.string("integrator"), s.integrator))
-    o.fail("integrator", "unknown integrator '" + o.string("integrator") + "' (euler, symplectic-euler, heun, bs3, rk4, rk45)");
+    o.fail("integrator", "unknown integrator '" + o.string("integrator") + "' (" + name_list(kIntegrators) + ")");
   if (o.has("dt")) s.dt = o.positive("dt");
   s.projection = o.boolean("projection", s.projection);
   if (o.has("independent_joints")) {

@@ -12,7 +12,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/commands.hpp"
 #include "fixtures.hpp"
+#include "sim/model/solver.hpp"
 
 namespace loopsim {
 namespace {
@@ -89,6 +91,32 @@ TEST_F(Cli, HelpAndVersion) {
   EXPECT_NE(run("--version").out.find("loopsim "), std::string::npos);
   EXPECT_EQ(run("").code, 2);
   EXPECT_EQ(run("frobnicate").code, 2);
+}
+
+// The command table is what --help lists and what main dispatches: every
+// command is listed with its summary and answers its own --help.
+TEST_F(Cli, EveryCommandOfTheTableIsListedAndAnswersHelp) {
+  const Result top = run("--help");
+  for (const Command& c : kCommands) {
+    SCOPED_TRACE(c.name);
+    EXPECT_NE(top.out.find(std::string("  ") + c.name + " "), std::string::npos) << top.out;
+    EXPECT_NE(top.out.find(c.summary), std::string::npos) << top.out;
+    const Result h = run(std::string(c.name) + " --help");
+    EXPECT_EQ(h.code, 0) << h.err;
+    EXPECT_NE(h.out.find("usage:"), std::string::npos) << h.out;
+  }
+}
+
+// The solver flags' help names every method, integrator and policy of the
+// name tables (sim/model/solver.hpp).
+TEST_F(Cli, HelpNamesEveryChoiceOfTheNameTables) {
+  for (const char* cmd : {"simulate", "render", "view"}) {
+    SCOPED_TRACE(cmd);
+    const std::string out = run(std::string(cmd) + " --help").out;
+    EXPECT_NE(out.find(name_list(kMethods, "|")), std::string::npos) << out;
+    EXPECT_NE(out.find(name_list(kIntegrators, "|")), std::string::npos) << out;
+    EXPECT_NE(out.find(name_list(kPolicies, "|")), std::string::npos) << out;
+  }
 }
 
 TEST_F(Cli, SimulateWritesTheTrajectoryCsv) {
