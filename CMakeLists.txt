@@ -128,20 +128,20 @@ find_file(IMGUI_OPENGL3_BACKEND imgui_impl_opengl3.cpp
   PATHS /usr/share/doc/libimgui-dev/examples/backends /usr/share/imgui/backends NO_DEFAULT_PATH REQUIRED)
 set_source_files_properties(${IMGUI_OPENGL3_BACKEND} PROPERTIES
   COMPILE_DEFINITIONS "IMGUI_IMPL_OPENGL_LOADER_CUSTOM;GL_GLEXT_PROTOTYPES"
-  COMPILE_OPTIONS "-include;${CMAKE_CURRENT_SOURCE_DIR}/render/gl.hpp;-w")
+  COMPILE_OPTIONS "-include;${CMAKE_CURRENT_SOURCE_DIR}/render/gl/gl.hpp;-w")
 add_library(loopsim_draw STATIC
-  render/camera.cpp
-  render/frame_draw.cpp
-  render/frame_writer.cpp
-  render/gl_objects.cpp
-  render/image.cpp
-  render/mechanism_view.cpp
-  render/meshes.cpp
-  render/overlay.cpp
-  render/plot_history.cpp
-  render/postprocess.cpp
-  render/scene_draw.cpp
-  render/video.cpp
+  render/gl/camera.cpp
+  render/gl/frame_draw.cpp
+  render/output/frame_writer.cpp
+  render/gl/gl_objects.cpp
+  render/output/image.cpp
+  render/gl/mechanism_view.cpp
+  render/gl/meshes.cpp
+  render/gl/overlay.cpp
+  render/gl/plot_history.cpp
+  render/output/postprocess.cpp
+  render/gl/scene_draw.cpp
+  render/output/video.cpp
   ${IMGUI_OPENGL3_BACKEND})
 target_include_directories(loopsim_draw PRIVATE /usr/include/imgui/backends)
 pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
@@ -151,8 +151,8 @@ target_link_libraries(loopsim_draw PUBLIC loopsim_io PkgConfig::IMGUI
 # --- render: headless frames (OSMesa) -------------------------------------------
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 add_library(loopsim_render STATIC
-  render/context_osmesa.cpp
-  render/frame_renderer.cpp)
+  render/backends/context_osmesa.cpp
+  render/backends/frame_renderer.cpp)
 target_link_libraries(loopsim_render PUBLIC loopsim_draw PkgConfig::OSMESA)
 
 # --- app: the loopsim executable ----------------------------------------------
@@ -161,17 +161,17 @@ add_library(loopsim_cli STATIC
   app/trajectory_csv.cpp)
 target_link_libraries(loopsim_cli PUBLIC loopsim_io loopsim_ode)
 add_library(loopsim_app STATIC
-  app/bench_opcount.cpp
-  app/bench_plot.cpp
-  app/bench_sweep.cpp
-  app/cmd_bench.cpp
-  app/cmd_inspect.cpp
-  app/cmd_render.cpp
-  app/cmd_simulate.cpp
-  app/cmd_view.cpp)
+  app/bench/bench_opcount.cpp
+  app/bench/bench_plot.cpp
+  app/bench/bench_sweep.cpp
+  app/commands/cmd_bench.cpp
+  app/commands/cmd_inspect.cpp
+  app/commands/cmd_render.cpp
+  app/commands/cmd_simulate.cpp
+  app/commands/cmd_view.cpp)
 target_link_libraries(loopsim_app PUBLIC loopsim_cli loopsim_io loopsim_ode loopsim_render)
 target_include_directories(loopsim_app PRIVATE /usr/include/imgui/backends)
-set_source_files_properties(app/cmd_bench.cpp PROPERTIES
+set_source_files_properties(app/commands/cmd_bench.cpp PROPERTIES
   COMPILE_DEFINITIONS "LOOPSIM_ASSETS_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/assets\"")
 
 add_executable(loopsim app/main.cpp)
@@ -181,7 +181,7 @@ target_link_libraries(loopsim PRIVATE loopsim_app)
 pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
 pkg_check_modules(LIBGL REQUIRED IMPORTED_TARGET gl)
 add_library(loopsim_window STATIC
-  render/context_glfw.cpp)
+  render/backends/context_glfw.cpp)
 target_link_libraries(loopsim_window PUBLIC loopsim_draw PkgConfig::GLFW PkgConfig::LIBGL)
 add_executable(loopsim-view
   app/view/main.cpp

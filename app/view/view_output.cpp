@@ -9,8 +9,8 @@
 #include <thread>
 
 #include "app/view/viewer.hpp"
-#include "render/image.hpp"
-#include "render/postprocess.hpp"
+#include "render/output/image.hpp"
+#include "render/output/postprocess.hpp"
 #include "sim/io/output_file.hpp"
 #include "sim/io/scene_writer.hpp"
 

@@ -30,7 +30,7 @@ struct Pose {
 // How a body or a joint looks (the optional "visual" of a mechanism file, in
 // the spirit of URDF's <visual>); it does not enter the dynamics. Every field
 // is optional: what is not given takes the renderer's default
-// (render/mechanism_view.hpp).
+// (render/gl/mechanism_view.hpp).
 enum class VisualShape { Default, Cylinder, Box, Sphere, Capsule };
 struct Visual {
   VisualShape shape = VisualShape::Default;  // Default: the rod of a body, the symbol of a joint's kind

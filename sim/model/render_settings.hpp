@@ -10,7 +10,7 @@
 //   }
 //
 // Every camera field is optional; a missing one takes the mechanism's default
-// (render/camera.hpp). Angles are in degrees (the field names say so): the
+// (render/gl/camera.hpp). Angles are in degrees (the field names say so): the
 // azimuth turns about the world "up" axis, the elevation lifts the eye above
 // the horizontal plane (planar mechanisms: above the mechanism's plane normal).
 // No "plots" means no plots are drawn. With `render --compare-ode` the closure

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "render/image.hpp"
+#include "render/output/image.hpp"
 
 namespace fs = std::filesystem;
 

@@ -1,10 +1,10 @@
 // The counting scalar (sim/math/op_count.hpp) and the operation counts of the
-// loop-constraint methods (the paper's Tables 1 and 2; app/bench_opcount.hpp).
+// loop-constraint methods (the paper's Tables 1 and 2; app/bench/bench_opcount.hpp).
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
 
-#include "app/bench_opcount.hpp"
+#include "app/bench/bench_opcount.hpp"
 #include "sim/math/op_count.hpp"
 #include "sim/math/small_lu.hpp"
 

@@ -17,7 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "render/image.hpp"
+#include "render/output/image.hpp"
 #include "run_loopsim.hpp"
 
 namespace loopsim::test {

@@ -24,8 +24,8 @@
 
 #include "app/trajectory_csv.hpp"
 #include "fixtures.hpp"
-#include "render/frame_writer.hpp"
-#include "render/video.hpp"
+#include "render/output/frame_writer.hpp"
+#include "render/output/video.hpp"
 #include "run_loopsim.hpp"
 #include "sim/model/error.hpp"
 #include "sim/step/simulation.hpp"

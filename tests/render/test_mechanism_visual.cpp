@@ -1,9 +1,9 @@
 // The optional "visual" of a mechanism file (sim/model/mechanism.hpp) and the
-// defaults for mechanisms without one (render/mechanism_view.hpp): bad visual
+// defaults for mechanisms without one (render/gl/mechanism_view.hpp): bad visual
 // fields are refused naming the file and the field; the example mechanisms
 // (assets: a planar 3-RPR, a 6-PUS hexapod) get rails, carriages and joint
 // symbols sized from their neighbouring links; the default camera frames a
-// box in the part of the frame the plots leave free (render/camera.hpp).
+// box in the part of the frame the plots leave free (render/gl/camera.hpp).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -14,8 +14,8 @@
 
 #include "app/cli.hpp"
 #include "fixtures.hpp"
-#include "render/camera.hpp"
-#include "render/mechanism_view.hpp"
+#include "render/gl/camera.hpp"
+#include "render/gl/mechanism_view.hpp"
 #include "run_loopsim.hpp"
 #include "sim/model/error.hpp"
 #include "sim/io/mechanism_io.hpp"

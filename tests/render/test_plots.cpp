@@ -9,8 +9,8 @@
 #include <regex>
 
 #include "fixtures.hpp"
-#include "render/overlay.hpp"
-#include "render/plot_history.hpp"
+#include "render/gl/overlay.hpp"
+#include "render/gl/plot_history.hpp"
 #include "run_loopsim.hpp"
 
 namespace loopsim::test {

@@ -36,8 +36,8 @@
 #include <string>
 
 #include "fixtures.hpp"
-#include "render/frame_renderer.hpp"
-#include "render/image.hpp"
+#include "render/backends/frame_renderer.hpp"
+#include "render/output/image.hpp"
 #include "sim/step/simulation.hpp"
 
 namespace loopsim::render {

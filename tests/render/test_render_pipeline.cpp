@@ -20,11 +20,11 @@
 #include <nlohmann/json.hpp>
 
 #include "fixtures.hpp"
-#include "render/frame_writer.hpp"
-#include "render/image.hpp"
-#include "render/mechanism_view.hpp"
-#include "render/plot_history.hpp"
-#include "render/video.hpp"
+#include "render/output/frame_writer.hpp"
+#include "render/output/image.hpp"
+#include "render/gl/mechanism_view.hpp"
+#include "render/gl/plot_history.hpp"
+#include "render/output/video.hpp"
 #include "run_loopsim.hpp"
 #include "sim/step/simulation.hpp"
 
@@ -203,7 +203,7 @@ TEST(FrameWriter, ReportsAFailedWrite) {
 
 // Both PNG compressions decode to the pixels they were given (a frame-like
 // image: flat areas, rows repeating the one above, noise) and give the same
-// bytes twice; `small` is libdeflate's stream, `fast` render/image.cpp's own.
+// bytes twice; `small` is libdeflate's stream, `fast` render/output/image.cpp's own.
 TEST(Png, BothCompressionsRoundTripAndAreDeterministic) {
   // 1000x400: more than one 1 MiB block; 11000x2: a row beyond deflate's 32 KiB distance (fast falls back)
   for (const auto& [w, h] : std::vector<std::pair<int, int>>{{1, 1}, {3, 2}, {97, 61}, {640, 360}, {1000, 400}, {11000, 2}}) {

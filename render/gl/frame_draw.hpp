@@ -12,12 +12,12 @@
 #include <memory>
 #include <vector>
 
-#include "render/camera.hpp"
-#include "render/gl.hpp"
-#include "render/mechanism_view.hpp"
-#include "render/overlay.hpp"
-#include "render/postprocess.hpp"
-#include "render/scene_draw.hpp"
+#include "render/gl/camera.hpp"
+#include "render/gl/gl.hpp"
+#include "render/gl/mechanism_view.hpp"
+#include "render/gl/overlay.hpp"
+#include "render/output/postprocess.hpp"
+#include "render/gl/scene_draw.hpp"
 #include "sim/model/render_settings.hpp"
 
 namespace loopsim::render {

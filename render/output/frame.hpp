@@ -11,7 +11,7 @@
 #include <mutex>
 #include <vector>
 
-#include "render/postprocess.hpp"
+#include "render/output/postprocess.hpp"
 
 namespace loopsim::render {
 

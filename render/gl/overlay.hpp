@@ -7,9 +7,9 @@
 
 #include <string>
 
-#include "render/mechanism_view.hpp"
-#include "render/plot_history.hpp"
-#include "render/postprocess.hpp"
+#include "render/gl/mechanism_view.hpp"
+#include "render/gl/plot_history.hpp"
+#include "render/output/postprocess.hpp"
 #include "sim/model/render_settings.hpp"
 #include "sim/model/scene.hpp"
 

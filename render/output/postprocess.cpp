@@ -1,4 +1,4 @@
-#include "render/postprocess.hpp"
+#include "render/output/postprocess.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "render/scene_draw.hpp"
+#include "render/gl/scene_draw.hpp"
 
 #include <algorithm>
 #include <cmath>

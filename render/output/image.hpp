@@ -13,7 +13,7 @@ struct Image {
   std::vector<std::uint8_t> rgb;  // top row first, 3 bytes per pixel
 };
 
-// How PNGs are compressed (render/image.cpp), both without a row filter:
+// How PNGs are compressed (render/output/image.cpp), both without a row filter:
 // - Small: libdeflate level 2, about 7 ms of one core for a 1280x720 frame
 //   here (zlib level 1 with the "sub" filter: 13-14 ms);
 // - Fast: an encoder for rendered frames (matches at one pixel and one row

@@ -1,4 +1,4 @@
-#include "render/video.hpp"
+#include "render/output/video.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>

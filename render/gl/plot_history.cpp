@@ -1,4 +1,4 @@
-#include "render/plot_history.hpp"
+#include "render/gl/plot_history.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,10 +1,10 @@
-#include "render/context_osmesa.hpp"
+#include "render/backends/context_osmesa.hpp"
 
 #include <GL/osmesa.h>
 
 #include <stdexcept>
 
-#include "render/gl.hpp"
+#include "render/gl/gl.hpp"
 
 namespace loopsim::render {
 

@@ -1,5 +1,5 @@
 // The work-precision sweep (bench_sweep.hpp).
-#include "app/bench_sweep.hpp"
+#include "app/bench/bench_sweep.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -15,7 +15,7 @@
 #include <system_error>
 #include <tuple>
 
-#include "app/bench_plot.hpp"
+#include "app/bench/bench_plot.hpp"
 #include "app/cli.hpp"
 #include "app/interrupt.hpp"
 #include "sim/model/error.hpp"

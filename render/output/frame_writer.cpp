@@ -1,4 +1,4 @@
-#include "render/frame_writer.hpp"
+#include "render/output/frame_writer.hpp"
 
 #include <unistd.h>
 
@@ -8,7 +8,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "render/image.hpp"
+#include "render/output/image.hpp"
 #include "sim/io/output_file.hpp"
 
 namespace loopsim::render {

@@ -1,4 +1,4 @@
-#include "render/gl_objects.hpp"
+#include "render/gl/gl_objects.hpp"
 
 #include <stdexcept>
 

@@ -7,8 +7,8 @@
 
 #include <Eigen/Core>
 
-#include "render/gl.hpp"
-#include "render/meshes.hpp"
+#include "render/gl/gl.hpp"
+#include "render/gl/meshes.hpp"
 
 namespace loopsim::render {
 

@@ -6,8 +6,8 @@
 #include <sstream>
 #include <system_error>
 
-#include "app/bench_opcount.hpp"
-#include "app/bench_sweep.hpp"
+#include "app/bench/bench_opcount.hpp"
+#include "app/bench/bench_sweep.hpp"
 #include "app/cli.hpp"
 #include "app/commands.hpp"
 #include "app/interrupt.hpp"

@@ -18,7 +18,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "render/mechanism_view.hpp"
+#include "render/gl/mechanism_view.hpp"
 #include "sim/model/render_settings.hpp"
 
 namespace loopsim::render {
@@ -47,7 +47,7 @@ void extend_bounds(const MechanismView& view, const std::vector<DrawItem>& items
 Eigen::Matrix3d view_basis(const Camera& camera);
 
 // The pixel rectangle (top-down, [x0, x1) x [y0, y1)) of a width x height frame
-// that the overlay of `settings` leaves free (render/overlay.cpp's layout:
+// that the overlay of `settings` leaves free (render/gl/overlay.cpp's layout:
 // the title panel at the top left, the joint key at the bottom left, plots
 // 440 px wide at 720 lines on their side).
 struct FreeArea {

@@ -1,4 +1,4 @@
-#include "render/frame_draw.hpp"
+#include "render/gl/frame_draw.hpp"
 
 #include <stdexcept>
 

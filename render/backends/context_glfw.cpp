@@ -1,11 +1,11 @@
-#include "render/context_glfw.hpp"
+#include "render/backends/context_glfw.hpp"
 
 #include <cstdlib>
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
-#include "render/gl.hpp"
+#include "render/gl/gl.hpp"
 
 namespace loopsim::render {
 namespace {

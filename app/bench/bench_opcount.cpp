@@ -1,6 +1,6 @@
 // Operation counts (bench_opcount.hpp): the counting scalar run through the
 // same templated kinematics, SmallLU and HOCM/ICTM code as the simulation.
-#include "app/bench_opcount.hpp"
+#include "app/bench/bench_opcount.hpp"
 
 #include <cstdio>
 #include <sstream>

@@ -1,4 +1,4 @@
-#include "render/overlay.hpp"
+#include "render/gl/overlay.hpp"
 
 #include <algorithm>
 #include <cfloat>
@@ -10,7 +10,7 @@
 #include <imgui.h>
 #include <imgui_impl_opengl3.h>
 
-#include "render/gl.hpp"
+#include "render/gl/gl.hpp"
 
 namespace loopsim::render {
 namespace {

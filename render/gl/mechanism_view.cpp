@@ -1,4 +1,4 @@
-#include "render/mechanism_view.hpp"
+#include "render/gl/mechanism_view.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 // Work-precision plots (bench_plot.hpp): ImGui's draw lists rendered by its
 // OpenGL 3 backend into an OSMesa framebuffer, then written as PNG.
-#include "app/bench_plot.hpp"
+#include "app/bench/bench_plot.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,9 +10,9 @@
 #include <imgui.h>
 #include <imgui_impl_opengl3.h>
 
-#include "render/context_osmesa.hpp"
-#include "render/gl.hpp"
-#include "render/image.hpp"
+#include "render/backends/context_osmesa.hpp"
+#include "render/gl/gl.hpp"
+#include "render/output/image.hpp"
 
 namespace loopsim {
 

@@ -1,4 +1,4 @@
-#include "render/image.hpp"
+#include "render/output/image.hpp"
 
 #include <libdeflate.h>
 

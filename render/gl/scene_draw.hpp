@@ -19,10 +19,10 @@
 #include <memory>
 #include <vector>
 
-#include "render/camera.hpp"
-#include "render/gl_objects.hpp"
-#include "render/mechanism_view.hpp"
-#include "render/postprocess.hpp"
+#include "render/gl/camera.hpp"
+#include "render/gl/gl_objects.hpp"
+#include "render/gl/mechanism_view.hpp"
+#include "render/output/postprocess.hpp"
 
 namespace loopsim::render {
 

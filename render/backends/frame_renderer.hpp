@@ -18,13 +18,13 @@
 #include <string>
 #include <vector>
 
-#include "render/camera.hpp"
-#include "render/context_osmesa.hpp"
-#include "render/frame_draw.hpp"
-#include "render/image.hpp"
-#include "render/mechanism_view.hpp"
-#include "render/overlay.hpp"
-#include "render/postprocess.hpp"
+#include "render/gl/camera.hpp"
+#include "render/backends/context_osmesa.hpp"
+#include "render/gl/frame_draw.hpp"
+#include "render/output/image.hpp"
+#include "render/gl/mechanism_view.hpp"
+#include "render/gl/overlay.hpp"
+#include "render/output/postprocess.hpp"
 #include "sim/model/render_settings.hpp"
 
 namespace loopsim::render {

@@ -24,9 +24,9 @@
 #include <thread>
 #include <vector>
 
-#include "render/frame.hpp"
-#include "render/image.hpp"
-#include "render/video.hpp"
+#include "render/output/frame.hpp"
+#include "render/output/image.hpp"
+#include "render/output/video.hpp"
 
 namespace loopsim::render {
 

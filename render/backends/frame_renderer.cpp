@@ -1,4 +1,4 @@
-#include "render/frame_renderer.hpp"
+#include "render/backends/frame_renderer.hpp"
 
 #include <stdexcept>
 

@@ -1,4 +1,4 @@
-#include "render/meshes.hpp"
+#include "render/gl/meshes.hpp"
 
 #include <cmath>
 
