@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
-# Configures and builds loopsim (Release) into build/. Sourced by scripts/run and scripts/test.
+# Configures and builds loopsim (Release) into build/. Sourced by scripts/run
+# (LOOPSIM_TARGETS=loopsim: only what it runs) and scripts/test (everything).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cmake -S "$root" -B "$root/build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$root/build" -j "$(nproc)"
+targets=()
+for t in ${LOOPSIM_TARGETS:-}; do targets+=(--target "$t"); done
+echo "building ${LOOPSIM_TARGETS:-everything} in $root/build ($(nproc) jobs)"
+cmake --build "$root/build" -j "$(nproc)" "${targets[@]}"
