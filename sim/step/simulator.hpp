@@ -33,6 +33,7 @@
 #include <limits>
 #include <string>
 
+#include "sim/algorithm/assembly.hpp"
 #include "sim/algorithm/loop_closure.hpp"
 #include "sim/algorithm/observables.hpp"
 #include "sim/algorithm/partition.hpp"
@@ -267,12 +268,23 @@ void Simulator<N>::assemble() {
   auto solve_pose = [&](const Pose& X, const std::string& field) {
     for (int r = 0; r < N; ++r) {
       JointVector<N> q;
-      for (int j = 0; j < N; ++j) q[j] = md.chains[r].joints[j].seed;
-      const ClosureResult res = solve_chain_ik(model_, r, X, q);
-      if (!res.converged) {
-        char buf[96];
-        std::snprintf(buf, sizeof buf, "(residual %.3g of the mechanism's length %.3g m)", res.residual, model_.length);
-        throw InputError(field + ": unreachable: chain '" + md.chains[r].name + "' cannot reach the platform pose " + buf);
+      const ChainDesc& cd = md.chains[r];
+      const ChainAssembly a = assemble_chain(model_, cd, r, X, q);
+      char buf[192];
+      if (!a.found && a.out_of_range) {
+        std::snprintf(buf, sizeof buf, "' reaches the platform pose only with joint '%s' at %.6g, outside its range [%.6g, %.6g]",
+                      cd.joints[a.joint].name.c_str(), a.value, cd.joints[a.joint].lower, cd.joints[a.joint].upper);
+        throw InputError(field + ": no assembly within the joint ranges: chain '" + cd.name + buf);
+      }
+      if (!a.found && a.needs > a.reach * (1.0 + 1e-9)) {
+        std::snprintf(buf, sizeof buf, "' cannot reach the platform pose (needs %.3g m from its first joint, has at most %.3g m)",
+                      a.needs, a.reach);
+        throw InputError(field + ": unreachable: chain '" + cd.name + buf);
+      }
+      if (!a.found) {
+        std::snprintf(buf, sizeof buf, "' from its seeds and %d other starts; closest residual %.3g of the mechanism's length %.3g m",
+                      a.starts - 1, a.closest, model_.length);
+        throw InputError(field + ": no assembly found for chain '" + cd.name + buf + " (try other 'seed' values)");
       }
       for (int j = 0; j < N; ++j) phi_[Model<N>::phi_index(r, j)] = q[j];
     }

@@ -193,20 +193,5 @@ TEST(Projection, AFailureNamesTheTimeAndTheConditionNumbers) {
   EXPECT_NE(o.error.find("chain Jacobians"), std::string::npos) << o.error;
 }
 
-TEST(Unreachable, TheMessageGivesTheResidualInTheMechanismsLength) {
-  Scene s = scene("shoulder-track");  // links of fixed length
-  s.initial.home = false;
-  s.initial.pose.p = Eigen::Vector3d(5.0, 0, 0);
-  try {
-    Simulator<3> sim(s);
-    FAIL() << "a pose 5 m away is out of reach";
-  } catch (const InputError& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("unreachable"), std::string::npos) << m;
-    EXPECT_EQ(m.find("0.000000"), std::string::npos) << m;
-    EXPECT_NE(m.find("of the mechanism's length"), std::string::npos) << m;
-  }
-}
-
 }  // namespace
 }  // namespace loopsim

@@ -1,0 +1,77 @@
+// Assembly (sim/algorithm/assembly.hpp): a mechanism written without seeds
+// assembles into the branch its ranges declare; a refusal says what failed:
+// a pose out of the chain's reach, no solution within the ranges, or no
+// start that converged.
+#include <gtest/gtest.h>
+
+#include "fixtures.hpp"
+
+namespace loopsim {
+namespace {
+
+MechanismDesc without_seeds(MechanismDesc m) {
+  for (ChainDesc& c : m.chains)
+    for (JointDesc& j : c.joints) j.seed = 0.0;
+  return m;
+}
+
+template <int N>
+void expect_same_home_without_seeds(const char* scene_name) {
+  Scene s = test::scene(scene_name);
+  Simulator<N> seeded(s);
+  s.mechanism = without_seeds(s.mechanism);
+  Simulator<N> zero(s);
+  // the same branch (the ranges pick it), the loops closed at round-off
+  EXPECT_LT((zero.phi() - seeded.phi()).cwiseAbs().maxCoeff(), 1e-9) << scene_name;
+  EXPECT_EQ(zero.data().indep, seeded.data().indep);
+}
+
+TEST(Assembly, PlanarShoulderWithZeroSeedsAssemblesOnItsDeclaredBranch) {
+  expect_same_home_without_seeds<3>("shoulder-track");
+}
+TEST(Assembly, StewartPlatformWithZeroSeedsAssembles) { expect_same_home_without_seeds<6>("stewart-track"); }
+
+// Without the ranges that pick a branch the zero seeds still assemble: to
+// some branch, closed.
+TEST(Assembly, ZeroSeedsWithoutBranchesStillClose) {
+  Scene s = test::scene("shoulder-track");
+  s.mechanism = without_seeds(s.mechanism);
+  for (ChainDesc& c : s.mechanism.chains)
+    for (JointDesc& j : c.joints) j.lower = -1e300, j.upper = 1e300;
+  Simulator<3> sim(s);
+  PhiVector<3> phi = sim.phi();
+  EXPECT_TRUE(project_to_closure(sim.model(), sim.data(), phi).converged);
+  EXPECT_LT((phi - sim.phi()).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(Assembly, APoseOutOfReachSaysHowFarAndHowLong) {
+  Scene s = test::scene("shoulder-track");  // links of fixed length
+  s.initial.home = false;
+  s.initial.pose.p = Eigen::Vector3d(5.0, 0, 0);
+  try {
+    Simulator<3> sim(s);
+    FAIL() << "a pose 5 m away is out of reach";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("initial.pose': unreachable: chain 'leg"), std::string::npos) << m;
+    EXPECT_NE(m.find("needs "), std::string::npos) << m;
+    EXPECT_NE(m.find("has at most "), std::string::npos) << m;
+  }
+}
+
+// Reachable, but only with an elbow outside its declared branch.
+TEST(Assembly, OnlyOutsideTheRangesNamesTheJoint) {
+  Scene s = test::scene("shoulder-track");
+  for (ChainDesc& c : s.mechanism.chains) c.joints[1].lower = 0.5, c.joints[1].upper = 0.6;
+  try {
+    Simulator<3> sim(s);
+    FAIL() << "no elbow angle in [0.5, 0.6] closes the loops at home";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("no assembly within the joint ranges"), std::string::npos) << m;
+    EXPECT_NE(m.find("outside its range [0.5, 0.6]"), std::string::npos) << m;
+  }
+}
+
+}  // namespace
+}  // namespace loopsim
