@@ -110,14 +110,14 @@ void compare_on(const Scene& scene, const std::string& label) {
       auto note = [&](const char* what, double gap) {
         if (gap > worst) { worst = gap; worst_what = what; }
       };
-      // qdd_a by its residual in the one-chain system: a badly conditioned
-      // [I_aa] (a partition far from the actuated joints) amplifies rounding
-      const JointVector<N> residual = da.I_aa * (db.qdd_a - da.qdd_a);
-      note("qdd_a", residual.cwiseAbs().maxCoeff() / std::max(1.0, (tau - da.C_a).cwiseAbs().maxCoeff()));
-      // the mechanism-level terms are sums of products with [G_a^p] (the
+      // The mechanism-level terms are sums of products with [G_a^p] (the
       // second-order ones and [I_aa], C_a with it twice): where a partition is
-      // far from the actuated joints, |G_a^p| amplifies the rounding
+      // far from the actuated joints, |G_a^p| amplifies the rounding. qdd_a
+      // by its residual in the one-chain system (a badly conditioned [I_aa]
+      // amplifies rounding too).
       const double amp = std::max(1.0, da.G_ap.cwiseAbs().maxCoeff()), amp2 = amp * amp;
+      const JointVector<N> residual = da.I_aa * (db.qdd_a - da.qdd_a);
+      note("qdd_a / |G_ap|^2", residual.cwiseAbs().maxCoeff() / std::max(1.0, (tau - da.C_a).cwiseAbs().maxCoeff()) / amp2);
       note("I_aa / |G_ap|^2", relative_gap(db.I_aa, da.I_aa) / amp2);
       note("C_a / |G_ap|^2", relative_gap(db.C_a, da.C_a) / amp2);
       note("G_ap / |G_ap|", relative_gap(db.G_ap, da.G_ap) / amp);
