@@ -118,7 +118,7 @@ int cmd_bench(int argc, char** argv) {
          << "; " << jobs << " run(s) at once, each on one thread"
          << ", times steps per simulated second. Error is the largest distance between the platform's centre of mass "
             "and the reference's, sampled at common instants. closure_max: largest loop-closure gap (m); energy_err: "
-            "largest |E(t) - E(0) - actuator work| (J, scenarios.md); defect_worst: largest energy defect of one step "
+            "largest |E(t) - E(0) - actuator work| (J, docs/accuracy.md); defect_worst: largest energy defect of one step "
             "relative to its energy scale (simulator.hpp). rk45's dt is its output and control grid, tol its "
             "parameter; its cost counts all its adaptive steps.\n\n";
   InterruptGuard interrupt;

@@ -2,9 +2,9 @@
 //
 // Every revolute joint's frame needs sin q and cos q each evaluation (30 of
 // them on the Stewart platform); glibc's sincos took 9% of an ICTM
-// evaluation (issue 11). Here: reduction by pi/2 in three parts (Cody-Waite,
+// evaluation. Here: reduction by pi/2 in three parts (Cody-Waite,
 // exact for |q| < 1e8) and Cephes' minimax polynomials on [-pi/4, pi/4],
-// within about 1 ulp of the correctly rounded value (tests/test_sincos.cpp).
+// within about 1 ulp of the correctly rounded value (tests/sim/test_sincos.cpp).
 // The code has no branch, so sin_cos_all runs it across all joint angles in
 // vector registers. Beyond |q| >= 1e8, or NaN, it defers to std::sin/cos.
 // Odd and even exactly: sin(-q) = -sin(q), cos(-q) = cos(q).

@@ -13,7 +13,7 @@ namespace loopsim {
 
 // The small helpers below are forced inline: called from every stage of an
 // evaluation, out-of-line copies of them cost up to 14% of the shipped
-// binary's samples (issue 11).
+// binary's samples.
 #if defined(__GNUC__)
 #define LOOPSIM_INLINE inline __attribute__((always_inline))
 #else

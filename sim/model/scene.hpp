@@ -46,7 +46,7 @@ struct Scene {
 constexpr double kMaxDuration = 1e6;
 constexpr double kMaxSteps = 1e9;
 
-// Checks that the integration step divides the control period (scenarios.md),
+// Checks that the integration step divides the control period,
 // is at most the duration and gives at most kMaxSteps steps, naming `what` (a
 // field or a flag) in the error.
 void check_step(const Scene& s, const std::string& what);

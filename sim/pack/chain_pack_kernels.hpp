@@ -409,7 +409,7 @@ const PackKernels<N>* kernels(PackIsa isa) {
   return &k;
 }
 // The same with the row kernels set on any instruction set, so that their
-// arithmetic is tested on every CPU (tests/test_chain_pack.cpp).
+// arithmetic is tested on every CPU (tests/sim/test_chain_pack.cpp).
 template <int N, int W>
 const PackKernels<N>* kernels_with_rows(PackIsa isa) {
   static const PackKernels<N> k = make_kernels<N, W>(isa, true);

@@ -1,4 +1,4 @@
-// Invariance: a mechanism written another way moves the same (issue 18).
+// Invariance: a mechanism written another way moves the same.
 //
 // Each test builds a transformed copy of a scene in memory — the whole
 // mechanism rotated and moved, mirrored, a link frame or a joint's zero
@@ -312,7 +312,7 @@ Case asset(const char* name, double duration, double round_off = kRoundOff) {
 }
 
 // The Stewart platform coasting in pure yaw into the neighbourhood of its
-// type-2 singularity (issue 18's scene): the leg rates of a yaw rate of
+// type-2 singularity (the hard scene below): the leg rates of a yaw rate of
 // 4 rad/s, strokes ignored; the independent joints adaptive or the actuated ones.
 Scene stewart_yaw(bool adaptive) {
   Scene s = load_scene(test::data_path("stewart-spin"));
@@ -557,7 +557,7 @@ TEST(Invariance, UnitOfLength) {
     }
 }
 
-// Lengths x 100 and times x 10 (issue 18's coast), lengths x 30, times x 0.1:
+// Lengths x 100 and times x 10 (the coast), lengths x 30, times x 0.1:
 // velocities x s / T, energies x (s / T)^2, the same angles.
 TEST(Invariance, UnitsOfLengthAndTime) {
   for (const auto& [k, T] : {std::pair{100.0, 10.0}, std::pair{30.0, 1.0}, std::pair{1.0, 0.1}})

@@ -28,7 +28,7 @@ using nlohmann::json;
 
 const int kNoShaderCache = setenv("MESA_SHADER_CACHE_DISABLE", "true", 0);
 
-// the golden tolerance of tests/test_render_golden.cpp
+// the golden tolerance of tests/render/test_render_golden.cpp
 constexpr int kThreshold = 24, kFineThreshold = 6;
 constexpr double kMaxFraction = 2e-4, kMaxFineFraction = 2e-3;
 
