@@ -193,6 +193,20 @@ TEST_F(OutputPaths, SymbolicLinkLoop) {
   EXPECT_TRUE(S_ISLNK(mode_of(loop))) << "the link is left";
 }
 
+// A link to nothing: writing through it would create its target somewhere
+// the user did not name (or replace the link with a file); refused, the link
+// left as it is and no target made.
+TEST_F(OutputPaths, SymbolicLinkToNothing) {
+  const fs::path link = dir / "dangling", target = dir / "nowhere" / "t.csv";
+  fs::create_symlink(target, link);
+  for (const RunResult& r : {simulate(link.string()), render(link.string()), bench(link.string())}) {
+    expect_refused(r, "--out", link.string());
+    EXPECT_NE(r.err.find("symbolic link to nothing"), std::string::npos) << r.err;
+  }
+  EXPECT_TRUE(S_ISLNK(mode_of(link))) << "the link is left";
+  EXPECT_FALSE(fs::exists(dir / "nowhere"));
+}
+
 TEST_F(OutputPaths, NameTooLong) {
   const std::string name = (dir / std::string(300, 'n')).string();
   expect_refused(simulate(name + ".csv"), "--out", name);
