@@ -55,6 +55,18 @@ TEST(SimdEnvironment, SimulateWithAndWithoutThePackAgree) {
     for (size_t c = 0; c < 3; ++c) worst = std::max(worst, std::abs(a[i][c] - b[i][c]));
   EXPECT_LT(worst, 1e-12);
   std::printf("stewart-track 1 s: platform position with and without the pack within %.2e m\n", worst);
+  // each value names what runs: avx2 and avx512 where the CPU has them (the
+  // widest it has at most), off always
+  for (const char* want : {"avx2", "avx512"}) {
+    PackIsa isa;
+    ASSERT_TRUE(parse_pack_isa(want, isa));
+    const PackKernels<6>* kw = pack_kernels<6>(isa);
+    const test::ShellResult r = shell(std::string("LOOPSIM_SIMD=") + want + " " + bin + " simulate " + scene +
+                                      " --duration 0.05 --out " + dir + want + ".csv");
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find(std::string("simd=") + (kw ? pack_isa_name(kw->isa) : "off")), std::string::npos) << r.out;
+    if (kw && std::string(want) == "avx2") EXPECT_EQ(kw->isa, PackIsa::Avx2);
+  }
   const test::ShellResult bad = shell("LOOPSIM_SIMD=sse9 " + bin + " simulate " + scene + " --duration 0.01 --out " + dir + "bad.csv");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.out.find("LOOPSIM_SIMD"), std::string::npos) << bad.out;

@@ -30,6 +30,9 @@ TEST(Assembly, PlanarShoulderWithZeroSeedsAssemblesOnItsDeclaredBranch) {
   expect_same_home_without_seeds<3>("shoulder-track");
 }
 TEST(Assembly, StewartPlatformWithZeroSeedsAssembles) { expect_same_home_without_seeds<6>("stewart-track"); }
+// the sliders' strokes (a rail's first joint, a leg's middle one) pick the branch
+TEST(Assembly, HexapodWithZeroSeedsAssembles) { expect_same_home_without_seeds<6>("hexapod-track"); }
+TEST(Assembly, PlanarRprWithZeroSeedsAssembles) { expect_same_home_without_seeds<3>("rpr-track"); }
 
 // Without the ranges that pick a branch the zero seeds still assemble: to
 // some branch, closed.
