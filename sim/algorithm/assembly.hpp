@@ -7,9 +7,10 @@
 // that solution; then from the mirrored seeds (the other branch of each
 // elbow), and from a fixed set of starts spread over the joints' ranges. It
 // takes the first solution with every joint inside its range (a revolute
-// angle may be shifted by whole turns into it). When none converges it tells
-// a pose out of the chain's reach (by the triangle inequality on its link
-// offsets and slider strokes) from a start that failed.
+// angle may be shifted by whole turns into it; one without a range is given
+// its angle in (-pi, pi]). It also measures whether the pose is within the
+// chain's reach at all (the triangle inequality on its link offsets and
+// slider strokes), so that a refusal can say which of the two failed.
 #pragma once
 
 #include <cmath>
@@ -63,6 +64,14 @@ int fit_ranges(const ChainModel<N>& c, const ChainDesc& cd, Eigen::Matrix<double
   }
   return bad;
 }
+// Another start than the seeds may land whole turns away: a revolute joint
+// without a range (the file's default, +-1e300) is given its angle in (-pi, pi].
+template <int N>
+void wrap_free_angles(const ChainModel<N>& c, const ChainDesc& cd, Eigen::Matrix<double, N, 1>& q) {
+  for (int j = 0; j < N; ++j)
+    if (c.joints[j].type == JointType::Revolute && cd.joints[j].lower <= -1e299 && cd.joints[j].upper >= 1e299)
+      q[j] = std::remainder(q[j], 2.0 * M_PI);
+}
 }  // namespace detail
 
 template <int N>
@@ -88,6 +97,13 @@ ChainAssembly assemble_chain(const Model<N>& model, const ChainDesc& cd, int r, 
     }
     return q;
   };
+  {  // is the pose within the chain's reach at all?
+    const Eigen::Vector3d base = c.joints[0].t0, end = X.p + X.R * c.attach_P;
+    Eigen::Vector3d gap = end - base;
+    if constexpr (N == 3) gap.z() = 0.0;  // planar: the plane's coordinates only
+    out.needs = gap.norm();
+    out.reach = chain_reach(c, cd);
+  }
   for (int k = 0; k < 2 + n_spread; ++k) {
     Q q = start(k);
     if (k == 1 && seed.isZero()) continue;  // the same start again
@@ -97,6 +113,7 @@ ChainAssembly assemble_chain(const Model<N>& model, const ChainDesc& cd, int r, 
       if (res.residual < out.closest) out.closest = res.residual;
       continue;
     }
+    if (k > 0) detail::wrap_free_angles(c, cd, q);
     const int bad = detail::fit_ranges(c, cd, q);  // changes only joints outside their ranges
     if (bad < 0) {
       q_out = q;
@@ -110,12 +127,6 @@ ChainAssembly assemble_chain(const Model<N>& model, const ChainDesc& cd, int r, 
       q_out = q;
     }
   }
-  // No start converged inside the ranges: is the pose out of reach?
-  const Eigen::Vector3d base = c.joints[0].t0, end = X.p + X.R * c.attach_P;
-  Eigen::Vector3d gap = end - base;
-  if constexpr (N == 3) gap.z() = 0.0;  // planar: the plane's coordinates only
-  out.needs = gap.norm();
-  out.reach = chain_reach(c, cd);
   return out;
 }
 

@@ -271,15 +271,15 @@ void Simulator<N>::assemble() {
       const ChainDesc& cd = md.chains[r];
       const ChainAssembly a = assemble_chain(model_, cd, r, X, q);
       char buf[192];
-      if (!a.found && a.out_of_range) {
-        std::snprintf(buf, sizeof buf, "' reaches the platform pose only with joint '%s' at %.6g, outside its range [%.6g, %.6g]",
-                      cd.joints[a.joint].name.c_str(), a.value, cd.joints[a.joint].lower, cd.joints[a.joint].upper);
-        throw InputError(field + ": no assembly within the joint ranges: chain '" + cd.name + buf);
-      }
       if (!a.found && a.needs > a.reach * (1.0 + 1e-9)) {
         std::snprintf(buf, sizeof buf, "' cannot reach the platform pose (needs %.3g m from its first joint, has at most %.3g m)",
                       a.needs, a.reach);
         throw InputError(field + ": unreachable: chain '" + cd.name + buf);
+      }
+      if (!a.found && a.out_of_range) {
+        std::snprintf(buf, sizeof buf, "' reaches the platform pose only with joint '%s' at %.6g, outside its range [%.6g, %.6g]",
+                      cd.joints[a.joint].name.c_str(), a.value, cd.joints[a.joint].lower, cd.joints[a.joint].upper);
+        throw InputError(field + ": no assembly within the joint ranges: chain '" + cd.name + buf);
       }
       if (!a.found) {
         std::snprintf(buf, sizeof buf, "' from its seeds and %d other starts; closest residual %.3g of the mechanism's length %.3g m",

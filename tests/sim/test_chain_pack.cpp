@@ -131,8 +131,9 @@ void compare_on(const Scene& scene, const std::string& label) {
         note("platform frame", relative_gap(db.frames[r].o_P, da.frames[r].o_P));
         note("platform frame", relative_gap(db.frames[r].R_P, da.frames[r].R_P));
       }
-      note("rcond_chain_min", std::abs(db.rcond_chain_min - da.rcond_chain_min) / da.rcond_chain_min);
-      note("rcond_mech", std::abs(db.rcond_mech - da.rcond_mech) / da.rcond_mech);
+      // a reciprocal condition number is as accurate as the inverse it comes from: eps / rcond
+      note("rcond_chain_min x rcond", std::abs(db.rcond_chain_min - da.rcond_chain_min));
+      note("rcond_mech x rcond", std::abs(db.rcond_mech - da.rcond_mech));
       // the bodies' centres (the pack's own, one chain at a time's from the frames)
       const double ea = potential_energy(one, da, g), eb = potential_energy(packed, db, g);
       note("potential energy", std::abs(ea - eb) / std::max(1.0, std::abs(ea)));
