@@ -20,9 +20,11 @@ const std::string kHelp =
     "loopsim render; a panel tunes the controller live and the solver with a restart.\n"
     "\n"
     "options:\n"
-    "  --method " + name_list(kMethods, "|") + "   --integrator " + name_list(kIntegrators, "|") + "\n"
+    "  --method " + loopsim::name_list(loopsim::kMethods, "|") + "   --integrator " +
+    loopsim::name_list(loopsim::kIntegrators, "|") + "\n"
     "  --dt SECONDS   --tol X\n"
-    "  --projection on|off   --independent adaptive|actuated   --on-defect " + name_list(kPolicies, "|") + "\n"
+    "  --projection on|off   --independent adaptive|actuated   --on-defect " +
+    loopsim::name_list(loopsim::kPolicies, "|") + "\n"
     "  --size WxH                window size (default 1280x720)\n"
     "  --camera AZ,EL,DIST[,TX,TY,TZ]  start camera (default: the scene's render camera)\n"
     "  --paused                  start paused\n"
