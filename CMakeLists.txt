@@ -163,6 +163,7 @@ target_link_libraries(loopsim_cli PUBLIC loopsim_io loopsim_ode)
 add_library(loopsim_app STATIC
   app/bench/bench_opcount.cpp
   app/bench/bench_plot.cpp
+  app/bench/bench_report.cpp
   app/bench/bench_sweep.cpp
   app/commands/cmd_bench.cpp
   app/commands/cmd_inspect.cpp

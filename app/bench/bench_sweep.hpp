@@ -1,6 +1,7 @@
 // `loopsim bench`: the work-precision sweep of the reference scenarios
 // (assets/scenes/) over method x integrator x projection x dt and
 // the ODE world, against a reference solution computed by loopsim itself.
+// Its CSV, plot and report: bench_report.hpp.
 #pragma once
 
 #include <string>
@@ -57,14 +58,5 @@ struct ScenarioResult {
 
 // Runs everything for one scenario; progress lines go to stderr.
 ScenarioResult run_scenario_bench(const Scene& s, const BenchConfig& c);
-
-std::string bench_csv_header();
-std::string bench_csv_row(const BenchRow& r);
-
-// DIR/work_precision_<scenario>.png
-void write_work_precision_plot(const ScenarioResult& r, const std::string& path);
-
-// The per-scenario sections of report.md: reference, Pareto front, targets.
-std::string scenario_report(const ScenarioResult& r);
 
 }  // namespace loopsim

@@ -7,6 +7,7 @@
 #include <system_error>
 
 #include "app/bench/bench_opcount.hpp"
+#include "app/bench/bench_report.hpp"
 #include "app/bench/bench_sweep.hpp"
 #include "app/cli.hpp"
 #include "app/commands.hpp"
