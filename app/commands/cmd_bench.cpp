@@ -69,6 +69,20 @@ std::string scene_path(const std::string& assets, const std::string& name) {
   return assets + "/scenes/" + name + ".json";
 }
 
+// The opening of report.md: what its costs and errors are.
+std::string report_intro(bool quick, int jobs) {
+  std::ostringstream report;
+  report << "# loopsim bench" << (quick ? " --quick" : "") << "\n\n"
+         << "Cost is the median wall time per step (one thread) of " << (quick ? "one run" : "three timings (the whole run and two repeats of its first 0.1 s)")
+         << "; " << jobs << " run(s) at once, each on one thread"
+         << ", times steps per simulated second. Error is the largest distance between the platform's centre of mass "
+            "and the reference's, sampled at common instants. closure_max: largest loop-closure gap (m); energy_err: "
+            "largest |E(t) - E(0) - actuator work| (J, scenarios.md); defect_worst: largest energy defect of one step "
+            "relative to its energy scale (simulator.hpp). rk45's dt is its output and control grid, tol its "
+            "parameter; its cost counts all its adaptive steps.\n\n";
+  return report.str();
+}
+
 }  // namespace
 
 int cmd_bench(int argc, char** argv) {
@@ -114,14 +128,7 @@ int cmd_bench(int argc, char** argv) {
   // a failed or refused run leaves no half-written table
   std::string csv = bench_csv_header() + "\n";
   std::ostringstream report;
-  report << "# loopsim bench" << (quick ? " --quick" : "") << "\n\n"
-         << "Cost is the median wall time per step (one thread) of " << (quick ? "one run" : "three timings (the whole run and two repeats of its first 0.1 s)")
-         << "; " << jobs << " run(s) at once, each on one thread"
-         << ", times steps per simulated second. Error is the largest distance between the platform's centre of mass "
-            "and the reference's, sampled at common instants. closure_max: largest loop-closure gap (m); energy_err: "
-            "largest |E(t) - E(0) - actuator work| (J, scenarios.md); defect_worst: largest energy defect of one step "
-            "relative to its energy scale (simulator.hpp). rk45's dt is its output and control grid, tol its "
-            "parameter; its cost counts all its adaptive steps.\n\n";
+  report << report_intro(quick, jobs);
   InterruptGuard interrupt;
   size_t done = 0;
   try {
