@@ -135,6 +135,7 @@ add_library(loopsim_draw STATIC
   render/output/frame_writer.cpp
   render/gl/gl_objects.cpp
   render/output/image.cpp
+  render/gl/mechanism_items.cpp
   render/gl/mechanism_view.cpp
   render/gl/meshes.cpp
   render/gl/overlay.cpp

@@ -1,3 +1,8 @@
+// MechanismView's sizing (mechanism_view.hpp): what is worked out once from
+// the mechanism description (the scale, the bodies as drawn, the joint
+// symbols and their sizes, the rails, the plates and the ground), and the
+// model matrices of the unit primitives. The items of an instant are laid
+// out in mechanism_items.cpp.
 #include "render/gl/mechanism_view.hpp"
 
 #include <algorithm>
@@ -5,32 +10,11 @@
 
 #include <Eigen/Geometry>
 
+#include "render/gl/mechanism_parts.hpp"
+
 namespace loopsim::render {
+using namespace mechanism_detail;
 namespace {
-
-// Symbol sizes in units of the symbol's reference radius (the thicker of its
-// neighbouring links').
-constexpr double kPinRadius = 2.2, kPinHalfLength = 2.5;          // revolute: a barrel along the axis
-constexpr double kCrossRadius = 1.0, kCrossHalfLength = 2.6;      // universal: two crossed pins ...
-constexpr double kHubHalf = 1.3;                                  // ... on a cubic hub
-constexpr double kBallRadius = 2.7;                               // spherical: a ball
-constexpr double kCollarHalfLength = 1.7, kCollarHalfWidth = 1.5; // prismatic: a square collar
-constexpr double kMountHalfWidth = 1.4;                           // base pedestals
-constexpr double kRailHalfWidth = 0.7;                            // the rail of a prismatic joint on the base
-// A symbol reaches at most this share of its shorter neighbouring link's
-// length (its reference radius r at most kSymbolShare / kPinHalfLength of it),
-// and of the platform's radius.
-constexpr double kSymbolShare = 0.2, kPlatformShare = 0.15;
-
-// The material's colour unless the visual gives one (sRGB; negative: none).
-Eigen::Vector3f colour_of(const std::optional<Eigen::Vector3d>& c) {
-  return c ? Eigen::Vector3f(c->cast<float>()) : Eigen::Vector3f::Constant(-1.0f);
-}
-
-Eigen::Vector3d any_perpendicular(const Eigen::Vector3d& z) {
-  const Eigen::Vector3d t = std::abs(z.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  return (t - z * z.dot(t)).normalized();
-}
 
 std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> p) {
   std::sort(p.begin(), p.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
@@ -51,31 +35,7 @@ std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> p) {
   return h;
 }
 
-Eigen::Matrix4f affine(const Eigen::Matrix3d& L, const Eigen::Vector3d& t) {
-  Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
-  M.topLeftCorner<3, 3>() = L;
-  M.topRightCorner<3, 1>() = t;
-  return M.cast<float>();
-}
-
 }  // namespace
-
-void MechanismView::build_ghost(const Snapshot& s, std::vector<DrawItem>& out, std::vector<DrawItem>& scratch) const {
-  build(s, scratch);
-  const float g = static_cast<float>(kGhostGrowth);
-  for (DrawItem it : scratch) {
-    if (it.fixed || it.shape == Shape::Base) continue;  // the same in both worlds
-    it.material = Material::Ghost;
-    it.colour = Eigen::Vector3f::Constant(-1.0f);  // the ghost's own colour
-    it.ghost = true;
-    // unit primitives (meshes.hpp): cylinders and cones run along +z from z = 0,
-    // the others are centred on their origin
-    it.model.col(0).head<3>() *= g;
-    it.model.col(1).head<3>() *= g;
-    if (it.shape != Shape::Cylinder && it.shape != Shape::Cone) it.model.col(2).head<3>() *= g;
-    out.push_back(it);
-  }
-}
 
 Eigen::Matrix4f cylinder_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius) {
   const Eigen::Vector3d d = b - a;
@@ -107,8 +67,27 @@ MechanismView::MechanismView(const MechanismDesc& m)
   up_ = planar_ ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
   ground_n_ = Eigen::Vector3d::UnitZ();
   platform_com_ = m.platform.com;
+  measure_base(m);
+  const double r_min = min_link_radius();
+  // bodies in snapshot order: a rod through the COM (or the visual's shape)
+  for (size_t r = 0; r < m.chains.size(); ++r)
+    for (const BodyDesc& bd : m.chains[r].bodies)
+      bodies_.push_back(make_body(m.chains[r], static_cast<int>(r), bd, r_min));
+  const double plate_r = make_platform(m, r_min);
+  make_symbols(m);
+  size_symbols(m, r_min, plate_r);
+  // the base mounts: sized as the first symbol of each chain
+  chain_radius_.assign(m.chains.size(), 0.01 * extent_);
+  for (size_t k = 0; k < symbols_.size(); ++k)
+    if (symbols_[k].first == 0) chain_radius_[symbols_[k].chain] = symbol_size_[k].r;
+  const double r0 = chain_radius_[0];
+  round_ = std::min(2.5 * r0, 0.2 * plate_r);
+  make_rails(m);
+  place_ground(m, r0);
+}
 
-  // base joints: their centre and spread set the scale of everything else
+// The base joints: their centre and spread set the scale of everything else.
+void MechanismView::measure_base(const MechanismDesc& m) {
   centre_.setZero();
   for (const ChainDesc& c : m.chains) {
     base_points_.push_back(c.joints[0].origin.p);
@@ -127,58 +106,57 @@ MechanismView::MechanismView(const MechanismDesc& m)
       if (jd.type == JointType::Prismatic && jd.upper < 1e300) reach += std::max(std::abs(jd.upper), std::abs(jd.lower));
     size_ = std::max(size_, reach);
   }
-  const double r_min = min_link_radius();
+}
 
-  // bodies in snapshot order: a rod through the COM (or the visual's shape)
-  for (size_t r = 0; r < m.chains.size(); ++r) {
-    const ChainDesc& c = m.chains[r];
-    for (const BodyDesc& bd : c.bodies) {
-      Body b;
-      b.chain = static_cast<int>(r);
-      b.link = bd.link;
-      b.com = bd.com;
-      b.shape = bd.visual.shape;
-      b.colour = colour_of(bd.visual.colour);
-      b.rod = false;
-      for (int j = 0; j <= bd.link; ++j) b.rod = b.rod || c.joints[j].type == JointType::Prismatic;
-      b.carriage = bd.link == 0 && c.joints[0].type == JointType::Prismatic && c.joints[0].actuated;
-      // the default rod: origin -> twice the COM, or to the next joint when the COM sits at the origin
-      Eigen::Vector3d tip = 2.0 * bd.com;
-      if (tip.norm() < 1e-9 && bd.link + 1 < static_cast<int>(c.joints.size())) tip = c.joints[bd.link + 1].origin.p;
-      const Eigen::Vector3d d = tip.norm() > 1e-12 ? Eigen::Vector3d(tip.normalized()) : Eigen::Vector3d::UnitX();
-      const double r_inertia = std::sqrt(std::max(0.0, 2.0 * d.dot(bd.inertia * d) / bd.mass));
-      const Visual& v = bd.visual;
-      b.radius = std::max(v.radius.value_or(r_inertia), r_min);
-      // the shape's frame: the visual's origin, or centred on the rod with z along it
-      Pose F;
-      F.p = v.origin ? v.origin->p : Eigen::Vector3d(0.5 * tip);
-      if (v.origin) {
-        F.R = v.origin->R;
-      } else {
-        const Eigen::Vector3d x = any_perpendicular(d);
-        F.R << x, d.cross(x), d;
-      }
-      b.frame = F;
-      const double len = v.length.value_or(v.origin ? tip.norm() : tip.norm());
-      b.a = F.p - F.R.col(2) * 0.5 * len;
-      b.b = F.p + F.R.col(2) * 0.5 * len;
-      if (b.shape == VisualShape::Default && !v.origin && !v.length) {  // exactly the uniform rod
-        b.a.setZero();
-        b.b = tip;
-      }
-      b.half = v.size ? Eigen::Vector3d(0.5 * *v.size) : Eigen::Vector3d(b.radius, b.radius, 0.5 * len);
-      switch (b.shape) {
-        case VisualShape::Box: b.length = 2 * b.half.maxCoeff(); break;
-        case VisualShape::Sphere: b.length = 2 * b.radius; break;
-        case VisualShape::Capsule: b.length = (b.b - b.a).norm() + 2 * b.radius; break;
-        default: b.length = (b.b - b.a).norm(); break;
-      }
-      if (b.shape == VisualShape::Default && b.length < 1e-9) b.shape = VisualShape::Sphere;  // a point mass
-      bodies_.push_back(b);
-    }
+// A body of chain `c` as drawn: a rod through the COM (or the visual's shape).
+MechanismView::Body MechanismView::make_body(const ChainDesc& c, int chain, const BodyDesc& bd, double r_min) {
+  Body b;
+  b.chain = chain;
+  b.link = bd.link;
+  b.com = bd.com;
+  b.shape = bd.visual.shape;
+  b.colour = colour_of(bd.visual.colour);
+  b.rod = false;
+  for (int j = 0; j <= bd.link; ++j) b.rod = b.rod || c.joints[j].type == JointType::Prismatic;
+  b.carriage = bd.link == 0 && c.joints[0].type == JointType::Prismatic && c.joints[0].actuated;
+  // the default rod: origin -> twice the COM, or to the next joint when the COM sits at the origin
+  Eigen::Vector3d tip = 2.0 * bd.com;
+  if (tip.norm() < 1e-9 && bd.link + 1 < static_cast<int>(c.joints.size())) tip = c.joints[bd.link + 1].origin.p;
+  const Eigen::Vector3d d = tip.norm() > 1e-12 ? Eigen::Vector3d(tip.normalized()) : Eigen::Vector3d::UnitX();
+  const double r_inertia = std::sqrt(std::max(0.0, 2.0 * d.dot(bd.inertia * d) / bd.mass));
+  const Visual& v = bd.visual;
+  b.radius = std::max(v.radius.value_or(r_inertia), r_min);
+  // the shape's frame: the visual's origin, or centred on the rod with z along it
+  Pose F;
+  F.p = v.origin ? v.origin->p : Eigen::Vector3d(0.5 * tip);
+  if (v.origin) {
+    F.R = v.origin->R;
+  } else {
+    const Eigen::Vector3d x = any_perpendicular(d);
+    F.R << x, d.cross(x), d;
   }
+  b.frame = F;
+  const double len = v.length.value_or(v.origin ? tip.norm() : tip.norm());
+  b.a = F.p - F.R.col(2) * 0.5 * len;
+  b.b = F.p + F.R.col(2) * 0.5 * len;
+  if (b.shape == VisualShape::Default && !v.origin && !v.length) {  // exactly the uniform rod
+    b.a.setZero();
+    b.b = tip;
+  }
+  b.half = v.size ? Eigen::Vector3d(0.5 * *v.size) : Eigen::Vector3d(b.radius, b.radius, 0.5 * len);
+  switch (b.shape) {
+    case VisualShape::Box: b.length = 2 * b.half.maxCoeff(); break;
+    case VisualShape::Sphere: b.length = 2 * b.radius; break;
+    case VisualShape::Capsule: b.length = (b.b - b.a).norm() + 2 * b.radius; break;
+    default: b.length = (b.b - b.a).norm(); break;
+  }
+  if (b.shape == VisualShape::Default && b.length < 1e-9) b.shape = VisualShape::Sphere;  // a point mass
+  return b;
+}
 
-  // platform plate through the attachment points; thickness from the inertia of a disc
+// The platform plate through the attachment points, its thickness from the
+// inertia of a disc; returns the plate's radius.
+double MechanismView::make_platform(const MechanismDesc& m, double r_min) {
   std::vector<Eigen::Vector2d> attach;
   for (const ChainDesc& c : m.chains) {
     const Eigen::Vector3d a = -(c.platform_frame.R.transpose() * c.platform_frame.p);
@@ -195,8 +173,11 @@ MechanismView::MechanismView(const MechanismDesc& m)
     plate_h_ = 0.5 * std::max(h2 > 0 ? std::sqrt(h2) : 0.0, 0.1 * disc_r);
     plate_h_ = std::max(plate_h_, r_min);
   }
+  return plate_r;
+}
 
-  // joint symbols: runs of revolutes at one point are universal / spherical joints
+// Joint symbols: runs of revolutes at one point are universal / spherical joints.
+void MechanismView::make_symbols(const MechanismDesc& m) {
   for (size_t r = 0; r < m.chains.size(); ++r) {
     const ChainDesc& c = m.chains[r];
     for (int j = 0; j < n_;) {
@@ -213,8 +194,11 @@ MechanismView::MechanismView(const MechanismDesc& m)
       j += s.count;
     }
   }
-  // their sizes, from the links on either side (the body carried before the
-  // first joint of the run and after its last; the platform after the last joint)
+}
+
+// The symbols' sizes, from the links on either side (the body carried before
+// the first joint of the run and after its last; the platform after the last joint).
+void MechanismView::size_symbols(const MechanismDesc& m, double r_min, double plate_r) {
   std::vector<double> chain_max(m.chains.size(), 0.0);
   for (const Body& b : bodies_) chain_max[b.chain] = std::max(chain_max[b.chain], b.radius);
   for (const JointSymbol& js : symbols_) {
@@ -242,14 +226,11 @@ MechanismView::MechanismView(const MechanismDesc& m)
                            : (js.kind == JointKind::Prismatic ? kCollarHalfLength : kPinHalfLength) * sz.r;
     symbol_size_.push_back(sz);
   }
-  // the base mounts: sized as the first symbol of each chain
-  chain_radius_.assign(m.chains.size(), 0.01 * extent_);
-  for (size_t k = 0; k < symbols_.size(); ++k)
-    if (symbols_[k].first == 0) chain_radius_[symbols_[k].chain] = symbol_size_[k].r;
-  const double r0 = chain_radius_[0];
-  round_ = std::min(2.5 * r0, 0.2 * plate_r);
+}
 
-  // rails: prismatic joints fixed to the base (or with a rail asked for) over their stroke
+// Rails: prismatic joints fixed to the base (or with a rail asked for) over
+// their stroke; where each chain meets the base.
+void MechanismView::make_rails(const MechanismDesc& m) {
   for (size_t k = 0; k < symbols_.size(); ++k) {
     const JointSymbol& js = symbols_[k];
     const JointDesc& jd = m.chains[js.chain].joints[js.first];
@@ -266,7 +247,10 @@ MechanismView::MechanismView(const MechanismDesc& m)
     rails_.push_back(rail);
     mount_points_.back() = rail.a.dot(up_) <= rail.b.dot(up_) ? rail.a : rail.b;  // stands on its lower end
   }
+}
 
+// The ground and the base under the chains (r0: the first chain's mount radius).
+void MechanismView::place_ground(const MechanismDesc& m, double r0) {
   if (planar_) {
     // a backdrop behind the pins, the base joints on pedestals joined by a ground frame
     double reach = kPinHalfLength * r0;
@@ -292,197 +276,6 @@ MechanismView::MechanismView(const MechanismDesc& m)
 
 bool MechanismView::has_kind(JointKind k) const {
   return std::any_of(symbols_.begin(), symbols_.end(), [k](const JointSymbol& s) { return s.kind == k; });
-}
-
-// A visual's own shape (not Default) centred at c with its axis along R's z.
-void MechanismView::add_shape(const Visual& v, Material m, const Eigen::Matrix3d& R, const Eigen::Vector3d& c,
-                              double r, double half_length, std::vector<DrawItem>& out) const {
-  const Eigen::Vector3f col = colour_of(v.colour);
-  const Eigen::Vector3d h = R.col(2) * half_length;
-  switch (v.shape) {
-    case VisualShape::Box: {
-      const Eigen::Vector3d e = v.size ? Eigen::Vector3d(0.5 * *v.size) : Eigen::Vector3d(r, r, half_length);
-      out.push_back({Shape::Box, m, affine(R * e.asDiagonal(), c)});
-      break;
-    }
-    case VisualShape::Sphere: out.push_back({Shape::Sphere, m, sphere_at(c, r)}); break;
-    case VisualShape::Capsule:
-      out.push_back({Shape::Sphere, m, sphere_at(c - h, r)});
-      out.push_back({Shape::Sphere, m, sphere_at(c + h, r)});
-      [[fallthrough]];
-    default: out.push_back({Shape::Cylinder, m, cylinder_between(c - h, c + h, r)}); break;
-  }
-  const size_t n = v.shape == VisualShape::Capsule ? 3 : 1;
-  for (size_t i = out.size() - n; i < out.size(); ++i) out[i].colour = col;
-}
-
-void MechanismView::add_body(const Body& b, const Eigen::Matrix3d& R, const Eigen::Vector3d& o,
-                             std::vector<DrawItem>& out, Eigen::Vector3d& end) const {
-  const Material mat = b.carriage ? Material::Actuated : b.rod ? Material::Rod : Material::Link;
-  const Eigen::Vector3d a = o + R * b.a;
-  end = o + R * b.b;
-  switch (b.shape) {
-    case VisualShape::Box:
-      out.push_back({Shape::Box, mat, affine(R * b.frame.R * b.half.asDiagonal(), o + R * b.frame.p)});
-      break;
-    case VisualShape::Sphere: out.push_back({Shape::Sphere, mat, sphere_at(o + R * b.frame.p, b.radius)}); break;
-    case VisualShape::Capsule:
-      out.push_back({Shape::Sphere, mat, sphere_at(a, b.radius)});
-      out.push_back({Shape::Sphere, mat, sphere_at(end, b.radius)});
-      [[fallthrough]];
-    default: out.push_back({Shape::Cylinder, mat, cylinder_between(a, end, b.radius)}); break;
-  }
-  const size_t n = b.shape == VisualShape::Capsule ? 3 : 1;
-  for (size_t i = out.size() - n; i < out.size(); ++i) out[i].colour = b.colour;
-}
-
-void MechanismView::build(const Snapshot& s, std::vector<DrawItem>& out) const {
-  out.clear();
-  // platform
-  const Eigen::Matrix3d R_P = s.bodies[0].q.toRotationMatrix();
-  const Eigen::Vector3d o_P = s.bodies[0].x - R_P * platform_com_;
-  const Visual& pv = desc_.platform.visual;
-  if (pv.shape == VisualShape::Default) {
-    out.push_back({Shape::Platform, Material::Platform, affine(R_P * Eigen::Vector3d(1, 1, plate_h_).asDiagonal(), o_P)});
-    out.back().colour = colour_of(pv.colour);
-  } else {
-    const Pose F = pv.origin.value_or(Pose{Eigen::Matrix3d::Identity(), platform_com_});
-    double plate_r = 0;
-    for (const auto& q : platform_outline_) plate_r = std::max(plate_r, q.norm());
-    add_shape(pv, Material::Platform, R_P * F.R, o_P + R_P * F.p, pv.radius.value_or(plate_r),
-              0.5 * pv.length.value_or(2 * plate_h_), out);
-  }
-
-  // links
-  std::vector<Eigen::Vector3d> link_end(bodies_.size());
-  for (size_t k = 0; k < bodies_.size(); ++k) {
-    const BodyState& bs = s.bodies[k + 1];
-    const Eigen::Matrix3d R = bs.q.toRotationMatrix();
-    const Body& b = bodies_[k];
-    const Eigen::Vector3d o = bs.x - R * b.com;  // the link frame's origin
-    add_body(b, R, o, out, link_end[k]);
-  }
-
-  // joints
-  for (size_t k = 0; k < symbols_.size(); ++k) {
-    const JointSymbol& js = symbols_[k];
-    const Symbol& sz = symbol_size_[k];
-    const double r = sz.r;
-    const JointState& j0 = s.joints[js.chain * n_ + js.first];
-    const Material mat = js.actuated ? Material::Actuated : Material::Joint;
-    const Eigen::Vector3d& p = j0.p;
-    const size_t first_item = out.size();
-    // where a prismatic joint's collar sits: at the mouth of the body before the slider, if there is one
-    Eigen::Vector3d c = p;
-    if (js.kind == JointKind::Prismatic)
-      for (size_t b = 0; b < bodies_.size(); ++b)
-        if (bodies_[b].chain == js.chain && bodies_[b].link == js.first - 1)
-          c = link_end[b] - j0.axis * 0.6 * sz.pin_half;
-    if (sz.visual->shape != VisualShape::Default) {
-      const Eigen::Vector3d x = any_perpendicular(j0.axis);
-      Eigen::Matrix3d R;
-      R << x, j0.axis.cross(x), j0.axis;
-      const double main = js.kind == JointKind::Revolute ? kPinRadius
-                          : js.kind == JointKind::Universal ? kHubHalf
-                          : js.kind == JointKind::Spherical ? kBallRadius : kCollarHalfWidth;
-      add_shape(*sz.visual, mat, R, c, main * r, sz.pin_half, out);
-      continue;
-    }
-    switch (js.kind) {
-      case JointKind::Revolute: {
-        const Eigen::Vector3d h = j0.axis * sz.pin_half;
-        out.push_back({Shape::Cylinder, mat, cylinder_between(p - h, p + h, kPinRadius * r)});
-        break;
-      }
-      case JointKind::Universal: {
-        const Eigen::Vector3d& a1 = j0.axis;
-        const Eigen::Vector3d& a2 = s.joints[js.chain * n_ + js.first + 1].axis;
-        for (const Eigen::Vector3d* a : {&a1, &a2}) {
-          const Eigen::Vector3d h = *a * kCrossHalfLength * r;
-          out.push_back({Shape::Cylinder, mat, cylinder_between(p - h, p + h, kCrossRadius * r)});
-        }
-        out.push_back({Shape::Box, mat, box_frame(p, a1, a2, kHubHalf * r, kHubHalf * r, kHubHalf * r)});
-        break;
-      }
-      case JointKind::Spherical:
-        out.push_back({Shape::Sphere, mat, sphere_at(p, kBallRadius * r)});
-        break;
-      case JointKind::Prismatic:
-        out.push_back({Shape::Box, mat,
-                       box_frame(c, j0.axis, any_perpendicular(j0.axis), sz.pin_half, kCollarHalfWidth * r,
-                                 kCollarHalfWidth * r)});
-        break;
-    }
-    for (size_t i = first_item; i < out.size(); ++i) out[i].colour = colour_of(sz.visual->colour);
-  }
-
-  // rails of the prismatic joints on the base: square bars over the stroke
-  for (const Rail& rail : rails_) {
-    const Eigen::Vector3d d = rail.b - rail.a;
-    out.push_back({Shape::Box, Material::Base,
-                   box_frame(0.5 * (rail.a + rail.b), d, planar_ ? Eigen::Vector3d::UnitZ() : any_perpendicular(d),
-                             0.5 * d.norm(), rail.half_width, rail.half_width),
-                   true});
-    out.back().colour = rail.colour;
-  }
-
-  // base
-  if (planar_) {
-    // a ground block behind each base pin, a strip behind each rail
-    const double back = ground_d_;
-    for (size_t k = 0; k < symbols_.size(); ++k) {
-      if (symbols_[k].first != 0) continue;
-      const double r = symbol_size_[k].r;
-      const JointDesc& jd = desc_.chains[symbols_[k].chain].joints[0];
-      if (symbols_[k].kind == JointKind::Prismatic && jd.rail.shown.value_or(true)) continue;  // its rail has a strip
-      const double front = -symbol_size_[k].pin_half;
-      const Eigen::Vector3d& a = jd.origin.p;
-      const Eigen::Vector3d c(a.x(), a.y(), 0.5 * (back + front));
-      out.push_back({Shape::Box, Material::Base,
-                     box_frame(c, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), 3.4 * r, 3.4 * r,
-                               0.5 * (front - back)),
-                     true});
-    }
-    for (const Rail& rail : rails_) {
-      const Eigen::Vector3d d = rail.b - rail.a, m = 0.5 * (rail.a + rail.b);
-      const double front = -rail.half_width;
-      out.push_back({Shape::Box, Material::Base,
-                     box_frame(Eigen::Vector3d(m.x(), m.y(), 0.5 * (back + front)), d, Eigen::Vector3d::UnitZ().cross(d),
-                               0.5 * d.norm(), 2.2 * rail.half_width, 0.5 * (front - back)),
-                     true});
-    }
-  } else {
-    out.push_back({Shape::Base, Material::Base, base_model_, true});
-    const double top = ground_d_ + 2 * base_h_;
-    for (size_t r = 0; r < mount_points_.size(); ++r) {
-      const double rr = chain_radius_[r];
-      const Eigen::Vector3d& b = mount_points_[r];
-      const double z1 = b.z() - kHubHalf * rr;
-      if (!(z1 > top + 1e-9)) continue;
-      const Eigen::Vector3d c(b.x(), b.y(), 0.5 * (top + z1));
-      const Eigen::Vector3d radial(b.x() - centre_.x(), b.y() - centre_.y(), 0);
-      out.push_back({Shape::Box, Material::Base,
-                     box_frame(c, Eigen::Vector3d::UnitZ(), radial, 0.5 * (z1 - top), kMountHalfWidth * rr,
-                               kMountHalfWidth * rr),
-                     true});
-    }
-  }
-
-  // frame triads: the platform's, and the world's at the base centre (spatial)
-  auto triad = [&out](const Eigen::Vector3d& o, const Eigen::Matrix3d& R, double len, bool fixed) {
-    const Material m[3] = {Material::AxisX, Material::AxisY, Material::AxisZ};
-    for (int i = 0; i < 3; ++i) {
-      const Eigen::Vector3d tip = o + R.col(i) * len;
-      const Eigen::Vector3d neck = o + R.col(i) * 0.72 * len;
-      out.push_back({Shape::Cylinder, m[i], cylinder_between(o, neck, 0.045 * len), fixed});
-      out.push_back({Shape::Cone, m[i], cylinder_between(neck, tip, 0.11 * len), fixed});
-    }
-  };
-  double plate_r = 0;
-  for (const auto& q : platform_outline_) plate_r = std::max(plate_r, q.norm());
-  triad(o_P + R_P.col(2) * plate_h_, R_P, 0.45 * plate_r, false);
-  if (!planar_) triad(Eigen::Vector3d(centre_.x(), centre_.y(), ground_d_ + 2 * base_h_), Eigen::Matrix3d::Identity(),
-                      0.3 * extent_, true);
 }
 
 }  // namespace loopsim::render

@@ -114,10 +114,26 @@ class MechanismView {
     double half_width;
     Eigen::Vector3f colour;
   };
+  // The constructor's steps, in order (mechanism_view.cpp).
+  void measure_base(const MechanismDesc& m);
+  static Body make_body(const ChainDesc& c, int chain, const BodyDesc& bd, double r_min);
+  double make_platform(const MechanismDesc& m, double r_min);  // the plate's radius
+  void make_symbols(const MechanismDesc& m);
+  void size_symbols(const MechanismDesc& m, double r_min, double plate_r);
+  void make_rails(const MechanismDesc& m);
+  void place_ground(const MechanismDesc& m, double r0);
+  // build()'s parts (mechanism_items.cpp).
   void add_body(const Body& b, const Eigen::Matrix3d& R, const Eigen::Vector3d& o, std::vector<DrawItem>& out,
                 Eigen::Vector3d& end) const;
   void add_shape(const Visual& v, Material m, const Eigen::Matrix3d& R, const Eigen::Vector3d& c, double r,
                  double half_length, std::vector<DrawItem>& out) const;
+  void add_platform(const Eigen::Matrix3d& R_P, const Eigen::Vector3d& o_P, std::vector<DrawItem>& out) const;
+  void add_joint(size_t k, const Snapshot& s, const std::vector<Eigen::Vector3d>& link_end,
+                 std::vector<DrawItem>& out) const;
+  void add_rails(std::vector<DrawItem>& out) const;
+  void add_planar_base(std::vector<DrawItem>& out) const;
+  void add_spatial_base(std::vector<DrawItem>& out) const;
+  void add_triads(const Eigen::Matrix3d& R_P, const Eigen::Vector3d& o_P, std::vector<DrawItem>& out) const;
 
   const MechanismDesc& desc_;
   bool planar_;
