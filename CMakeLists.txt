@@ -142,6 +142,7 @@ add_library(loopsim_draw STATIC
   render/gl/plot_history.cpp
   render/output/postprocess.cpp
   render/gl/scene_draw.cpp
+  render/gl/shaders.cpp
   render/output/video.cpp
   ${IMGUI_OPENGL3_BACKEND})
 target_include_directories(loopsim_draw PRIVATE /usr/include/imgui/backends)
