@@ -139,6 +139,7 @@ add_library(loopsim_draw STATIC
   render/gl/mechanism_view.cpp
   render/gl/meshes.cpp
   render/gl/overlay.cpp
+  render/gl/overlay_plot.cpp
   render/gl/plot_history.cpp
   render/output/postprocess.cpp
   render/gl/scene_draw.cpp

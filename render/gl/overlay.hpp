@@ -13,6 +13,7 @@
 #include "sim/model/render_settings.hpp"
 #include "sim/model/scene.hpp"
 
+struct ImDrawList;
 struct ImGuiContext;
 struct ImFont;
 
@@ -29,6 +30,14 @@ struct OverlayFrame {
 };
 
 enum class OverlayFont { Auto, Embedded };
+
+// The overlay's three faces and their sizes in pixels.
+struct OverlayFonts {
+  ImFont* body = nullptr;
+  ImFont* bold = nullptr;
+  ImFont* small = nullptr;
+  float body_px = 13, bold_px = 13, small_px = 13;
+};
 
 // The y axis a plot showed last (hysteresis of the linear axes, overlay.cpp).
 struct AxisState {
@@ -74,18 +83,18 @@ class Overlay {
   const MechanismView& view_;
   RenderSettings settings_;
   ImGuiContext* ctx_ = nullptr;
-  struct Fonts {
-    ImFont* body = nullptr;
-    ImFont* bold = nullptr;
-    ImFont* small = nullptr;
-    float body_px = 13, bold_px = 13, small_px = 13;
-  };
-  Fonts fonts_;
+  OverlayFonts fonts_;
   std::string font_name_;
   std::vector<PixelRect> panels_;
   std::vector<PixelRect> clears_;  // panel interiors filled by glClear (overlay.cpp: panel_fill)
   std::vector<PixelRect> stamps_;  // parts of them the background may hold
   std::vector<AxisState> axes_;  // one per plot
+
+  // prepare()'s panels; `stack`: the next free position along each corner's
+  // stack (top-left, top-right, bottom-left, bottom-right), moved past the panel.
+  void draw_status(ImDrawList* dl, const OverlayFrame& f, float stack[4]);
+  void draw_joint_key(ImDrawList* dl, const OverlayFrame& f, float stack[4]);
+  void draw_plots(ImDrawList* dl, const OverlayFrame& f, float stack[4]);
 };
 
 }  // namespace loopsim::render
