@@ -173,7 +173,8 @@ add_library(loopsim_app STATIC
   app/commands/cmd_inspect.cpp
   app/commands/cmd_render.cpp
   app/commands/cmd_simulate.cpp
-  app/commands/cmd_view.cpp)
+  app/commands/cmd_view.cpp
+  app/commands/render_loop.cpp)
 target_link_libraries(loopsim_app PUBLIC loopsim_cli loopsim_io loopsim_ode loopsim_render)
 target_include_directories(loopsim_app PRIVATE /usr/include/imgui/backends)
 set_source_files_properties(app/commands/cmd_bench.cpp PROPERTIES

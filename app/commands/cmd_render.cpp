@@ -1,7 +1,6 @@
 // loopsim render SCENE --out DIR [options]: simulate a scene and write its
 // frames (PNG sequence and/or an MP4 through ffmpeg) and its trajectory CSV.
 #include <malloc.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -15,6 +14,7 @@
 
 #include "app/cli.hpp"
 #include "app/commands.hpp"
+#include "app/commands/render_loop.hpp"
 #include "app/interrupt.hpp"
 #include "app/trajectory_csv.hpp"
 #include "render/backends/frame_renderer.hpp"
@@ -28,6 +28,7 @@
 #include "sim/io/scene_file.hpp"
 
 namespace loopsim {
+using namespace render_command;
 namespace {
 
 const std::string kHelp =
@@ -77,41 +78,7 @@ double cpu_seconds(clockid_t clock) {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-class Progress {
- public:
-  explicit Progress(long total) : total_(total), on_(::isatty(STDERR_FILENO) == 1), t0_(std::chrono::steady_clock::now()) {}
-  void update(long done) {
-    if (!on_) return;
-    const double t = seconds_since(t0_);
-    if (done < total_ && t - last_ < 0.2) return;
-    last_ = t;
-    const int width = 30;
-    const int fill = static_cast<int>(width * done / std::max(1L, total_));
-    const double fps = done / std::max(t, 1e-9);
-    const double eta = fps > 0 ? (total_ - done) / fps : 0.0;
-    std::fprintf(stderr, "\r[%.*s%*s] %ld/%ld frames  %.1f fps  %.0f s left ", fill,
-                 "##############################", width - fill, "", done, total_, fps, eta);
-    std::fflush(stderr);
-  }
-  void clear() {
-    if (on_) std::fprintf(stderr, "\r\033[K");
-  }
-
- private:
-  long total_;
-  bool on_;
-  std::chrono::steady_clock::time_point t0_;
-  double last_ = -1.0;
-};
-
-// Frame k shows the minimal model's step nearest to k / fps; with the ODE
-// world that instant must be an ODE step too.
-long frame_step(long k, double fps, double dt) { return std::lround(static_cast<double>(k) / fps / dt); }
-
+// With the ODE world every frame's instant (frame_step) must be an ODE step too.
 void check_frame_instants(const Scene& s, double fps, const std::string& what) {
   const double dt = s.solver.dt, dt_ode = ode_step(s, what);
   const long n_frames = static_cast<long>(std::floor(s.duration * fps + 1e-9)) + 1;
@@ -165,6 +132,74 @@ void check_frame_files(const std::string& dir) {
   }
 }
 
+RenderFlags read_render_flags(cli::Args& args) {
+  RenderFlags f;
+  std::string v;
+  f.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  args.value("--out", f.out);
+  if (args.value("--size", v)) parse_size(v, f.opt.width, f.opt.height);
+  if (args.value("--fps", v)) {
+    f.fps = cli::parse_double("--fps", v);
+    if (!(f.fps > 0.0 && f.fps <= 1000.0)) throw InputError("--fps: must lie in (0, 1000], got '" + v + "'");
+  }
+  if (args.value("--camera", v)) {
+    parse_camera(v, f.camera);
+    f.camera_given = true;
+  }
+  if (args.value("--aa", v) && !render::parse_antialias(v, f.opt.antialias))
+    throw InputError("--aa: unknown anti-aliasing '" + v + "' (fxaa, msaa4, none)");
+  args.value("--video", f.video);
+  f.no_png = args.flag("--no-png");
+  if (args.value("--png", v)) {
+    if (v == "small") f.png = render::PngCompression::Small;
+    else if (v != "fast") throw InputError("--png: unknown compression '" + v + "' (fast, small)");
+  }
+  f.opt.overlay = !args.flag("--no-overlay");
+  if (args.value("--threads", v)) {
+    f.threads = static_cast<int>(cli::parse_long("--threads", v));
+    if (f.threads < 1 || f.threads > 64) throw InputError("--threads: must lie in 1..64, got '" + v + "'");
+  }
+  f.solver = cli::read_solver_flags(args);
+  f.ode = cli::read_ode_flags(args);
+  const std::vector<std::string> pos = args.positional();
+  if (pos.size() != 1) throw InputError("render: expected one SCENE file (see loopsim render --help)");
+  if (f.out.empty()) throw InputError("render: --out DIR is required");
+  f.scene = pos[0];
+  return f;
+}
+
+// ffmpeg's path for --video; without ffmpeg on PATH no video is written
+// (f.video cleared), which --no-png refuses.
+std::string find_video_encoder(RenderFlags& f) {
+  std::string ffmpeg;
+  if (!f.video.empty()) {
+    ffmpeg = render::find_ffmpeg();
+    if (ffmpeg.empty()) {
+      std::fprintf(stderr, "loopsim: --video: ffmpeg is not on PATH (Debian package ffmpeg): no video is written%s\n",
+                   f.no_png ? "" : "; the PNG frames still are");
+      if (f.no_png) throw InputError("--video with --no-png needs ffmpeg on PATH");
+      f.video.clear();
+    }
+  }
+  return ffmpeg;
+}
+
+// The camera: the scene's, with --camera over it; framing the whole motion
+// (a pre-pass, its wall time in t_prepass) where it gives no target or distance.
+render::Camera choose_camera(const Scene& scene, const render::MechanismView& probe, const CameraSettings& cs,
+                             const RenderSettings& rs, const RenderFlags& f, long n_frames, double& t_prepass) {
+  render::Camera camera = render::make_camera(probe, cs);
+  t_prepass = 0;
+  if (!cs.target || !cs.distance) {  // frame the whole motion
+    const auto t0 = std::chrono::steady_clock::now();
+    camera = render::frame_bounds(probe, cs, motion_bounds(scene, probe, f.fps, n_frames, render::view_basis(camera)),
+                                  render::free_area(rs, f.opt.width, f.opt.height, f.opt.overlay), f.opt.width,
+                                  f.opt.height);
+    t_prepass = seconds_since(t0);
+  }
+  return camera;
+}
+
 }  // namespace
 
 int cmd_render(int argc, char** argv) {
@@ -174,235 +209,67 @@ int cmd_render(int argc, char** argv) {
     std::fputs(cli::kOdeHelp, stdout);
     return 0;
   }
-  std::string out, v, video;
-  render::FrameOptions opt;
-  double fps = 60.0;
-  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  CameraSettings camera_flag;
-  bool camera_given = false;
-  args.value("--out", out);
-  if (args.value("--size", v)) parse_size(v, opt.width, opt.height);
-  if (args.value("--fps", v)) {
-    fps = cli::parse_double("--fps", v);
-    if (!(fps > 0.0 && fps <= 1000.0)) throw InputError("--fps: must lie in (0, 1000], got '" + v + "'");
-  }
-  if (args.value("--camera", v)) {
-    parse_camera(v, camera_flag);
-    camera_given = true;
-  }
-  if (args.value("--aa", v) && !render::parse_antialias(v, opt.antialias))
-    throw InputError("--aa: unknown anti-aliasing '" + v + "' (fxaa, msaa4, none)");
-  args.value("--video", video);
-  const bool no_png = args.flag("--no-png");
-  render::PngCompression png = render::PngCompression::Fast;
-  if (args.value("--png", v)) {
-    if (v == "small") png = render::PngCompression::Small;
-    else if (v != "fast") throw InputError("--png: unknown compression '" + v + "' (fast, small)");
-  }
-  opt.overlay = !args.flag("--no-overlay");
-  if (args.value("--threads", v)) {
-    threads = static_cast<int>(cli::parse_long("--threads", v));
-    if (threads < 1 || threads > 64) throw InputError("--threads: must lie in 1..64, got '" + v + "'");
-  }
-  const cli::SolverFlags flags = cli::read_solver_flags(args);
-  const cli::OdeCliFlags ode_flags = cli::read_ode_flags(args);
-  const std::vector<std::string> pos = args.positional();
-  if (pos.size() != 1) throw InputError("render: expected one SCENE file (see loopsim render --help)");
-  if (out.empty()) throw InputError("render: --out DIR is required");
-  Scene scene = load_scene(pos[0]);
-  cli::apply_solver_flags(flags, scene);
-  cli::apply_ode_flags(ode_flags, scene);
-  if (ode_flags.compare)
-    check_frame_instants(scene, fps, ode_flags.values.dt.empty() ? scene.file + ": field 'ode.dt'" : "--ode-dt");
+  RenderFlags f = read_render_flags(args);
+  Scene scene = load_scene(f.scene);
+  cli::apply_solver_flags(f.solver, scene);
+  cli::apply_ode_flags(f.ode, scene);
+  if (f.ode.compare)
+    check_frame_instants(scene, f.fps, f.ode.values.dt.empty() ? scene.file + ": field 'ode.dt'" : "--ode-dt");
   // llvmpipe allocates and frees large scene buffers every frame: keep them in
   // the heap instead of returning them to the kernel (halves the draw time here)
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
-
-  std::string ffmpeg;
-  if (!video.empty()) {
-    ffmpeg = render::find_ffmpeg();
-    if (ffmpeg.empty()) {
-      std::fprintf(stderr, "loopsim: --video: ffmpeg is not on PATH (Debian package ffmpeg): no video is written%s\n",
-                   no_png ? "" : "; the PNG frames still are");
-      if (no_png) throw InputError("--video with --no-png needs ffmpeg on PATH");
-      video.clear();
-    }
-  }
+  const std::string ffmpeg = find_video_encoder(f);
   // every output checked (and the folder locked) before any work
-  check_output_dir("--out", out);
-  const DirLock out_lock("--out", out);
-  check_output_file("--out", out + "/trajectory.csv");
-  if (!video.empty()) {
-    check_output_file("--video", video, true);
-    check_replaceable("--out", out + "/ffmpeg.log");
+  check_output_dir("--out", f.out);
+  const DirLock out_lock("--out", f.out);
+  check_output_file("--out", f.out + "/trajectory.csv");
+  if (!f.video.empty()) {
+    check_output_file("--video", f.video, true);
+    check_replaceable("--out", f.out + "/ffmpeg.log");
   }
-  if (!no_png) check_frame_files(out);
+  if (!f.no_png) check_frame_files(f.out);
 
   std::unique_ptr<Simulation> sim = make_simulation(scene, cli::simd_from_environment());
   const Scene& sc = sim->scene();  // actuator offsets filled at assembly
   render::MechanismView probe(sc.mechanism);
   CameraSettings cs = sc.render.camera;
-  if (camera_given) cli::apply_camera_flag(camera_flag, cs);
+  if (f.camera_given) cli::apply_camera_flag(f.camera, cs);
   std::unique_ptr<OdeComparison> ode;
-  if (ode_flags.compare) ode = std::make_unique<OdeComparison>(*sim);
+  if (f.ode.compare) ode = std::make_unique<OdeComparison>(*sim);
   const RenderSettings rs = render::with_deviation_plot(sc.render, ode != nullptr);
-  const long n_frames = static_cast<long>(std::floor(sc.duration * fps + 1e-9)) + 1;
-  render::Camera camera = render::make_camera(probe, cs);
+  const long n_frames = static_cast<long>(std::floor(sc.duration * f.fps + 1e-9)) + 1;
   double t_prepass = 0;
-  if (!cs.target || !cs.distance) {  // frame the whole motion
-    const auto t0 = std::chrono::steady_clock::now();
-    camera = render::frame_bounds(probe, cs, motion_bounds(scene, probe, fps, n_frames, render::view_basis(camera)),
-                                  render::free_area(rs, opt.width, opt.height, opt.overlay), opt.width, opt.height);
-    t_prepass = seconds_since(t0);
-  }
-  render::FrameRenderer renderer(sc.mechanism, rs, camera, opt);
+  const render::Camera camera = choose_camera(scene, probe, cs, rs, f, n_frames, t_prepass);
+  render::FrameRenderer renderer(sc.mechanism, rs, camera, f.opt);
   render::PlotHistory history(sc, rs.plots, ode != nullptr);
-  TrajectoryCsv csv(out + "/trajectory.csv", sim->dof(), sim->body_names(), ode != nullptr, "--out");
+  TrajectoryCsv csv(f.out + "/trajectory.csv", sim->dof(), sim->body_names(), ode != nullptr, "--out");
   render::FramePool pool;
   std::unique_ptr<render::VideoPipe> vid;
-  if (!video.empty()) {
-    vid = std::make_unique<render::VideoPipe>(ffmpeg, video, opt.width, opt.height, fps, out + "/ffmpeg.log");
+  if (!f.video.empty()) {
+    vid = std::make_unique<render::VideoPipe>(ffmpeg, f.video, f.opt.width, f.opt.height, f.fps, f.out + "/ffmpeg.log");
   }
-  render::FrameWriter writer(no_png ? "" : out, vid.get(), threads, 2 * threads + 2, png);
+  render::FrameWriter writer(f.no_png ? "" : f.out, vid.get(), f.threads, 2 * f.threads + 2, f.png);
 
-  const double dt = sc.solver.dt;
   Progress progress(n_frames);
   InterruptGuard signals;  // a second Ctrl-C ends the process at once (frames on disk stay valid)
-  double t_sim = 0, t_step = 0, t_draw = 0, t_read = 0, t_wait = 0;
-  long frames = 0;
   const auto wall0 = std::chrono::steady_clock::now();
   const double cpu0 = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID), main0 = cpu_seconds(CLOCK_THREAD_CPUTIME_ID);
-  Snapshot snap, ode_snap;
-  ComparisonStats stats;
-  render::OverlayFrame ov;
-  ov.title = sc.name + "  -  " + sc.mechanism.name;
-  ov.plots = &history;
-  if (ode) ov.ghost = "ODE world (ghost)";
-  try {
-    for (long k = 0; k < n_frames && !g_interrupted; ++k) {
-      // simulate up to the step nearest to t_k = k / fps
-      const long target = frame_step(k, fps, dt);
-      auto t0 = std::chrono::steady_clock::now();
-      // the plots and the comparison's extremes see every step (both worlds
-      // where they meet), not only the frame instants; nothing is observed
-      // between frames when neither asks for it
-      const bool every_step = ode || !rs.plots.empty();
-      while (sim->steps() < target && !g_interrupted) {
-        const auto ts = std::chrono::steady_clock::now();
-        sim->step();
-        t_step += seconds_since(ts);
-        if (ode) ode->follow();
-        if (every_step && sim->steps() < target && (!ode || ode->aligned())) {
-          sim->observe(snap);
-          if (ode) ode->world().observe(ode_snap);
-          stats.record(snap, ode ? &ode_snap : nullptr);
-          history.record(snap, ode ? &ode_snap : nullptr);
-        }
-      }
-      if (g_interrupted) break;
-      sim->observe(snap);
-      if (ode) ode->world().observe(ode_snap);
-      stats.record(snap, ode ? &ode_snap : nullptr);
-      csv.write(snap, ode ? &ode_snap : nullptr);
-      history.record(snap, ode ? &ode_snap : nullptr);
-      t_sim += seconds_since(t0);
-
-      t0 = std::chrono::steady_clock::now();
-      char more[120];
-      int len = std::snprintf(more, sizeof more, "   frame %ld/%ld", k, n_frames - 1);
-      if (ode && len > 0 && len < int(sizeof more))
-        std::snprintf(more + len, sizeof more - len, "   ODE: %.0f ns/step, deviation %.2e m",
-                      1e9 * ode->ode_seconds() / std::max(1L, ode->ode_steps()), stats.last.pos);
-      ov.status = render::status_text(snap.t, sc.solver, sim->steps() > 0 ? 1e9 * t_step / sim->steps() : 0.0) + more;
-      renderer.draw(snap, opt.overlay ? &ov : nullptr, ode ? &ode_snap : nullptr);
-      t_draw += seconds_since(t0);
-
-      if (!no_png || vid) {
-        t0 = std::chrono::steady_clock::now();
-        std::shared_ptr<render::Frame> f = pool.acquire(opt.width, opt.height);
-        f->index = k;
-        f->fxaa = renderer.post_fxaa();
-        f->keep = renderer.overlay_panels();
-        renderer.read_pixels(f->rgba.data());  // straight into the buffer the writers consume
-        t_read += seconds_since(t0);
-        t0 = std::chrono::steady_clock::now();
-        writer.push(std::move(f));
-        t_wait += seconds_since(t0);
-      }
-      ++frames;
-      progress.update(frames);
-    }
-  } catch (const SimulationError&) {
-    progress.clear();
-    csv.flush();
-    print_warnings(*sim);  // the warnings of the steps before the stop
-    try {
-      writer.finish();
-      if (vid) vid->finish();
-    } catch (const std::runtime_error&) {
-    }
-    throw;
-  } catch (const std::runtime_error& e) {  // a frame or a CSV row could not be written (disk full, ffmpeg gone)
-    progress.clear();
-    std::string what = e.what();
-    try {
-      csv.flush();
-    } catch (const WriteError& w) {
-      what += std::string("; ") + w.what();
-    }
-    std::fprintf(stderr, "loopsim: render stopped: %s; the frames before it are complete on disk\n", what.c_str());
-    return 1;
-  }
+  // the plots and the comparison's extremes see every step
+  const bool every_step = ode || !rs.plots.empty();
+  FrameLoop loop(*sim, ode.get(), renderer, history, csv, pool, writer, progress, f.opt, every_step, !f.no_png,
+                 vid.get());
+  loop.ov.title = sc.name + "  -  " + sc.mechanism.name;
+  loop.ov.plots = &history;
+  if (ode) loop.ov.ghost = "ODE world (ghost)";
+  if (!loop.run(n_frames, f.fps, sc.solver.dt)) return 1;
   const auto t_fin = std::chrono::steady_clock::now();
-  try {
-    csv.close();
-    writer.finish();
-    if (vid) vid->finish();
-  } catch (const std::runtime_error& e) {
-    progress.clear();
-    std::fprintf(stderr, "loopsim: render stopped: %s; the frames before it are complete on disk\n", e.what());
-    return 1;
-  }
+  if (!loop.finish()) return 1;
   const double t_finish = seconds_since(t_fin);
   const double wall = seconds_since(wall0);
   const double cpu_all = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID) - cpu0, cpu_main = cpu_seconds(CLOCK_THREAD_CPUTIME_ID) - main0;
   progress.clear();
-
-  const double per = 1e3 / std::max(1L, frames);
-  const render::FrameWriter::Times wt = writer.times();
-  std::string where = out + "/trajectory.csv";
-  if (!no_png && frames > 0)
-    where = out + "/frame_00000.png .. " + render::FrameWriter::file_name(frames - 1) + ", " + where;
-  if (vid) where += ", " + video;
-  std::string prepass;  // before the frames, not in their time
-  if (t_prepass > 0) {
-    char buf[80];
-    std::snprintf(buf, sizeof buf, "; camera framed by a %.2f s pre-pass", t_prepass);
-    prepass = buf;
-  }
-  std::string compare;
-  if (ode) {
-    char buf[320];
-    std::snprintf(buf, sizeof buf,
-                  "; ODE world: %.0f ns/step (minimal %.0f ns/step), deviation final %.2e m %.2e rad, largest %.2e m "
-                  "%.2e rad, largest closure minimal %.2e m ode %.2e m",
-                  1e9 * ode->ode_seconds() / std::max(1L, ode->ode_steps()), 1e9 * t_step / std::max(1L, sim->steps()),
-                  stats.last.pos, stats.last.rot, stats.largest.pos, stats.largest.rot, stats.closure_max,
-                  stats.ode_closure_max);
-    compare = buf;
-  }
-  // main-thread stages are wall time (the critical path); writer stages CPU
-  // time; llvmpipe's rasteriser threads get what the process used besides
-  std::printf(
-      "render %s: %s%ld frames %dx%d (%s%s) in %.2f s = %.1f fps; per frame: main thread sim %.1f ms, draw %.1f ms, "
-      "read-back %.1f ms, writer wait %.1f ms; CPU %.1f ms in all: main %.1f, llvmpipe %.1f, FXAA %.1f, PNG %.1f, "
-      "files %.1f (%d writer threads)%s%s -> %s\n",
-      sc.name.c_str(), g_interrupted ? "interrupted after " : "", frames, opt.width, opt.height,
-      render::antialias_name(opt.antialias), opt.overlay ? ", overlay" : "", wall, frames / std::max(wall, 1e-9),
-      t_sim * per, t_draw * per, t_read * per, (t_wait + t_finish) * per, cpu_all * per, cpu_main * per,
-      (cpu_all - cpu_main - wt.finish - wt.encode - wt.write) * per, wt.finish * per, wt.encode * per, wt.write * per,
-      threads, prepass.c_str(), compare.c_str(), where.c_str());
+  print_summary(sc, f, loop, writer.times(), wall, cpu_all, cpu_main, t_finish, t_prepass, vid != nullptr);
   print_warnings(*sim);
   return g_interrupted ? 130 : 0;
 }

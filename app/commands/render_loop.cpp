@@ -1,0 +1,191 @@
+// The frame loop of `loopsim render` (render_loop.hpp).
+#include "app/commands/render_loop.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "app/commands.hpp"
+#include "app/interrupt.hpp"
+#include "sim/model/error.hpp"
+
+namespace loopsim::render_command {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+long frame_step(long k, double fps, double dt) { return std::lround(static_cast<double>(k) / fps / dt); }
+
+Progress::Progress(long total)
+    : total_(total), on_(::isatty(STDERR_FILENO) == 1), t0_(std::chrono::steady_clock::now()) {}
+
+void Progress::update(long done) {
+  if (!on_) return;
+  const double t = seconds_since(t0_);
+  if (done < total_ && t - last_ < 0.2) return;
+  last_ = t;
+  const int width = 30;
+  const int fill = static_cast<int>(width * done / std::max(1L, total_));
+  const double fps = done / std::max(t, 1e-9);
+  const double eta = fps > 0 ? (total_ - done) / fps : 0.0;
+  std::fprintf(stderr, "\r[%.*s%*s] %ld/%ld frames  %.1f fps  %.0f s left ", fill,
+               "##############################", width - fill, "", done, total_, fps, eta);
+  std::fflush(stderr);
+}
+
+void Progress::clear() {
+  if (on_) std::fprintf(stderr, "\r\033[K");
+}
+
+bool FrameLoop::run(long n_frames, double fps, double dt) {
+  try {
+    draw_frames(n_frames, fps, dt);
+  } catch (const SimulationError&) {
+    progress.clear();
+    csv.flush();
+    print_warnings(sim);  // the warnings of the steps before the stop
+    try {
+      writer.finish();
+      if (video) video->finish();
+    } catch (const std::runtime_error&) {
+    }
+    throw;
+  } catch (const std::runtime_error& e) {  // a frame or a CSV row could not be written (disk full, ffmpeg gone)
+    progress.clear();
+    std::string what = e.what();
+    try {
+      csv.flush();
+    } catch (const WriteError& w) {
+      what += std::string("; ") + w.what();
+    }
+    std::fprintf(stderr, "loopsim: render stopped: %s; the frames before it are complete on disk\n", what.c_str());
+    return false;
+  }
+  return true;
+}
+
+bool FrameLoop::finish() {
+  try {
+    csv.close();
+    writer.finish();
+    if (video) video->finish();
+  } catch (const std::runtime_error& e) {
+    progress.clear();
+    std::fprintf(stderr, "loopsim: render stopped: %s; the frames before it are complete on disk\n", e.what());
+    return false;
+  }
+  return true;
+}
+
+void FrameLoop::draw_frames(long n_frames, double fps, double dt) {
+  for (long k = 0; k < n_frames && !g_interrupted; ++k) {
+    // simulate up to the step nearest to t_k = k / fps
+    if (!simulate_to(frame_step(k, fps, dt))) break;
+    draw(k, n_frames);
+    ++frames;
+    progress.update(frames);
+  }
+}
+
+bool FrameLoop::simulate_to(long target) {
+  const auto t0 = std::chrono::steady_clock::now();
+  // the plots and the comparison's extremes see every step (both worlds
+  // where they meet), not only the frame instants; nothing is observed
+  // between frames when neither asks for it
+  while (sim.steps() < target && !g_interrupted) {
+    const auto ts = std::chrono::steady_clock::now();
+    sim.step();
+    t_step += seconds_since(ts);
+    if (ode) ode->follow();
+    if (every_step && sim.steps() < target && (!ode || ode->aligned())) {
+      sim.observe(snap);
+      if (ode) ode->world().observe(ode_snap);
+      stats.record(snap, ode ? &ode_snap : nullptr);
+      history.record(snap, ode ? &ode_snap : nullptr);
+    }
+  }
+  if (g_interrupted) return false;
+  sim.observe(snap);
+  if (ode) ode->world().observe(ode_snap);
+  stats.record(snap, ode ? &ode_snap : nullptr);
+  csv.write(snap, ode ? &ode_snap : nullptr);
+  history.record(snap, ode ? &ode_snap : nullptr);
+  t_sim += seconds_since(t0);
+  return true;
+}
+
+void FrameLoop::draw(long k, long n_frames) {
+  auto t0 = std::chrono::steady_clock::now();
+  char more[120];
+  int len = std::snprintf(more, sizeof more, "   frame %ld/%ld", k, n_frames - 1);
+  if (ode && len > 0 && len < int(sizeof more))
+    std::snprintf(more + len, sizeof more - len, "   ODE: %.0f ns/step, deviation %.2e m",
+                  1e9 * ode->ode_seconds() / std::max(1L, ode->ode_steps()), stats.last.pos);
+  ov.status =
+      render::status_text(snap.t, sim.scene().solver, sim.steps() > 0 ? 1e9 * t_step / sim.steps() : 0.0) + more;
+  renderer.draw(snap, opt.overlay ? &ov : nullptr, ode ? &ode_snap : nullptr);
+  t_draw += seconds_since(t0);
+
+  if (read_back) {
+    t0 = std::chrono::steady_clock::now();
+    std::shared_ptr<render::Frame> f = pool.acquire(opt.width, opt.height);
+    f->index = k;
+    f->fxaa = renderer.post_fxaa();
+    f->keep = renderer.overlay_panels();
+    renderer.read_pixels(f->rgba.data());  // straight into the buffer the writers consume
+    t_read += seconds_since(t0);
+    t0 = std::chrono::steady_clock::now();
+    writer.push(std::move(f));
+    t_wait += seconds_since(t0);
+  }
+}
+
+void print_summary(const Scene& sc, const RenderFlags& f, const FrameLoop& loop, const render::FrameWriter::Times& wt,
+                   double wall, double cpu_all, double cpu_main, double t_finish, double t_prepass, bool video) {
+  const long frames = loop.frames;
+  const OdeComparison* ode = loop.ode;
+  const ComparisonStats& stats = loop.stats;
+  const std::string& out = f.out;
+  const render::FrameOptions& opt = f.opt;
+  const double per = 1e3 / std::max(1L, frames);
+  std::string where = out + "/trajectory.csv";
+  if (!f.no_png && frames > 0)
+    where = out + "/frame_00000.png .. " + render::FrameWriter::file_name(frames - 1) + ", " + where;
+  if (video) where += ", " + f.video;
+  std::string prepass;  // before the frames, not in their time
+  if (t_prepass > 0) {
+    char buf[80];
+    std::snprintf(buf, sizeof buf, "; camera framed by a %.2f s pre-pass", t_prepass);
+    prepass = buf;
+  }
+  std::string compare;
+  if (ode) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "; ODE world: %.0f ns/step (minimal %.0f ns/step), deviation final %.2e m %.2e rad, largest %.2e m "
+                  "%.2e rad, largest closure minimal %.2e m ode %.2e m",
+                  1e9 * ode->ode_seconds() / std::max(1L, ode->ode_steps()),
+                  1e9 * loop.t_step / std::max(1L, loop.sim.steps()),
+                  stats.last.pos, stats.last.rot, stats.largest.pos, stats.largest.rot, stats.closure_max,
+                  stats.ode_closure_max);
+    compare = buf;
+  }
+  // main-thread stages are wall time (the critical path); writer stages CPU
+  // time; llvmpipe's rasteriser threads get what the process used besides
+  std::printf(
+      "render %s: %s%ld frames %dx%d (%s%s) in %.2f s = %.1f fps; per frame: main thread sim %.1f ms, draw %.1f ms, "
+      "read-back %.1f ms, writer wait %.1f ms; CPU %.1f ms in all: main %.1f, llvmpipe %.1f, FXAA %.1f, PNG %.1f, "
+      "files %.1f (%d writer threads)%s%s -> %s\n",
+      sc.name.c_str(), g_interrupted ? "interrupted after " : "", frames, opt.width, opt.height,
+      render::antialias_name(opt.antialias), opt.overlay ? ", overlay" : "", wall, frames / std::max(wall, 1e-9),
+      loop.t_sim * per, loop.t_draw * per, loop.t_read * per, (loop.t_wait + t_finish) * per, cpu_all * per,
+      cpu_main * per,
+      (cpu_all - cpu_main - wt.finish - wt.encode - wt.write) * per, wt.finish * per, wt.encode * per, wt.write * per,
+      f.threads, prepass.c_str(), compare.c_str(), where.c_str());
+}
+
+}  // namespace loopsim::render_command

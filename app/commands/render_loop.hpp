@@ -1,0 +1,101 @@
+// `loopsim render`'s frame loop (cmd_render.cpp reads the command line and
+// sets the loop up): per frame instant the steps up to it, its CSV row and
+// plot samples, the frame drawn and handed to the writers; the progress bar;
+// and the summary line with the time per frame of each stage.
+#pragma once
+
+#include <chrono>
+#include <string>
+
+#include "app/cli.hpp"
+#include "app/trajectory_csv.hpp"
+#include "render/backends/frame_renderer.hpp"
+#include "render/gl/plot_history.hpp"
+#include "render/output/frame_writer.hpp"
+#include "render/output/video.hpp"
+#include "sim/ode/ode_compare.hpp"
+#include "sim/step/simulation.hpp"
+
+namespace loopsim::render_command {
+
+double seconds_since(std::chrono::steady_clock::time_point t0);
+
+// Frame k shows the minimal model's step nearest to k / fps.
+long frame_step(long k, double fps, double dt);
+
+// The command line of `loopsim render`.
+struct RenderFlags {
+  std::string scene, out, video;
+  render::FrameOptions opt;
+  double fps = 60.0;
+  int threads = 1;
+  CameraSettings camera;
+  bool camera_given = false, no_png = false;
+  render::PngCompression png = render::PngCompression::Fast;
+  cli::SolverFlags solver;
+  cli::OdeCliFlags ode;
+};
+
+// The progress bar on stderr when it is a terminal.
+class Progress {
+ public:
+  explicit Progress(long total);
+  void update(long done);
+  void clear();
+
+ private:
+  long total_;
+  bool on_;
+  std::chrono::steady_clock::time_point t0_;
+  double last_ = -1.0;
+};
+
+// The frame loop: what it works with, and what it measured.
+class FrameLoop {
+ public:
+  Simulation& sim;
+  OdeComparison* ode;  // null without --compare-ode
+  render::FrameRenderer& renderer;
+  render::PlotHistory& history;
+  TrajectoryCsv& csv;
+  render::FramePool& pool;
+  render::FrameWriter& writer;
+  Progress& progress;
+  const render::FrameOptions& opt;
+  bool every_step;             // observe every step, not only the frame instants
+  render::VideoPipe* video;    // null: none
+  bool read_back;              // the frames go to PNG files or a video
+  Snapshot snap, ode_snap;
+  ComparisonStats stats;
+  render::OverlayFrame ov;
+  double t_sim = 0, t_step = 0, t_draw = 0, t_read = 0, t_wait = 0;
+  long frames = 0;
+
+  FrameLoop(Simulation& sim, OdeComparison* ode, render::FrameRenderer& renderer, render::PlotHistory& history,
+            TrajectoryCsv& csv, render::FramePool& pool, render::FrameWriter& writer, Progress& progress,
+            const render::FrameOptions& opt, bool every_step, bool pngs, render::VideoPipe* video)
+      : sim(sim), ode(ode), renderer(renderer), history(history), csv(csv), pool(pool), writer(writer),
+        progress(progress), opt(opt), every_step(every_step), video(video), read_back(pngs || video) {}
+
+  // Frames 0 .. n_frames - 1 at `fps` of simulated time (steps of dt), until
+  // an interrupt. False when a frame or a CSV row could not be written (disk
+  // full, ffmpeg gone: said on stderr); a SimulationError is thrown on once
+  // the frames before it are complete on disk.
+  bool run(long n_frames, double fps, double dt);
+  // Closes the CSV, the PNG writers and the video; false when that failed (said on stderr).
+  bool finish();
+
+ private:
+  void draw_frames(long n_frames, double fps, double dt);
+  // Steps up to `target` and records the snapshot there (the CSV row, the
+  // plots, the comparison); false when interrupted first.
+  bool simulate_to(long target);
+  // Draws frame k and hands it to the writers.
+  void draw(long k, long n_frames);
+};
+
+// The summary line: frames, rate, the time per frame of each stage, the outputs.
+void print_summary(const Scene& sc, const RenderFlags& f, const FrameLoop& loop, const render::FrameWriter::Times& wt,
+                   double wall, double cpu_all, double cpu_main, double t_finish, double t_prepass, bool video);
+
+}  // namespace loopsim::render_command
