@@ -132,6 +132,7 @@ set_source_files_properties(${IMGUI_OPENGL3_BACKEND} PROPERTIES
   COMPILE_OPTIONS "-include;${CMAKE_CURRENT_SOURCE_DIR}/render/gl/gl.hpp;-w")
 add_library(loopsim_draw STATIC
   render/gl/camera.cpp
+  render/output/fast_deflate.cpp
   render/gl/frame_draw.cpp
   render/output/frame_writer.cpp
   render/gl/gl_objects.cpp

@@ -16,8 +16,8 @@ struct Image {
 // How PNGs are compressed (render/output/image.cpp), both without a row filter:
 // - Small: libdeflate level 2, about 7 ms of one core for a 1280x720 frame
 //   here (zlib level 1 with the "sub" filter: 13-14 ms);
-// - Fast: an encoder for rendered frames (matches at one pixel and one row
-//   back only), about 3 ms, files ~1.5x as large.
+// - Fast: an encoder for rendered frames (fast_deflate.hpp: matches at one
+//   pixel and one row back only), about 3 ms, files ~1.5x as large.
 enum class PngCompression { Fast, Small };
 // PNG, 8-bit RGB, Small (the goldens, screenshots).
 std::vector<std::uint8_t> encode_png(const std::uint8_t* rgb_top_down, int width, int height);
