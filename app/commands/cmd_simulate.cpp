@@ -63,6 +63,40 @@ void print_warnings(const Simulation& sim) {
                  w.first_limit.c_str());
 }
 
+namespace {
+
+// The summary line: the run, its speed, closure and energy balance; the ODE
+// world's beside it (ode: null without --compare-ode).
+void print_summary(const Scene& scene, const Simulation& sim, OdeComparison* ode, const ComparisonStats& stats,
+                   const Snapshot& snap, const Snapshot& ode_snap, double e0, double ode_e0, long n_steps, double wall,
+                   double step_seconds, const std::string& out) {
+  std::printf(
+      "simulate %s: %s %s dt=%g projection=%s simd=%s: %ld steps, wall %.3f s, %.0f ns/step, final closure %.2e m, "
+      "energy change %.6g J (actuator work %.6g J, balance error %.2e J, largest %.2e of the motion's energy), "
+      "largest step energy defect %.2e, "
+      "ictm fallbacks %ld, partition switches %ld",
+      scene.name.c_str(), method_name(scene.solver.method), integrator_name(scene.solver.integrator), scene.solver.dt,
+      scene.solver.projection ? "on" : "off", sim.chain_pack(), n_steps, wall, 1e9 * step_seconds / std::max(1L, n_steps),
+      snap.closure_pos, snap.energy - e0, snap.work, snap.energy - e0 - snap.work, sim.balance_worst(), sim.defect_worst(),
+      sim.fallbacks(), sim.partition_switches());
+  if (scene.solver.integrator == Integrator::Rk45)
+    std::printf(", rk45 tol=%g: %ld steps, %ld rejected", scene.solver.tol, sim.rk45_steps(), sim.rk45_rejected());
+  if (ode) {
+    const OdeSettings& o = scene.ode;
+    const std::string stepper = o.stepper == OdeStepper::World ? "world" : "quick:" + std::to_string(o.iterations);
+    std::printf(
+        "; ode %s dt=%g erp=%g cfm=%g drive=%s: %.0f ns/step (minimal %.0f ns/step), deviation final %.2e m %.2e rad, "
+        "largest %.2e m %.2e rad, largest closure minimal %.2e m ode %.2e m, ode balance error %.2e J",
+        stepper.c_str(), ode->world().dt(),
+        o.erp, o.cfm, ode_drive_name(o.drive), 1e9 * ode->ode_seconds() / std::max(1L, ode->ode_steps()),
+        1e9 * step_seconds / std::max(1L, n_steps), stats.last.pos, stats.last.rot, stats.largest.pos,
+        stats.largest.rot, stats.closure_max, stats.ode_closure_max, ode_snap.energy - ode_e0 - ode_snap.work);
+  }
+  std::printf(" -> %s\n", out.c_str());
+}
+
+}  // namespace
+
 int cmd_simulate(int argc, char** argv) {
   cli::Args args(argc, argv, 2);
   if (args.help()) {
@@ -137,29 +171,7 @@ int cmd_simulate(int argc, char** argv) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   csv.close();  // a write failure (disk full) is WriteError, exit 1, before any success line
   sim->observe(snap);
-  std::printf(
-      "simulate %s: %s %s dt=%g projection=%s simd=%s: %ld steps, wall %.3f s, %.0f ns/step, final closure %.2e m, "
-      "energy change %.6g J (actuator work %.6g J, balance error %.2e J, largest %.2e of the motion's energy), "
-      "largest step energy defect %.2e, "
-      "ictm fallbacks %ld, partition switches %ld",
-      scene.name.c_str(), method_name(scene.solver.method), integrator_name(scene.solver.integrator), scene.solver.dt,
-      scene.solver.projection ? "on" : "off", sim->chain_pack(), n_steps, wall, 1e9 * step_seconds / std::max(1L, n_steps),
-      snap.closure_pos, snap.energy - e0, snap.work, snap.energy - e0 - snap.work, sim->balance_worst(), sim->defect_worst(),
-      sim->fallbacks(), sim->partition_switches());
-  if (scene.solver.integrator == Integrator::Rk45)
-    std::printf(", rk45 tol=%g: %ld steps, %ld rejected", scene.solver.tol, sim->rk45_steps(), sim->rk45_rejected());
-  if (ode) {
-    const OdeSettings& o = scene.ode;
-    const std::string stepper = o.stepper == OdeStepper::World ? "world" : "quick:" + std::to_string(o.iterations);
-    std::printf(
-        "; ode %s dt=%g erp=%g cfm=%g drive=%s: %.0f ns/step (minimal %.0f ns/step), deviation final %.2e m %.2e rad, "
-        "largest %.2e m %.2e rad, largest closure minimal %.2e m ode %.2e m, ode balance error %.2e J",
-        stepper.c_str(), ode->world().dt(),
-        o.erp, o.cfm, ode_drive_name(o.drive), 1e9 * ode->ode_seconds() / std::max(1L, ode->ode_steps()),
-        1e9 * step_seconds / std::max(1L, n_steps), stats.last.pos, stats.last.rot, stats.largest.pos,
-        stats.largest.rot, stats.closure_max, stats.ode_closure_max, ode_snap.energy - ode_e0 - ode_snap.work);
-  }
-  std::printf(" -> %s\n", out.c_str());
+  print_summary(scene, *sim, ode.get(), stats, snap, ode_snap, e0, ode_e0, n_steps, wall, step_seconds, out);
   print_warnings(*sim);
   return 0;
 }
