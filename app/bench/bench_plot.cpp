@@ -48,27 +48,17 @@ std::string decade_label(int e) {
   return b;
 }
 
-}  // namespace
+// The plot's frame in pixels (left, top, right, bottom) and its axes' whole
+// decades.
+struct LogAxes {
+  int ex0, ex1, ey0, ey1;
+  float L, T, R, B;
+  float X(double x) const { return L + float((std::log10(x) - ex0) / (ex1 - ex0)) * (R - L); }
+  float Y(double y) const { return B - float((std::log10(y) - ey0) / (ey1 - ey0)) * (B - T); }
+};
 
-void write_loglog_png(const LogLogPlot& plot, const std::string& path) {
-  const int W = plot.width, H = plot.height;
-  render::OsmesaContext gl(W, H);
-  gl.make_current();
-  ImGuiContext* ctx = ImGui::CreateContext();
-  ImGui::SetCurrentContext(ctx);
-  ImGuiIO& io = ImGui::GetIO();
-  io.IniFilename = nullptr;
-  io.LogFilename = nullptr;
-  io.DisplaySize = ImVec2(float(W), float(H));
-  io.DeltaTime = 1.0f / 60.0f;
-  ImFontConfig cfg;
-  cfg.SizePixels = 13.0f;
-  io.Fonts->AddFontDefault(&cfg);
-  if (!ImGui_ImplOpenGL3_Init("#version 330 core")) {
-    ImGui::DestroyContext(ctx);
-    throw std::runtime_error("ImGui OpenGL3 backend: init failed");
-  }
-  // data range, whole decades
+// The data range (and the targets) out to whole decades, in a W x H image.
+LogAxes log_axes(const LogLogPlot& plot, int W, int H) {
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
   for (const PlotSeries& s : plot.series)
     for (auto [x, y] : s.points)
@@ -81,12 +71,16 @@ void write_loglog_png(const LogLogPlot& plot, const std::string& path) {
   const int ex0 = int(std::floor(std::log10(x0))), ex1 = std::max(ex0 + 1, int(std::ceil(std::log10(x1))));
   const int ey0 = int(std::floor(std::log10(y0))), ey1 = std::max(ey0 + 1, int(std::ceil(std::log10(y1))));
   const float L = 90, T = 44, R = float(W) - 330, B = float(H) - 60;
-  auto X = [&](double x) { return L + float((std::log10(x) - ex0) / (ex1 - ex0)) * (R - L); };
-  auto Y = [&](double y) { return B - float((std::log10(y) - ey0) / (ey1 - ey0)) * (B - T); };
+  return {ex0, ex1, ey0, ey1, L, T, R, B};
+}
 
-  ImGui_ImplOpenGL3_NewFrame();
-  ImGui::NewFrame();
-  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+// The white background, the decade grid with its labels, the error targets
+// and the frame.
+void draw_axes(ImDrawList* dl, const LogLogPlot& plot, const LogAxes& a, int W, int H) {
+  const int ex0 = a.ex0, ex1 = a.ex1, ey0 = a.ey0, ey1 = a.ey1;
+  const float L = a.L, T = a.T, R = a.R, B = a.B;
+  auto X = [&a](double x) { return a.X(x); };
+  auto Y = [&a](double y) { return a.Y(y); };
   const unsigned black = IM_COL32(0, 0, 0, 255), grid = IM_COL32(220, 220, 220, 255), minor = IM_COL32(240, 240, 240, 255);
   dl->AddRectFilled(ImVec2(0, 0), ImVec2(float(W), float(H)), IM_COL32(255, 255, 255, 255));
   for (int e = ex0; e <= ex1; ++e) {
@@ -108,6 +102,14 @@ void write_loglog_png(const LogLogPlot& plot, const std::string& path) {
     dl->AddText(ImVec2(L + 4, Y(y) - 15), IM_COL32(90, 90, 90, 255), b);
   }
   dl->AddRect(ImVec2(L, T), ImVec2(R, B), black);
+}
+
+// The series with their markers, the title, the axis labels and the legend.
+void draw_series(ImDrawList* dl, const LogLogPlot& plot, const LogAxes& a) {
+  const float L = a.L, T = a.T, R = a.R, B = a.B;
+  auto X = [&a](double x) { return a.X(x); };
+  auto Y = [&a](double y) { return a.Y(y); };
+  const unsigned black = IM_COL32(0, 0, 0, 255);
   dl->PushClipRect(ImVec2(L, T), ImVec2(R, B), true);
   for (const PlotSeries& s : plot.series) {
     std::vector<ImVec2> pts;
@@ -131,6 +133,35 @@ void write_loglog_png(const LogLogPlot& plot, const std::string& path) {
     dl->AddText(ImVec2(lx + 38, ly), black, s.label.c_str());
     ly += 16;
   }
+}
+
+}  // namespace
+
+void write_loglog_png(const LogLogPlot& plot, const std::string& path) {
+  const int W = plot.width, H = plot.height;
+  render::OsmesaContext gl(W, H);
+  gl.make_current();
+  ImGuiContext* ctx = ImGui::CreateContext();
+  ImGui::SetCurrentContext(ctx);
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;
+  io.LogFilename = nullptr;
+  io.DisplaySize = ImVec2(float(W), float(H));
+  io.DeltaTime = 1.0f / 60.0f;
+  ImFontConfig cfg;
+  cfg.SizePixels = 13.0f;
+  io.Fonts->AddFontDefault(&cfg);
+  if (!ImGui_ImplOpenGL3_Init("#version 330 core")) {
+    ImGui::DestroyContext(ctx);
+    throw std::runtime_error("ImGui OpenGL3 backend: init failed");
+  }
+  const LogAxes a = log_axes(plot, W, H);
+
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui::NewFrame();
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  draw_axes(dl, plot, a, W, H);
+  draw_series(dl, plot, a);
   ImGui::Render();
   glViewport(0, 0, W, H);
   glClearColor(1, 1, 1, 1);
