@@ -143,28 +143,10 @@ void pcdm_steps2(Counter<N>& c, const PhiVector<N>& phi) {
   c.mark("H_a (eq 55)", false);
 }
 
+// The totals of o's steps: everything, the loop-constraint method alone, the
+// paper's steps, and those with the per-chain steps counted once.
 template <int N>
-MethodOps count_one(const Model<N>& model, const PhiVector<N>& phi, const JointVector<N>& qd_a, Method m,
-                    const std::string& mech) {
-  constexpr int n = N, np = Dims<N>::NP;
-  Counter<N> c(model);
-  c.out.mechanism = mech;
-  c.out.n = N;
-  c.out.method = method_name(m);
-  c.scope.reset();
-  positions(c, phi);
-  switch (m) {
-    case Method::Hocm: hocm_steps(c); break;
-    case Method::Ictm: ictm_steps(c); break;
-    case Method::Pcdm: pcdm_steps(c, phi); break;
-  }
-  velocities(c, qd_a);
-  switch (m) {
-    case Method::Hocm: hocm_steps2(c); break;
-    case Method::Ictm: ictm_steps2(c); break;
-    case Method::Pcdm: pcdm_steps2(c, phi); break;
-  }
-  MethodOps& o = c.out;
+void sum_steps(MethodOps& o) {
   for (const OpStep& s : o.steps) {
     o.everything += s.ops;
     const bool kin = s.name.rfind("forward kinematics", 0) == 0 || s.name.rfind("chain Jacobians", 0) == 0 ||
@@ -177,24 +159,33 @@ MethodOps count_one(const Model<N>& model, const PhiVector<N>& phi, const JointV
       o.paper_parallel += one;
     }
   }
-  // The production functions themselves, on a fresh workspace.
-  {
-    Counter<N> p(model);
-    positions(p, phi);
-    OpScope s;
-    if (m == Method::Hocm) hocm_first_order(model, p.d);
-    else if (m == Method::Ictm) ictm_first_order(model, p.d, 1e-6);
-    else pcdm_first_order(model, p.d, phi);
-    p.scope.reset();
-    velocities(p, qd_a);
-    const OpCounts kin = p.out.steps.back().ops + p.out.steps[p.out.steps.size() - 2].ops;
-    OpScope s2;
-    if (m == Method::Hocm) hocm_second_order(model, p.d);
-    else if (m == Method::Ictm) ictm_second_order(model, p.d);
-    else pcdm_second_order(model, p.d, phi);
-    o.checked_total = s.counts() - kin;
-    (void)s2;
-  }
+}
+
+// The production functions themselves, on a fresh workspace: their count
+// without the kinematics.
+template <int N>
+OpCounts production_count(const Model<N>& model, const PhiVector<N>& phi, const JointVector<N>& qd_a, Method m) {
+  Counter<N> p(model);
+  positions(p, phi);
+  OpScope s;
+  if (m == Method::Hocm) hocm_first_order(model, p.d);
+  else if (m == Method::Ictm) ictm_first_order(model, p.d, 1e-6);
+  else pcdm_first_order(model, p.d, phi);
+  p.scope.reset();
+  velocities(p, qd_a);
+  const OpCounts kin = p.out.steps.back().ops + p.out.steps[p.out.steps.size() - 2].ops;
+  OpScope s2;
+  if (m == Method::Hocm) hocm_second_order(model, p.d);
+  else if (m == Method::Ictm) ictm_second_order(model, p.d);
+  else pcdm_second_order(model, p.d, phi);
+  (void)s2;
+  return s.counts() - kin;
+}
+
+// The paper's figures (Tables 1 and 2) for method m, and the factorizations we do.
+template <int N>
+void paper_figures(const Model<N>& model, Method m, MethodOps& o) {
+  constexpr int n = N, np = Dims<N>::NP;
   char buf[160];
   const double n3 = double(n) * n * n, np3 = double(np) * np * np;
   if (m == Method::Hocm) {
@@ -228,6 +219,32 @@ MethodOps count_one(const Model<N>& model, const PhiVector<N>& phi, const JointV
     o.factorizations = buf;
     o.paper_factorizations = "(not in Table 1)";
   }
+}
+
+template <int N>
+MethodOps count_one(const Model<N>& model, const PhiVector<N>& phi, const JointVector<N>& qd_a, Method m,
+                    const std::string& mech) {
+  Counter<N> c(model);
+  c.out.mechanism = mech;
+  c.out.n = N;
+  c.out.method = method_name(m);
+  c.scope.reset();
+  positions(c, phi);
+  switch (m) {
+    case Method::Hocm: hocm_steps(c); break;
+    case Method::Ictm: ictm_steps(c); break;
+    case Method::Pcdm: pcdm_steps(c, phi); break;
+  }
+  velocities(c, qd_a);
+  switch (m) {
+    case Method::Hocm: hocm_steps2(c); break;
+    case Method::Ictm: ictm_steps2(c); break;
+    case Method::Pcdm: pcdm_steps2(c, phi); break;
+  }
+  MethodOps& o = c.out;
+  sum_steps<N>(o);
+  o.checked_total = production_count(model, phi, qd_a, m);
+  paper_figures(model, m, o);
   return o;
 }
 
@@ -241,61 +258,8 @@ void count_scene(const std::string& path, const std::string& mech, std::vector<M
     out.push_back(count_one<N>(sim.model(), sim.phi(), sim.qd_a(), m, mech));
 }
 
-std::string fmt_ops(const OpCounts& c) {
-  char b[96];
-  std::snprintf(b, sizeof b, "%ld / %ld", c.mul, c.add);
-  return b;
-}
-std::string fmt_extra(const OpCounts& c) {
-  char b[96];
-  std::snprintf(b, sizeof b, "%ld / %ld / %ld", c.div, c.sqrt, c.trig);
-  return b;
-}
-
-}  // namespace
-
-std::vector<MethodOps> count_operations(const std::string& assets_dir) {
-  std::vector<MethodOps> out;
-  count_scene<3>(assets_dir + "/scenes/shoulder-track.json", "shoulder", out);
-  count_scene<6>(assets_dir + "/scenes/stewart-track.json", "stewart", out);
-  return out;
-}
-
-std::string op_count_report(const std::vector<MethodOps>& ops) {
-  std::ostringstream os;
-  os << "Multiplications / additions (subtractions included) to produce G_a^phi and (Gdot_a^phi qdot_a), "
-        "counted by running the simulation's templated code with a counting scalar.\n\n";
-  os << "| mechanism | method | paper: Table 1 | ours, paper's steps | paper, parallel | ours, parallel "
-        "| ours, loop-constraint method | ours, everything (incl. FK, Jacobians, H) | div / sqrt / trig (everything) "
-        "| inversions: paper (Table 2) | ours |\n";
-  os << "|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const MethodOps& m : ops) {
-    char paper[64], par[64];
-    if (m.method == "pcdm") {
-      std::snprintf(paper, sizeof paper, "-");
-      std::snprintf(par, sizeof par, "-");
-    } else {
-      std::snprintf(paper, sizeof paper, "%g / %g", m.paper_mul, m.paper_add);
-      std::snprintf(par, sizeof par, "%g / %g", m.paper_mul_par, m.paper_add_par);
-    }
-    os << "| " << m.mechanism << " | " << m.method << " | " << paper << " | " << fmt_ops(m.paper_steps) << " | " << par
-       << " | " << fmt_ops(m.paper_parallel) << " | " << fmt_ops(m.loop_only) << " | " << fmt_ops(m.everything) << " | "
-       << fmt_extra(m.everything) << " | " << m.paper_factorizations << " | " << m.factorizations << " |\n";
-  }
-  os << "\nStep by step (mults / adds / divs; * = a step the paper counts):\n\n";
-  os << "| mechanism | method | step | mults | adds | divs |\n|---|---|---|---|---|---|\n";
-  for (const MethodOps& m : ops)
-    for (const OpStep& s : m.steps)
-      os << "| " << m.mechanism << " | " << m.method << " | " << (s.paper ? "* " : "") << s.name << " | " << s.ops.mul
-         << " | " << s.ops.add << " | " << s.ops.div << " |\n";
-  os << "\nCheck: the production functions (hocm_/ictm_first_order + second_order) run as a whole count\n\n";
-  for (const MethodOps& m : ops)
-    if (m.method != "pcdm") {
-      const OpCounts mine = m.loop_only;
-      os << "- " << m.mechanism << " " << m.method << ": " << fmt_ops(m.checked_total) << " (divs " << m.checked_total.div
-         << "), step sum " << fmt_ops(mine) << (mine == m.checked_total ? " (equal)" : " (DIFFERENT)") << "\n";
-    }
-  os << R"(
+// Why the figures differ from the paper's (the end of the report).
+const char* const kWhyDifferent = R"(
 Why the figures differ from the paper's:
 - Inversions. The paper costs an n x n inversion as n^3 mults and n^3/2 adds.
   HOCM never forms [A]^-1: it LU-factorizes [A] once (about n^3/3 mults and
@@ -358,6 +322,62 @@ Why the figures differ from the paper's:
   chains run in parallel; 'ours, parallel' does the same (the per-chain step
   divided by N_L). HOCM has no per-chain parallel step.
 )";
+
+std::string fmt_ops(const OpCounts& c) {
+  char b[96];
+  std::snprintf(b, sizeof b, "%ld / %ld", c.mul, c.add);
+  return b;
+}
+std::string fmt_extra(const OpCounts& c) {
+  char b[96];
+  std::snprintf(b, sizeof b, "%ld / %ld / %ld", c.div, c.sqrt, c.trig);
+  return b;
+}
+
+}  // namespace
+
+std::vector<MethodOps> count_operations(const std::string& assets_dir) {
+  std::vector<MethodOps> out;
+  count_scene<3>(assets_dir + "/scenes/shoulder-track.json", "shoulder", out);
+  count_scene<6>(assets_dir + "/scenes/stewart-track.json", "stewart", out);
+  return out;
+}
+
+std::string op_count_report(const std::vector<MethodOps>& ops) {
+  std::ostringstream os;
+  os << "Multiplications / additions (subtractions included) to produce G_a^phi and (Gdot_a^phi qdot_a), "
+        "counted by running the simulation's templated code with a counting scalar.\n\n";
+  os << "| mechanism | method | paper: Table 1 | ours, paper's steps | paper, parallel | ours, parallel "
+        "| ours, loop-constraint method | ours, everything (incl. FK, Jacobians, H) | div / sqrt / trig (everything) "
+        "| inversions: paper (Table 2) | ours |\n";
+  os << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const MethodOps& m : ops) {
+    char paper[64], par[64];
+    if (m.method == "pcdm") {
+      std::snprintf(paper, sizeof paper, "-");
+      std::snprintf(par, sizeof par, "-");
+    } else {
+      std::snprintf(paper, sizeof paper, "%g / %g", m.paper_mul, m.paper_add);
+      std::snprintf(par, sizeof par, "%g / %g", m.paper_mul_par, m.paper_add_par);
+    }
+    os << "| " << m.mechanism << " | " << m.method << " | " << paper << " | " << fmt_ops(m.paper_steps) << " | " << par
+       << " | " << fmt_ops(m.paper_parallel) << " | " << fmt_ops(m.loop_only) << " | " << fmt_ops(m.everything) << " | "
+       << fmt_extra(m.everything) << " | " << m.paper_factorizations << " | " << m.factorizations << " |\n";
+  }
+  os << "\nStep by step (mults / adds / divs; * = a step the paper counts):\n\n";
+  os << "| mechanism | method | step | mults | adds | divs |\n|---|---|---|---|---|---|\n";
+  for (const MethodOps& m : ops)
+    for (const OpStep& s : m.steps)
+      os << "| " << m.mechanism << " | " << m.method << " | " << (s.paper ? "* " : "") << s.name << " | " << s.ops.mul
+         << " | " << s.ops.add << " | " << s.ops.div << " |\n";
+  os << "\nCheck: the production functions (hocm_/ictm_first_order + second_order) run as a whole count\n\n";
+  for (const MethodOps& m : ops)
+    if (m.method != "pcdm") {
+      const OpCounts mine = m.loop_only;
+      os << "- " << m.mechanism << " " << m.method << ": " << fmt_ops(m.checked_total) << " (divs " << m.checked_total.div
+         << "), step sum " << fmt_ops(mine) << (mine == m.checked_total ? " (equal)" : " (DIFFERENT)") << "\n";
+    }
+  os << kWhyDifferent;
   return os.str();
 }
 
