@@ -46,6 +46,58 @@ inline void rgba_to_rgb(const std::uint8_t* __restrict s, std::uint8_t* __restri
 
 inline float luma_of(const float c[3]) { return 0.299f * c[0] + 0.587f * c[1] + 0.114f * c[2]; }  // 0-255
 
+// Inlined into each build of finish_frame (its loops are vectorised there).
+#if defined(__GNUC__)
+#define LOOPSIM_PASS_INLINE inline __attribute__((always_inline))
+#else
+#define LOOPSIM_PASS_INLINE inline
+#endif
+
+// The edge test of a row, branch-free on bytes (the compiler vectorises it):
+// e[x] = 1 where the luma contrast around x (rows up, mid, down) is an edge
+// next to a flagged pixel (cl: the flags of 3 rows, ORed per column).
+LOOPSIM_PASS_INLINE void edge_row(const std::uint8_t* up, const std::uint8_t* mid, const std::uint8_t* down,
+                                  const std::uint8_t* __restrict cl, std::uint8_t* __restrict e, int w) {
+  for (int x = 0; x < w; ++x) {
+    const std::uint8_t a = up[x - 1], b = up[x + 1], c = down[x - 1], d = down[x + 1], m = mid[x];
+    const std::uint8_t lo = std::min(std::min(std::min(a, b), std::min(c, d)), m);
+    const std::uint8_t hi = std::max(std::max(std::max(a, b), std::max(c, d)), m);
+    const std::uint8_t threshold = std::max(static_cast<std::uint8_t>(kEdgeMin), static_cast<std::uint8_t>(hi >> kEdgeRelShift));
+    const std::uint8_t near = cl[x] | cl[x + 1] | cl[x + 2];
+    e[x] = static_cast<std::uint8_t>((near != 0) & (static_cast<std::uint8_t>(hi - lo) >= threshold));
+  }
+}
+
+// FXAA's blend at pixel (x, y), whose luma rows are up, mid, down, into rgb (rows stride bytes apart).
+LOOPSIM_PASS_INLINE void blend(const Src& src, const std::uint8_t* up, const std::uint8_t* mid,
+                               const std::uint8_t* down, int x, int y, std::uint8_t* rgb, size_t stride) {
+  const int lNW = up[x - 1], lNE = up[x + 1], lSW = down[x - 1], lSE = down[x + 1], lM = mid[x];
+  const int lo = std::min(std::min(std::min(lM, lNW), std::min(lNE, lSW)), lSE);
+  const int hi = std::max(std::max(std::max(lM, lNW), std::max(lNE, lSW)), lSE);
+  const float nw = lNW / 255.0f, ne = lNE / 255.0f, sw = lSW / 255.0f, se = lSE / 255.0f;
+  // along the edge (perpendicular to the luma gradient), y downwards
+  float dx = -((nw + ne) - (sw + se));
+  float dy = -((nw + sw) - (ne + se));
+  const float reduce = std::max((nw + ne + sw + se) * (0.25f * kReduceMul), kReduceMin);
+  const float rcp = 1.0f / (std::min(std::abs(dx), std::abs(dy)) + reduce);
+  dx = std::clamp(dx * rcp, -kSpanMax, kSpanMax);
+  dy = std::clamp(dy * rcp, -kSpanMax, kSpanMax);
+  float a1[3], a2[3], b1[3], b2[3];
+  src.bilinear(x + dx * (1.0f / 3.0f - 0.5f), y + dy * (1.0f / 3.0f - 0.5f), a1);
+  src.bilinear(x + dx * (2.0f / 3.0f - 0.5f), y + dy * (2.0f / 3.0f - 0.5f), a2);
+  src.bilinear(x - dx * 0.5f, y - dy * 0.5f, b1);
+  src.bilinear(x + dx * 0.5f, y + dy * 0.5f, b2);
+  float A[3], B[3];
+  for (int k = 0; k < 3; ++k) {
+    A[k] = 0.5f * (a1[k] + a2[k]);
+    B[k] = 0.5f * A[k] + 0.25f * (b1[k] + b2[k]);
+  }
+  const float lB = luma_of(B);
+  const float* out = (lB < lo || lB > hi) ? A : B;
+  std::uint8_t* d = rgb + static_cast<size_t>(y) * stride + static_cast<size_t>(x) * 3;
+  for (int k = 0; k < 3; ++k) d[k] = static_cast<std::uint8_t>(std::clamp(out[k], 0.0f, 255.0f) + 0.5f);
+}
+
 }  // namespace
 
 void finish_frame(const std::uint8_t* rgba, int w, int h, bool fxaa, const std::vector<PixelRect>& keep,
@@ -118,19 +170,10 @@ void finish_frame(const std::uint8_t* rgba, int w, int h, bool fxaa, const std::
     const std::uint8_t* up = &L[static_cast<size_t>(y) * lw + 1];
     const std::uint8_t* mid = up + lw;
     const std::uint8_t* down = mid + lw;
-    // the edge test for the whole row first, branch-free on bytes (the compiler
-    // vectorises it): most pixels fail it, and the blend below runs only where
-    // it passed (about 4% of a 720p frame)
+    // the edge test for the whole row first: most pixels fail it, and the
+    // blend below runs only where it passed (about 4% of a 720p frame)
     std::uint8_t* __restrict e = edge.data();
-    const std::uint8_t* __restrict cl = col.data();
-    for (int x = 0; x < w; ++x) {
-      const std::uint8_t a = up[x - 1], b = up[x + 1], c = down[x - 1], d = down[x + 1], m = mid[x];
-      const std::uint8_t lo = std::min(std::min(std::min(a, b), std::min(c, d)), m);
-      const std::uint8_t hi = std::max(std::max(std::max(a, b), std::max(c, d)), m);
-      const std::uint8_t threshold = std::max(static_cast<std::uint8_t>(kEdgeMin), static_cast<std::uint8_t>(hi >> kEdgeRelShift));
-      const std::uint8_t near = cl[x] | cl[x + 1] | cl[x + 2];
-      e[x] = static_cast<std::uint8_t>((near != 0) & (static_cast<std::uint8_t>(hi - lo) >= threshold));
-    }
+    edge_row(up, mid, down, col.data(), e, w);
     std::fill_n(e + w, 8, std::uint8_t{0});
     for (int x = 0; x < w; ++x) {
       if (!e[x]) {
@@ -139,31 +182,7 @@ void finish_frame(const std::uint8_t* rgba, int w, int h, bool fxaa, const std::
         if (eight == 0) x += 7;
         continue;
       }
-      const int lNW = up[x - 1], lNE = up[x + 1], lSW = down[x - 1], lSE = down[x + 1], lM = mid[x];
-      const int lo = std::min(std::min(std::min(lM, lNW), std::min(lNE, lSW)), lSE);
-      const int hi = std::max(std::max(std::max(lM, lNW), std::max(lNE, lSW)), lSE);
-      const float nw = lNW / 255.0f, ne = lNE / 255.0f, sw = lSW / 255.0f, se = lSE / 255.0f;
-      // along the edge (perpendicular to the luma gradient), y downwards
-      float dx = -((nw + ne) - (sw + se));
-      float dy = -((nw + sw) - (ne + se));
-      const float reduce = std::max((nw + ne + sw + se) * (0.25f * kReduceMul), kReduceMin);
-      const float rcp = 1.0f / (std::min(std::abs(dx), std::abs(dy)) + reduce);
-      dx = std::clamp(dx * rcp, -kSpanMax, kSpanMax);
-      dy = std::clamp(dy * rcp, -kSpanMax, kSpanMax);
-      float a1[3], a2[3], b1[3], b2[3];
-      src.bilinear(x + dx * (1.0f / 3.0f - 0.5f), y + dy * (1.0f / 3.0f - 0.5f), a1);
-      src.bilinear(x + dx * (2.0f / 3.0f - 0.5f), y + dy * (2.0f / 3.0f - 0.5f), a2);
-      src.bilinear(x - dx * 0.5f, y - dy * 0.5f, b1);
-      src.bilinear(x + dx * 0.5f, y + dy * 0.5f, b2);
-      float A[3], B[3];
-      for (int k = 0; k < 3; ++k) {
-        A[k] = 0.5f * (a1[k] + a2[k]);
-        B[k] = 0.5f * A[k] + 0.25f * (b1[k] + b2[k]);
-      }
-      const float lB = luma_of(B);
-      const float* out = (lB < lo || lB > hi) ? A : B;
-      std::uint8_t* d = rgb + static_cast<size_t>(y) * stride + static_cast<size_t>(x) * 3;
-      for (int k = 0; k < 3; ++k) d[k] = static_cast<std::uint8_t>(std::clamp(out[k], 0.0f, 255.0f) + 0.5f);
+      blend(src, up, mid, down, x, y, rgb, stride);
     }
   }
 }
