@@ -9,7 +9,8 @@
 // effort held from t_k on (zero-order hold), so tau() at t_k is the effort
 // applied from t_k to t_k+1.
 //
-// Checks after every step, each naming the time (SimulationError, exit 3):
+// Checks after every step, each naming the time (SimulationError, exit 3;
+// simulator_checks.hpp):
 //   - divergence: a state, rate or effort that is not finite or beyond
 //     kMaxRate;
 //   - the energy defect: E(t_k+1) - E(t_k) - W_k, the energy change of a step
@@ -249,81 +250,6 @@ void Simulator<N>::fail(const std::string& what) const {
 }
 
 template <int N>
-void Simulator<N>::assemble() {
-  // Home pose: each chain's inverse kinematics from the mechanism file's seed.
-  const MechanismDesc& md = scene_.mechanism;
-  // Every joint within its range ("range" or "branch") at assembly.
-  auto check_ranges = [&](const std::string& what) {
-    for (int r = 0; r < N; ++r)
-      for (int j = 0; j < N; ++j) {
-        const JointDesc& jd = md.chains[r].joints[j];
-        const double q = phi_[Model<N>::phi_index(r, j)];
-        if (q < jd.lower || q > jd.upper)
-          throw InputError(what + ": joint '" + md.chains[r].name + "." + jd.name + "' would be at " +
-                           std::to_string(q) + ", outside its range [" + std::to_string(jd.lower) + ", " +
-                           std::to_string(jd.upper) + "]");
-      }
-  };
-  auto solve_pose = [&](const Pose& X, const std::string& field) {
-    for (int r = 0; r < N; ++r) {
-      JointVector<N> q;
-      for (int j = 0; j < N; ++j) q[j] = md.chains[r].joints[j].seed;
-      const ClosureResult res = solve_chain_ik(model_, r, X, q);
-      if (!res.converged) {
-        char buf[96];
-        std::snprintf(buf, sizeof buf, "(residual %.3g of the mechanism's length %.3g m)", res.residual, model_.length);
-        throw InputError(field + ": unreachable: chain '" + md.chains[r].name + "' cannot reach the platform pose " + buf);
-      }
-      for (int j = 0; j < N; ++j) phi_[Model<N>::phi_index(r, j)] = q[j];
-    }
-    check_ranges(field + ": unreachable");
-  };
-  solve_pose(model_.home, md.file + ": field 'home'");
-  q_home_ = actuated(phi_);
-  if (scene_.offset_is_home && scene_.actuator.kind == ActuatorLaw::Kind::Pd)
-    scene_.actuator.offset.assign(q_home_.data(), q_home_.data() + N);
-  if (!scene_.initial.home) solve_pose(scene_.initial.pose, scene_.file + ": field 'initial.pose'");
-  if (!scene_.initial.actuated_positions.empty()) {
-    // Continuation from the assembled pose keeps the assembly branch.
-    const JointVector<N> q0 = actuated(phi_);
-    const JointVector<N> q1 = Eigen::Map<const JointVector<N>>(scene_.initial.actuated_positions.data());
-    const int n_sub = 50;
-    for (int s = 1; s <= n_sub; ++s) {
-      const JointVector<N> q = q0 + (q1 - q0) * (static_cast<double>(s) / n_sub);
-      for (int r = 0; r < N; ++r) phi_[Model<N>::phi_index(r, model_.chains[r].actuated)] = q[r];
-      if (!project_to_closure(model_, data_, phi_).converged)
-        throw InputError(scene_.file + ": field 'initial.actuated_positions': unreachable: the loops do not close");
-    }
-  }
-  if (!scene_.initial.actuated_positions.empty()) check_ranges(scene_.file + ": field 'initial.actuated_positions'");
-  qd_ = Eigen::Map<const JointVector<N>>(scene_.initial.actuated_velocities.data());
-  if (!qd_.allFinite() || qd_.cwiseAbs().maxCoeff() > kMaxRate)
-    throw InputError(scene_.file + ": field 'initial.actuated_velocities': each rate must be finite and at most 1e6");
-  kinematics(model_, data_, cs_, phi_, qd_);
-  Snapshot start;
-  fill_observables(model_, data_, scene_.gravity, start);
-  if (const char* what = non_finite_field(start)) {
-    throw InputError(scene_.file + ": the start state is not finite (" + what +
-                     "): 'gravity', a mass or a length of '" + md.file + "' is too large");
-  }
-  double mass = model_.platform.mass;
-  for (const auto& c : model_.chains)
-    for (int bi = 0; bi < c.n_bodies; ++bi) mass += c.bodies[bi].mass;
-  force_g_ = mass * scene_.gravity.norm();
-  e0_ = start.energy;
-  // The partition rule's scores are pure numbers (partition.hpp); a score of
-  // 1 (a dependent rate per independent rate) is the least that counts as home.
-  g_home_ = std::max(1.0, rate_map_size(model_, data_));
-  g_last_ = rate_map_size(model_, data_);
-  g_search_ = scene_.solver.partition_search * g_home_;
-  if (!(data_.rcond_mech >= cs_.singular_rcond_min)) {
-    char buf[128];
-    std::snprintf(buf, sizeof buf, "the initial configuration is singular (reciprocal condition %.3g)", data_.rcond_mech);
-    throw InputError(scene_.file + ": field 'initial': " + buf);
-  }
-}
-
-template <int N>
 void Simulator<N>::derivative(const PhiVector<N>& phi, const JointVector<N>& qd, PhiVector<N>& phid,
                               JointVector<N>& qdd) {
   forward_dynamics(model_, data_, cs_, scene_.gravity, phi, qd, tau_, &wrench_);
@@ -347,89 +273,6 @@ void Simulator<N>::derivative(const PhiVector<N>& phi, const JointVector<N>& qd,
   if (!data_.qdd_a.allFinite()) fail("diverged: the accelerations are not finite");
   phid = data_.phid;
   qdd = data_.qdd_a;
-}
-
-template <int N>
-void Simulator<N>::check_divergence() {
-  if (!phi_.allFinite() || !qd_.allFinite()) fail("diverged: the state is not finite");
-  const double rate = qd_.cwiseAbs().maxCoeff();
-  if (rate > kMaxRate) {
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "diverged: a joint rate reached %.3g (rad/s or m/s; bound %.0e)", rate, kMaxRate);
-    fail(buf);
-  }
-}
-
-// Called at the start of step k+1 with E(t_k+1), for the step k -> k+1.
-template <int N>
-void Simulator<N>::check_defect(double e_now, double ke_now) {
-  if (defect_checked_ == steps_) return;  // observe() checked this state already
-  defect_checked_ = steps_;
-  ke_peak_ = std::max(ke_peak_, ke_now);
-  if (have_prev_) {
-    const double defect = e_now - e_prev_ - w_prev_;
-    const double scale = ke_peak_ + std::abs(w_prev_);
-    const double rel = relative(defect, roundoff(e_now) + roundoff(e_prev_), scale);
-    if (!(rel <= defect_worst_)) defect_worst_ = rel;
-    const double limit = scene_.solver.defect_max + start_allowance();
-    if (!(rel <= limit) && scene_.solver.on_defect != Policy::Ignore) {
-      char buf[400];
-      std::snprintf(buf, sizeof buf,
-                    "energy defect: the step from t = %.6f s changed the energy by %.4g J against %.4g J of work "
-                    "(defect %.3g J, %.3g of the motion's energy %.3g J; limit %.3g); %s",
-                    stage_time_ - scene_.solver.dt, e_now - e_prev_, w_prev_, defect, rel, scale,
-                    limit, conditioning().c_str());
-      if (scene_.solver.on_defect == Policy::Stop) fail(buf);
-      if (warnings_.defect_steps++ == 0) warnings_.first_defect = at_time(buf);
-    }
-    check_balance(e_now);
-  }
-  e_prev_ = e_now;
-  ke_prev_ = ke_now;
-  have_prev_ = true;
-}
-
-// The run's balance E(t_k) - E(0) - W(0, t_k) at the state of step steps_.
-template <int N>
-void Simulator<N>::check_balance(double e_now) {
-  if (balance_checked_ == steps_) return;
-  balance_checked_ = steps_;
-  const double balance = e_now - e0_ - work_;
-  const double scale = ke_peak_ + work_abs_;
-  const double rel = relative(balance, roundoff(e_now) + roundoff(e0_) + roundoff(work_abs_), scale);
-  if (!(rel <= balance_worst_)) balance_worst_ = rel;
-  const double limit = balance_limit(scene_.solver, model_.length) + start_allowance();
-  if (!(rel <= limit) && scene_.solver.on_defect != Policy::Ignore) {
-    char buf[400];
-    std::snprintf(buf, sizeof buf,
-                  "energy balance: since t = 0 the energy changed by %.4g J against %.4g J of work (balance error "
-                  "%.3g J, %.3g of the motion's energy %.3g J; limit %.3g for %s, solver.balance_max); %s",
-                  e_now - e0_, work_, balance, rel, scale, limit, integrator_name(scene_.solver.integrator),
-                  conditioning().c_str());
-    if (scene_.solver.on_defect == Policy::Stop) fail(buf);
-    if (warnings_.balance_steps++ == 0) warnings_.first_balance = at_time(buf);
-  }
-}
-
-template <int N>
-void Simulator<N>::check_limits() {
-  if (scene_.limits == Policy::Ignore) return;
-  const MechanismDesc& md = scene_.mechanism;
-  for (int r = 0; r < N; ++r)
-    for (int j = 0; j < N; ++j) {
-      const JointDesc& jd = md.chains[r].joints[j];
-      const double q = phi_[Model<N>::phi_index(r, j)];
-      if (!jd.limits_motion || (q >= jd.lower && q <= jd.upper)) continue;
-      char buf[256];
-      std::snprintf(buf, sizeof buf, "joint '%s.%s' left its range: %.6g %s, range [%.6g, %.6g] (scene \"limits\": %s)",
-                    md.chains[r].name.c_str(), jd.name.c_str(), q, jd.type == JointType::Prismatic ? "m" : "rad",
-                    jd.lower, jd.upper, policy_name(scene_.limits));
-      if (scene_.limits == Policy::Stop) fail(buf);
-      if (warnings_.limit_steps++ == 0) {
-        warnings_.first_limit = at_time(buf);
-      }
-      return;
-    }
 }
 
 template <int N>
@@ -559,3 +402,7 @@ void Simulator<N>::observe(Snapshot& s) {
 }
 
 }  // namespace loopsim
+
+// The definitions of the start state and of the checks.
+#include "sim/step/simulator_assemble.hpp"
+#include "sim/step/simulator_checks.hpp"
