@@ -105,7 +105,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 add_library(loopsim_ode STATIC
   sim/ode/ode_compare.cpp
-  sim/ode/ode_world.cpp)
+  sim/ode/ode_world.cpp
+  sim/ode/ode_world_build.cpp)
 target_link_libraries(loopsim_ode PUBLIC loopsim_io PRIVATE PkgConfig::ODE)
 
 # --- draw: the drawing shared by every front end -------------------------------
@@ -131,16 +132,20 @@ set_source_files_properties(${IMGUI_OPENGL3_BACKEND} PROPERTIES
   COMPILE_OPTIONS "-include;${CMAKE_CURRENT_SOURCE_DIR}/render/gl/gl.hpp;-w")
 add_library(loopsim_draw STATIC
   render/gl/camera.cpp
+  render/output/fast_deflate.cpp
   render/gl/frame_draw.cpp
   render/output/frame_writer.cpp
   render/gl/gl_objects.cpp
   render/output/image.cpp
+  render/gl/mechanism_items.cpp
   render/gl/mechanism_view.cpp
   render/gl/meshes.cpp
   render/gl/overlay.cpp
+  render/gl/overlay_plot.cpp
   render/gl/plot_history.cpp
   render/output/postprocess.cpp
   render/gl/scene_draw.cpp
+  render/gl/shaders.cpp
   render/output/video.cpp
   ${IMGUI_OPENGL3_BACKEND})
 target_include_directories(loopsim_draw PRIVATE /usr/include/imgui/backends)
@@ -163,12 +168,14 @@ target_link_libraries(loopsim_cli PUBLIC loopsim_io loopsim_ode)
 add_library(loopsim_app STATIC
   app/bench/bench_opcount.cpp
   app/bench/bench_plot.cpp
+  app/bench/bench_report.cpp
   app/bench/bench_sweep.cpp
   app/commands/cmd_bench.cpp
   app/commands/cmd_inspect.cpp
   app/commands/cmd_render.cpp
   app/commands/cmd_simulate.cpp
-  app/commands/cmd_view.cpp)
+  app/commands/cmd_view.cpp
+  app/commands/render_loop.cpp)
 target_link_libraries(loopsim_app PUBLIC loopsim_cli loopsim_io loopsim_ode loopsim_render)
 target_include_directories(loopsim_app PRIVATE /usr/include/imgui/backends)
 set_source_files_properties(app/commands/cmd_bench.cpp PROPERTIES

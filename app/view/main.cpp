@@ -23,7 +23,8 @@ const std::string kHelp =
     "  --method " + loopsim::name_list(loopsim::kMethods, "|") + "   --integrator " +
     loopsim::name_list(loopsim::kIntegrators, "|") + "\n"
     "  --dt SECONDS   --tol X\n"
-    "  --projection on|off   --independent adaptive|actuated   --on-defect " + loopsim::name_list(loopsim::kPolicies, "|") + "\n"
+    "  --projection on|off   --independent adaptive|actuated   --on-defect " +
+    loopsim::name_list(loopsim::kPolicies, "|") + "\n"
     "  --size WxH                window size (default 1280x720)\n"
     "  --camera AZ,EL,DIST[,TX,TY,TZ]  start camera (default: the scene's render camera)\n"
     "  --paused                  start paused\n"
