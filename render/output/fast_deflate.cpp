@@ -12,13 +12,6 @@
 namespace loopsim::render::fastdeflate {
 namespace {
 
-void put_u32(std::uint8_t* p, std::uint32_t v) {
-  p[0] = static_cast<std::uint8_t>(v >> 24);
-  p[1] = static_cast<std::uint8_t>(v >> 16);
-  p[2] = static_cast<std::uint8_t>(v >> 8);
-  p[3] = static_cast<std::uint8_t>(v);
-}
-
 struct BitWriter {
   std::uint8_t* out;
   std::uint64_t buf = 0;

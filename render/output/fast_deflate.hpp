@@ -14,6 +14,16 @@
 #include <cstddef>
 #include <cstdint>
 
+namespace loopsim::render {
+// v at p[0..4), big-endian (PNG's and zlib's byte order).
+inline void put_u32(std::uint8_t* p, std::uint32_t v) {
+  p[0] = static_cast<std::uint8_t>(v >> 24);
+  p[1] = static_cast<std::uint8_t>(v >> 16);
+  p[2] = static_cast<std::uint8_t>(v >> 8);
+  p[3] = static_cast<std::uint8_t>(v);
+}
+}  // namespace loopsim::render
+
 namespace loopsim::render::fastdeflate {
 
 // The most bytes compress() writes for n input bytes.

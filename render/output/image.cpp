@@ -23,12 +23,6 @@ static constexpr int kDeflateLevel = 2;
 namespace loopsim::render {
 
 namespace {
-void put_u32(std::uint8_t* p, std::uint32_t v) {
-  p[0] = static_cast<std::uint8_t>(v >> 24);
-  p[1] = static_cast<std::uint8_t>(v >> 16);
-  p[2] = static_cast<std::uint8_t>(v >> 8);
-  p[3] = static_cast<std::uint8_t>(v);
-}
 // A chunk whose `n` data bytes are already at p + 8: length, type, CRC.
 size_t finish_chunk(std::uint8_t* p, const char type[4], size_t n) {
   put_u32(p, static_cast<std::uint32_t>(n));
