@@ -57,15 +57,15 @@ TEST(SimdEnvironment, SimulateWithAndWithoutThePackAgree) {
   std::printf("stewart-track 1 s: platform position with and without the pack within %.2e m\n", worst);
   // each value names what runs: avx2 and avx512 where the CPU has them (the
   // widest it has at most), off always
-  for (const char* want : {"avx2", "avx512"}) {
-    PackIsa isa;
-    ASSERT_TRUE(parse_pack_isa(want, isa));
-    const PackKernels<6>* kw = pack_kernels<6>(isa);
-    const test::ShellResult r = shell(std::string("LOOPSIM_SIMD=") + want + " " + bin + " simulate " + scene +
-                                      " --duration 0.05 --out " + dir + want + ".csv");
+  const bool has_avx2 = pack_kernels<6>(PackIsa::Avx2) != nullptr, has_avx512 = pack_kernels<6>(PackIsa::Avx512) &&
+                                                                                pack_kernels<6>(PackIsa::Avx512)->isa == PackIsa::Avx512;
+  const std::string expect_avx2 = has_avx2 ? "avx2" : "off";
+  const std::string expect_avx512 = has_avx512 ? "avx512" : expect_avx2;
+  for (const auto& [want, expect] : {std::pair<std::string, std::string>{"avx2", expect_avx2}, {"avx512", expect_avx512}}) {
+    const test::ShellResult r = shell("LOOPSIM_SIMD=" + want + " " + bin + " simulate " + scene + " --duration 0.05 --out " +
+                                      dir + want + ".csv");
     ASSERT_EQ(r.code, 0) << r.out;
-    EXPECT_NE(r.out.find(std::string("simd=") + (kw ? pack_isa_name(kw->isa) : "off")), std::string::npos) << r.out;
-    if (kw && std::string(want) == "avx2") EXPECT_EQ(kw->isa, PackIsa::Avx2);
+    EXPECT_NE(r.out.find("simd=" + expect + ":"), std::string::npos) << want << ": " << r.out;
   }
   const test::ShellResult bad = shell("LOOPSIM_SIMD=sse9 " + bin + " simulate " + scene + " --duration 0.01 --out " + dir + "bad.csv");
   EXPECT_EQ(bad.code, 2);
