@@ -4,6 +4,9 @@
 // start that converged.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+
 #include "fixtures.hpp"
 
 namespace loopsim {
@@ -56,10 +59,48 @@ TEST(Assembly, APoseOutOfReachSaysHowFarAndHowLong) {
     FAIL() << "a pose 5 m away is out of reach";
   } catch (const InputError& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("initial.pose': unreachable: chain 'leg"), std::string::npos) << m;
-    EXPECT_NE(m.find("needs "), std::string::npos) << m;
-    EXPECT_NE(m.find("has at most "), std::string::npos) << m;
+    EXPECT_NE(m.find("initial.pose': unreachable: chain 'leg0'"), std::string::npos) << m;
+    // measured from the chain's first joint to its last link's origin on the platform
+    Simulator<3> home(test::scene("shoulder-track"));
+    const ChainModel<3>& c = home.model().chains[0];
+    char needs[64], reach[64];
+    std::snprintf(needs, sizeof needs, "needs %.3g m", (s.initial.pose.p + c.attach_P - c.joints[0].t0).head<2>().norm());
+    std::snprintf(reach, sizeof reach, "has at most %.3g m", c.joints[1].t0.norm() + c.joints[2].t0.norm());
+    EXPECT_NE(m.find(needs), std::string::npos) << needs << " in " << m;
+    EXPECT_NE(m.find(reach), std::string::npos) << reach << " in " << m;
   }
+}
+
+// A branch declared a whole turn away ([pi, 2 pi] for the elbows' [-pi, 0]):
+// the same configuration, its elbow angles a turn up.
+TEST(Assembly, ARangeAWholeTurnAwayIsReachedByTurning) {
+  Scene s = test::scene("shoulder-track");
+  Simulator<3> seeded(s);
+  for (ChainDesc& c : s.mechanism.chains) c.joints[1].lower = M_PI, c.joints[1].upper = 2.0 * M_PI;
+  Simulator<3> turned(s);
+  for (int r = 0; r < 3; ++r)
+    for (int j = 0; j < 3; ++j) {
+      const double turn = j == 1 ? 2.0 * M_PI : 0.0;
+      EXPECT_NEAR(turned.phi()[r * 3 + j], seeded.phi()[r * 3 + j] + turn, 1e-9) << r << " " << j;
+    }
+}
+
+// The other branch picked by a range on the first joint only: its base angle
+// is the other branch's, the seeded solution (first joint outside) is not taken.
+TEST(Assembly, ARangeOnTheFirstJointPicksTheOtherBranch) {
+  Scene s = test::scene("shoulder-track");
+  Simulator<3> down(s);
+  for (ChainDesc& c : s.mechanism.chains) c.joints[1].lower = 0.0, c.joints[1].upper = M_PI;  // the elbows' other branch
+  Simulator<3> up(s);
+  for (int r = 0; r < 3; ++r) ASSERT_GT(std::abs(up.phi()[r * 3] - down.phi()[r * 3]), 0.1) << "two branches " << r;
+  for (int r = 0; r < 3; ++r) {
+    ChainDesc& c = s.mechanism.chains[r];
+    c.joints[1].lower = -1e300, c.joints[1].upper = 1e300;
+    const double b = up.phi()[r * 3];
+    c.joints[0].lower = b - 0.05, c.joints[0].upper = b + 0.05;
+  }
+  Simulator<3> picked(s);
+  for (int r = 0; r < 3; ++r) EXPECT_NEAR(picked.phi()[r * 3], up.phi()[r * 3], 1e-9) << r;
 }
 
 // Reachable, but only with an elbow outside its declared branch.
