@@ -31,6 +31,11 @@ if(LOOPSIM_LTO AND NOT DEFINED CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELEASE)
   endif()
 endif()
 add_compile_options(-Wall -Wextra)
+# GCC notes, for every 64-byte vector passed by value in the AVX-512 unit, that
+# GCC 4.6 changed that ABI: those functions never cross a library boundary.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-psabi)
+endif()
 # Eigen's small fixed-size kernels (a 3x3 copy, a 3x3 product) forced inline
 # like loopsim's own helpers (sim/math/spatial.hpp): GCC otherwise keeps some
 # out of line inside the larger per-chain functions.
@@ -140,6 +145,7 @@ add_library(loopsim_draw STATIC
   render/gl/mechanism_items.cpp
   render/gl/mechanism_view.cpp
   render/gl/meshes.cpp
+  render/gl/motion_bounds.cpp
   render/gl/overlay.cpp
   render/gl/overlay_plot.cpp
   render/gl/plot_history.cpp
@@ -185,6 +191,9 @@ add_executable(loopsim app/main.cpp)
 target_link_libraries(loopsim PRIVATE loopsim_app)
 
 # --- view: the interactive window (GLFW, libGL through GLX) --------------------
+# LOOPSIM_BUILD_VIEW=OFF leaves it out (scripts/run: a first result needs no window).
+option(LOOPSIM_BUILD_VIEW "Build loopsim-view, the interactive window (GLFW)" ON)
+if(LOOPSIM_BUILD_VIEW)
 pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
 pkg_check_modules(LIBGL REQUIRED IMPORTED_TARGET gl)
 add_library(loopsim_window STATIC
@@ -200,9 +209,13 @@ add_executable(loopsim-view
 target_include_directories(loopsim-view PRIVATE /usr/include/imgui/backends)
 target_link_libraries(loopsim-view PRIVATE loopsim_cli loopsim_window loopsim_draw)
 endif()
+endif()
 
 # --- tests and benchmarks -------------------------------------------------------
 option(LOOPSIM_BUILD_TESTS "Build the tests" ON)
+if(LOOPSIM_BUILD_TESTS AND NOT LOOPSIM_CORE_ONLY AND NOT LOOPSIM_BUILD_VIEW)
+  message(FATAL_ERROR "LOOPSIM_BUILD_TESTS needs LOOPSIM_BUILD_VIEW=ON (the viewer's tests), or LOOPSIM_CORE_ONLY=ON")
+endif()
 if(LOOPSIM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -18,6 +18,7 @@
 #include "app/interrupt.hpp"
 #include "app/trajectory_csv.hpp"
 #include "render/backends/frame_renderer.hpp"
+#include "render/gl/motion_bounds.hpp"
 #include "render/gl/plot_history.hpp"
 #include "render/output/frame_writer.hpp"
 #include "render/output/video.hpp"
@@ -95,33 +96,6 @@ void check_frame_instants(const Scene& s, double fps, const std::string& what) {
   }
 }
 
-// The box the mechanism fills over the whole motion, for the default camera
-// (in the axes of `basis`: render::view_basis):
-// a second simulation of the scene run ahead of the frames, looked at on at
-// most 400 frame instants, stopped early by a failure (the real run reports
-// it) or after 3 s of wall time (a long scene: the box of its first part).
-Eigen::AlignedBox3d motion_bounds(const Scene& scene, const render::MechanismView& view, double fps, long n_frames,
-                                  const Eigen::Matrix3d& basis) {
-  Eigen::AlignedBox3d box;
-  std::vector<render::DrawItem> items;
-  Snapshot s;
-  try {
-    std::unique_ptr<Simulation> sim = make_simulation(scene, cli::simd_from_environment());
-    const auto t0 = std::chrono::steady_clock::now();
-    const long stride = std::max(1L, n_frames / 400);
-    for (long k = 0; k < n_frames && !g_interrupted; k += stride) {
-      const long target = frame_step(k, fps, scene.solver.dt);
-      while (sim->steps() < target) sim->step();
-      sim->observe(s);
-      view.build(s, items);
-      render::extend_bounds(view, items, box, basis);
-      if (seconds_since(t0) > 3.0) break;
-    }
-  } catch (const SimulationError&) {
-  }
-  return box;
-}
-
 // Whatever holds a frame's name in `dir` must be a file that may be replaced.
 void check_frame_files(const std::string& dir) {
   std::error_code ec;
@@ -192,9 +166,14 @@ render::Camera choose_camera(const Scene& scene, const render::MechanismView& pr
   t_prepass = 0;
   if (!cs.target || !cs.distance) {  // frame the whole motion
     const auto t0 = std::chrono::steady_clock::now();
-    camera = render::frame_bounds(probe, cs, motion_bounds(scene, probe, f.fps, n_frames, render::view_basis(camera)),
-                                  render::free_area(rs, f.opt.width, f.opt.height, f.opt.overlay), f.opt.width,
-                                  f.opt.height);
+    Eigen::AlignedBox3d box;
+    try {
+      std::unique_ptr<Simulation> ahead = make_simulation(scene, cli::simd_from_environment());
+      box = render::motion_bounds(*ahead, probe, f.fps, n_frames, render::view_basis(camera), 3.0, &g_interrupted);
+    } catch (const SimulationError&) {  // the real run reports it
+    }
+    camera = render::frame_bounds(probe, cs, box, render::free_area(rs, f.opt.width, f.opt.height, f.opt.overlay),
+                                  f.opt.width, f.opt.height);
     t_prepass = seconds_since(t0);
   }
   return camera;

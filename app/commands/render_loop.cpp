@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <memory>
 
 #include "app/commands.hpp"
@@ -18,7 +19,11 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-long frame_step(long k, double fps, double dt) { return std::lround(static_cast<double>(k) / fps / dt); }
+double thread_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 Progress::Progress(long total)
     : total_(total), on_(::isatty(STDERR_FILENO) == 1), t0_(std::chrono::steady_clock::now()) {}
@@ -96,10 +101,15 @@ bool FrameLoop::simulate_to(long target) {
   // the plots and the comparison's extremes see every step (both worlds
   // where they meet), not only the frame instants; nothing is observed
   // between frames when neither asks for it
+  // the steps' CPU time, as `loopsim simulate` counts it: the thread's own
+  // (the writer and llvmpipe threads that share the cores add nothing), less
+  // what it spent on the ODE world and the samples in between
+  const double cpu0 = thread_seconds();
+  double between = 0;
   while (sim.steps() < target && !g_interrupted) {
-    const auto ts = std::chrono::steady_clock::now();
     sim.step();
-    t_step += seconds_since(ts);
+    if (!ode && !every_step) continue;
+    const auto tb = std::chrono::steady_clock::now();
     if (ode) ode->follow();
     if (every_step && sim.steps() < target && (!ode || ode->aligned())) {
       sim.observe(snap);
@@ -107,7 +117,9 @@ bool FrameLoop::simulate_to(long target) {
       stats.record(snap, ode ? &ode_snap : nullptr);
       history.record(snap, ode ? &ode_snap : nullptr);
     }
+    between += seconds_since(tb);
   }
+  t_step += std::max(0.0, thread_seconds() - cpu0 - between);
   if (g_interrupted) return false;
   sim.observe(snap);
   if (ode) ode->world().observe(ode_snap);
@@ -177,12 +189,13 @@ void print_summary(const Scene& sc, const RenderFlags& f, const FrameLoop& loop,
   // main-thread stages are wall time (the critical path); writer stages CPU
   // time; llvmpipe's rasteriser threads get what the process used besides
   std::printf(
-      "render %s: %s%ld frames %dx%d (%s%s) in %.2f s = %.1f fps; per frame: main thread sim %.1f ms, draw %.1f ms, "
+      "render %s: %s%ld frames %dx%d (%s%s) in %.2f s = %.1f fps; per frame: main thread sim %.1f ms (%.0f ns/step), "
+      "draw %.1f ms, "
       "read-back %.1f ms, writer wait %.1f ms; CPU %.1f ms in all: main %.1f, llvmpipe %.1f, FXAA %.1f, PNG %.1f, "
       "files %.1f (%d writer threads)%s%s -> %s\n",
       sc.name.c_str(), g_interrupted ? "interrupted after " : "", frames, opt.width, opt.height,
       render::antialias_name(opt.antialias), opt.overlay ? ", overlay" : "", wall, frames / std::max(wall, 1e-9),
-      loop.t_sim * per, loop.t_draw * per, loop.t_read * per, (loop.t_wait + t_finish) * per, cpu_all * per,
+      loop.t_sim * per, 1e9 * loop.t_step / std::max(1L, loop.sim.steps()), loop.t_draw * per, loop.t_read * per, (loop.t_wait + t_finish) * per, cpu_all * per,
       cpu_main * per,
       (cpu_all - cpu_main - wt.finish - wt.encode - wt.write) * per, wt.finish * per, wt.encode * per, wt.write * per,
       f.threads, prepass.c_str(), compare.c_str(), where.c_str());

@@ -10,6 +10,7 @@
 #include "app/cli.hpp"
 #include "app/trajectory_csv.hpp"
 #include "render/backends/frame_renderer.hpp"
+#include "render/gl/motion_bounds.hpp"
 #include "render/gl/plot_history.hpp"
 #include "render/output/frame_writer.hpp"
 #include "render/output/video.hpp"
@@ -19,9 +20,9 @@
 namespace loopsim::render_command {
 
 double seconds_since(std::chrono::steady_clock::time_point t0);
+double thread_seconds();  // CPU time of the calling thread
 
-// Frame k shows the minimal model's step nearest to k / fps.
-long frame_step(long k, double fps, double dt);
+using render::frame_step;  // motion_bounds.hpp
 
 // The command line of `loopsim render`.
 struct RenderFlags {

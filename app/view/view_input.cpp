@@ -193,8 +193,18 @@ void apply_field(Viewer& v, const FieldValue& f) {
   bool law_field = true;
   if (base == "law") {
     const std::string& k = f.word;
+    const ActuatorLaw::Kind was = law.kind;
     law.kind = k == "pd" ? ActuatorLaw::Kind::Pd : k == "none" ? ActuatorLaw::Kind::None
                : k == "csv" ? ActuatorLaw::Kind::Csv : ActuatorLaw::Kind::Constant;
+    // manual efforts start at the static holding efforts of the current pose
+    // (gravity's load), so that the mechanism does not fall the moment
+    // "manual" is chosen; where the actuators cannot hold it, at the efforts
+    // the law held last
+    if (law.kind == ActuatorLaw::Kind::Constant && was != ActuatorLaw::Kind::Constant) {
+      std::vector<double> hold = v.sim().holding_efforts();
+      if (static_cast<int>(hold.size()) != n) hold = v.snapshot().tau_a;
+      law.constant = static_cast<int>(hold.size()) == n ? hold : std::vector<double>(n, 0.0);
+    }
     if (law.kind == ActuatorLaw::Kind::Constant && static_cast<int>(law.constant.size()) != n) law.constant.assign(n, 0.0);
   } else if (base == "kp") {
     law.kp = f.number;

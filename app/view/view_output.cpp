@@ -106,8 +106,22 @@ void Viewer::dump_state(const std::string& path) {
                 perturbing_ ? (spring_k_ * (grab_target_ - (x + snap_.bodies[0].q * (anchor_body_ - running_.mechanism.platform.com)))).norm() : 0.0,
                 speed, stopped() ? "true" : "false", stats_.fps, stats_.rtf, stats_.ns_per_step,
                 stats_.behind ? "true" : "false");
+  // the efforts held now, and the window rectangle the bodies' origins project to
+  std::string text(buf);
+  text.pop_back();  // "}\n"
+  text.pop_back();
+  text += ", \"tau\": [";
+  for (size_t i = 0; i < snap_.tau_a.size(); ++i) {
+    std::snprintf(buf, sizeof buf, "%s%.17g", i ? ", " : "", snap_.tau_a[i]);
+    text += buf;
+  }
+  Eigen::AlignedBox2d box;
+  for (const BodyState& b : snap_.bodies) box.extend(project(b.x));
+  std::snprintf(buf, sizeof buf, "], \"bodies_px\": [%.1f, %.1f, %.1f, %.1f]}\n", box.min().x(), box.min().y(),
+                box.max().x(), box.max().y());
+  text += buf;
   try {
-    write_file_atomic(path, std::string(buf), true);
+    write_file_atomic(path, text, true);
   } catch (const std::exception& e) {
     message_ = std::string("dump failed: ") + e.what();
     write_failed_ = true;

@@ -150,9 +150,9 @@ void solver_section(Viewer& v) {
 }  // namespace
 
 void draw_panel(Viewer& v) {
-  // left, under the status box: the overlay's plots keep the right side
-  ImGui::SetNextWindowPos(ImVec2(12, 74), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSizeConstraints(ImVec2(370, 0), ImVec2(370, std::max(200.0f, ImGui::GetIO().DisplaySize.y - 90)));
+  ImGui::SetNextWindowPos(ImVec2(kPanelLeft, kPanelTop), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSizeConstraints(ImVec2(kPanelWidth, 0),
+                                      ImVec2(kPanelWidth, std::max(200.0f, ImGui::GetIO().DisplaySize.y - 90)));
   ImGui::SetNextWindowBgAlpha(0.92f);
   ImGui::Begin("loopsim view  (tab hides)", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
   if (v.stopped()) {

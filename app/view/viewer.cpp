@@ -14,6 +14,8 @@
 
 #include "app/interrupt.hpp"
 #include "app/view/view_panel.hpp"
+#include "render/gl/camera.hpp"
+#include "render/gl/motion_bounds.hpp"
 #include "sim/model/error.hpp"
 #include "sim/io/scene_file.hpp"
 
@@ -86,6 +88,36 @@ Viewer::~Viewer() {
   draw_.reset();
 }
 
+// The camera that frames the box of the motion (its first seconds: at most
+// 1 s of wall time ahead) in the part of the window the overlay and the panel
+// leave free, as `loopsim render` frames its frames, from the scene's
+// direction. A scene's target and distance place the mechanism in render's
+// frame, which has no panel, so they count here only when --camera gives them.
+render::Camera Viewer::default_camera(const render::MechanismView& probe, int fw, int fh) const {
+  CameraSettings cs = running_.render.camera;
+  if (!opt_.camera_given) {
+    cs.target.reset();
+    cs.distance.reset();
+  }
+  render::Camera cam = render::make_camera(probe, cs);
+  if (cs.target && cs.distance) return cam;
+  Eigen::AlignedBox3d box;
+  try {
+    std::unique_ptr<Simulation> ahead = make_simulation(running_, cli::simd_from_environment());
+    const double fps = 60.0;
+    const long n_frames = static_cast<long>(std::min(running_.duration, 1e4) * fps) + 1;
+    box = render::motion_bounds(*ahead, probe, fps, n_frames, render::view_basis(cam), 1.0);
+  } catch (const SimulationError&) {  // the run itself stops and says why
+  }
+  render::FreeArea area = render::free_area(render_settings_, fw, fh, true);
+  int ww = fw, wh = fh;
+  glfwGetWindowSize(window_->handle(), &ww, &wh);
+  const double px = ww > 0 ? double(fw) / ww : 1.0;  // framebuffer pixels per window unit
+  const double panel_right = (kPanelLeft + kPanelWidth + 10) * px;
+  if (show_panel && area.x1 - std::max(area.x0, panel_right) >= 0.25 * fw) area.x0 = std::max(area.x0, panel_right);
+  return render::frame_bounds(probe, cs, box, area, fw, fh);
+}
+
 // A run from the scene's start with the tuned settings. Bad tuned settings
 // (a dt that does not divide the control period, ...) keep the old run and say why.
 void Viewer::start() {
@@ -120,7 +152,7 @@ void Viewer::start() {
   const render::Camera cam = draw_ ? draw_->camera() : render::Camera{};
   render::MechanismView probe(running_.mechanism);
   draw_ = std::make_unique<render::FrameDraw>(running_.mechanism, render_settings_,
-                                              draw_started_ ? cam : render::make_camera(probe, running_.render.camera),
+                                              draw_started_ ? cam : default_camera(probe, fw, fh),
                                               std::max(16, fw), std::max(16, fh), opt_.msaa4, true);
   draw_started_ = true;
   history_ = std::make_unique<render::PlotHistory>(sim_->scene(), render_settings_.plots, running_ode_);

@@ -91,6 +91,7 @@ class Viewer {
 
  private:
   void start();  // builds the simulation, ODE world, history, drawing from `tuned`
+  render::Camera default_camera(const render::MechanismView& probe, int fb_width, int fb_height) const;
   void advance(double now);
   void step_once();
   void on_stop(const std::string& message);

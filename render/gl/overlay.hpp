@@ -53,6 +53,16 @@ struct LinearRange {
 };
 LinearRange linear_range(const Plot& p, size_t i0, AxisState& axis);  // Auto: DejaVu Sans if installed, else ImGui's own font
 
+// Where a plot's legend rows go (overlay_plot.cpp): n rows of `row` px
+// centred on the plot's height [plot_top, plot_bottom]; where they need more
+// (six series in a small frame), centred on the panel's [panel_top,
+// panel_bottom], closer together where even that is short. The first row's
+// top and the row pitch.
+struct LegendRows {
+  float top, row;
+};
+LegendRows legend_rows(int n, float row, float plot_top, float plot_bottom, float panel_top, float panel_bottom);
+
 class Overlay {
  public:
   Overlay(int width, int height, const MechanismView& view, const RenderSettings& settings,

@@ -200,13 +200,16 @@ void draw_series(ImDrawList* dl, const Plot& p, size_t i0, const PlotArea& g, fl
   dl->PopClipRect();
 }
 
-// The legend with current values; their right edge at x_end.
-void draw_legend(ImDrawList* dl, const Plot& p, const PlotArea& g, float x_end, float s, const OverlayFonts& F) {
+// The legend with current values; their right edge at x_end, their rows
+// within the panel's y_lo .. y_hi (legend_rows).
+void draw_legend(ImDrawList* dl, const Plot& p, const PlotArea& g, float x_end, float y_lo, float y_hi, float s,
+                 const OverlayFonts& F) {
   char buf[96];
-  const float right = g.right, top = g.top, bottom = g.bottom;
   const int dec = g.dec;
-  const float lx = right + 12 * s, row = F.body_px + 2 * s;
-  const float ly = top + std::max(0.0f, 0.5f * ((bottom - top) - row * p.series.size()));
+  const float lx = g.right + 12 * s;
+  const LegendRows rows =
+      legend_rows(static_cast<int>(p.series.size()), F.body_px + 2 * s, g.top, g.bottom, y_lo, y_hi);
+  const float ly = rows.top, row = rows.row;
   for (size_t k = 0; k < p.series.size(); ++k) {
     const float y = ly + row * k;
     dl->AddLine(ImVec2(lx, y + 0.55f * F.body_px), ImVec2(lx + 16 * s, y + 0.55f * F.body_px),
@@ -221,6 +224,16 @@ void draw_legend(ImDrawList* dl, const Plot& p, const PlotArea& g, float x_end, 
 }
 
 }  // namespace
+
+LegendRows legend_rows(int n, float row, float plot_top, float plot_bottom, float panel_top, float panel_bottom) {
+  float top = plot_top, bottom = plot_bottom;
+  if (row * n > bottom - top) {
+    top = panel_top;
+    bottom = panel_bottom;
+    row = std::min(row, (bottom - top) / std::max(1, n));
+  }
+  return {top + std::max(0.0f, 0.5f * ((bottom - top) - row * n)), row};
+}
 
 void draw_plot(ImDrawList* dl, const Plot& p, ImVec2 a, ImVec2 b, float s, const OverlayFonts& F, AxisState& axis,
                std::vector<PixelRect>& clears) {
@@ -260,7 +273,9 @@ void draw_plot(ImDrawList* dl, const Plot& p, ImVec2 a, ImVec2 b, float s, const
   g.left = std::max(left, a.x + pad + label_w + 6 * s);
   draw_axes(dl, g, ticks, s, F);
   draw_series(dl, p, i0, g, s);
-  draw_legend(dl, p, g, b.x - pad, s, F);
+  // the legend may reach up beside the title where the title leaves room
+  const float legend_top = title_end + 8 * s < g.right + 12 * s ? a.y + 0.5f * pad : top;
+  draw_legend(dl, p, g, b.x - pad, legend_top, b.y - 0.5f * pad, s, F);
 }
 
 }  // namespace loopsim::render

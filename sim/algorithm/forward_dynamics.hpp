@@ -154,6 +154,25 @@ JointVector<N> independent_forces(const Model<N>& model, const Data<N>& d, const
   return T;
 }
 
+// The actuator efforts whose generalized forces are T (independent_forces
+// solved for tau). False where the actuated joints cannot produce every T_a
+// at this state (the partition's rows of [G_a^phi] at the actuated joints
+// are singular, reciprocal condition below rcond_min).
+template <int N>
+bool actuator_efforts(const Model<N>& model, const Data<N>& d, const JointVector<N>& T, JointVector<N>& tau,
+                      double rcond_min = 1e-10) {
+  Eigen::Matrix<double, N, N> A = Eigen::Matrix<double, N, N>::Zero();  // T = A tau
+  for (int r = 0; r < N; ++r) {
+    const int k = model.chains[r].actuated;
+    if (k == d.indep[r]) A(r, r) = 1.0;
+    else A.col(r) = d.G_ap.row(d.passive_index(r, k)).transpose();
+  }
+  const Eigen::PartialPivLU<Eigen::Matrix<double, N, N>> lu(A);
+  if (!(lu.rcond() >= rcond_min)) return false;
+  tau = lu.solve(T);
+  return tau.allFinite();
+}
+
 // Forward dynamics: phi_a_ddot = [I_aa]^-1 (T_a - C_a) (section 4.3), with tau
 // the actuator efforts and, optionally, an external wrench on the platform
 // (platform_wrench.hpp) added to T_a. Result in d.qdd_a.

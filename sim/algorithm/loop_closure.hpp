@@ -134,9 +134,10 @@ ClosureResult project_to_closure(const Model<N>& model, Data<N>& d, PhiVector<N>
       dp = f;
       d.luA.solve_in_place(dp);
     }
+    int k = 0;  // d.passive_index(r, j), counted
     for (int r = 0; r < N; ++r)
       for (int j = 0; j < N; ++j)
-        if (j != d.indep[r]) phi[model.phi_index(r, j)] += dp[d.passive_index(r, j)];
+        if (j != d.indep[r]) phi[model.phi_index(r, j)] += dp[k++];
   }
   return res;
 }

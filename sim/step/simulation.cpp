@@ -1,5 +1,7 @@
 #include "sim/step/simulation.hpp"
 
+#include <memory>
+
 #include "sim/step/simulator.hpp"
 
 namespace loopsim {
@@ -51,6 +53,16 @@ class SimulationN final : public Simulation {
     d.fallbacks = fb;
     rep.rcond_G_ua = d.rcond_mech;
     return rep;
+  }
+  std::vector<double> holding_efforts() const override {
+    const Model<N>& m = sim_.model();
+    auto d = std::make_unique<Data<N>>(const_cast<Simulator<N>&>(sim_).data());  // the run's own stays as it is
+    const JointVector<N> zero = JointVector<N>::Zero();
+    const JointVector<N> T =
+        inverse_dynamics(m, *d, sim_.constraint_settings(), sim_.scene().gravity, sim_.phi(), zero, zero);
+    JointVector<N> tau;
+    if (!actuator_efforts(m, *d, T, tau)) return {};
+    return std::vector<double>(tau.data(), tau.data() + N);
   }
 
  private:

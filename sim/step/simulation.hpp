@@ -51,6 +51,10 @@ class Simulation {
   virtual double worst_rcond_mech() const = 0;
   virtual const Scene& scene() const = 0;
   virtual ConditionReport conditioning() = 0;  // at the current state
+  // The actuator efforts that hold the mechanism still at its current pose
+  // (inverse dynamics at zero rates and accelerations: gravity's load),
+  // per actuated joint; empty where the actuators cannot hold it (singular).
+  virtual std::vector<double> holding_efforts() const = 0;
   // The instruction set of the chain pack ("avx512", "avx2"), or "off": one
   // chain at a time (chain_pack.hpp: ICTM's evaluations, and the closure
   // projection where it goes chain by chain).

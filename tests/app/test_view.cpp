@@ -263,13 +263,16 @@ TEST(View, SigtermEndsALongFrameWithExit130) {
 
 // The window's frame at t = 1 s against render's frame 60 at 60 fps: the same
 // drawing code in a GLX window and in OSMesa, within the golden tolerance.
+// The scene's camera (stewart-track's "render.camera"), given to the window.
+constexpr const char* kSceneCamera = "-55,18,3.5,0.55,0.4,0.45";
 TEST(View, ScreenshotMatchesTheRenderFrameOfTheSameState) {
   ScratchDir d("view_shot");
   const fs::path scene = scene_copy(d.path(), "stewart-track", [](json& j) { j["render"]["info"] = false; });
   const RunResult v = view(d.path(), scene,
                            json::array({{{"at", 0}, {"set", "panel"}, {"value", false}},
                                         {{"at", 1.0}, {"screenshot", "window.png"}},
-                                        {{"at", 1.05}, {"quit", true}}}));
+                                        {{"at", 1.05}, {"quit", true}}}),
+                           {"--camera", kSceneCamera});  // the window frames its own view without it
   ASSERT_EQ(v.code, 0) << v.err;
   const RunResult r = run_loopsim({"render", scene.string(), "--out", (d.path() / "frames").string(), "--duration",
                                    "1.0", "--fps", "60", "--aa", "none"},
@@ -415,6 +418,54 @@ TEST(View, AMachineThatCannotKeepUpIsReported) {
   EXPECT_TRUE(b["behind"].get<bool>()) << b.dump();
   EXPECT_LT(b["rtf"].get<double>(), 12.0) << b.dump();
   EXPECT_GT(b["t"].get<double>(), 0.05) << "it still runs";
+  if (!HasFailure()) d.remove();
+}
+
+// The default camera frames the mechanism where the panel (left, 12 + 370 px
+// wide) and the plots (right, 440 px at 720 lines, 12 px margin) leave room.
+TEST(View, TheFirstViewFramesTheMechanismBesideThePanel) {
+  ScratchDir d("view_framing");
+  for (const char* name : {"stewart-track", "rpr-track"}) {
+    const fs::path scene = scene_copy(d.path(), name);
+    const std::string dump = std::string(name) + ".json";
+    const RunResult v = view(d.path(), scene, json::array({{{"at", 0.1}, {"dump", dump}}, {{"at", 0.15}, {"quit", true}}}),
+                             {"--size", "1280x720"});
+    ASSERT_EQ(v.code, 0) << v.err;
+    const json j = read_json(d.path() / dump);
+    const std::vector<double> px = j["bodies_px"].get<std::vector<double>>();
+    EXPECT_GT(px[0], 12 + 370) << name << ": a body behind the panel: " << j.dump();
+    EXPECT_LT(px[2], 1280 - 12 - 440) << name << ": a body behind the plots: " << j.dump();
+    EXPECT_GT(px[1], 0) << name << j.dump();
+    EXPECT_LT(px[3], 720) << name << j.dump();
+    EXPECT_GT(px[2] - px[0], 0.3 * (1280 - 12 - 440 - 382)) << name << ": framed far too small: " << j.dump();
+  }
+  if (!HasFailure()) d.remove();
+}
+
+// Choosing "manual" starts its sliders at the static holding efforts: the
+// Stewart platform at rest at home stays there (at zero efforts it falls
+// 0.35 m onto a stroke end in 0.26 s), and under the reference's equal legs the six
+// efforts are equal and carry the weight (their sum exceeds m g / 6: the
+// legs lean).
+TEST(View, ManualEffortsStartAtTheStaticHoldingEfforts) {
+  ScratchDir d("view_manual");
+  const fs::path scene = scene_copy(d.path(), "stewart-track");
+  const RunResult v = view(d.path(), scene,
+                           json::array({{{"at", 0}, {"dump", "a.json"}},
+                                        {{"at", 0}, {"set", "law"}, {"value", "manual"}},
+                                        {{"at", 1.0}, {"dump", "b.json"}},
+                                        {{"at", 1.05}, {"quit", true}}}));
+  ASSERT_EQ(v.code, 0) << v.err;
+  const json a = read_json(d.path() / "a.json"), b = read_json(d.path() / "b.json");
+  ASSERT_NEAR(b["t"].get<double>(), 1.0, 0.02);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(b["platform"][i].get<double>(), a["platform"][i].get<double>(), 1e-9) << b.dump();
+  const std::vector<double> tau = b["tau"].get<std::vector<double>>();
+  ASSERT_EQ(tau.size(), 6u);
+  for (double t : tau) {
+    EXPECT_GT(t, 1.0) << b.dump();
+    EXPECT_NEAR(t, tau[0], 1e-9 * std::abs(tau[0])) << b.dump();
+  }
   if (!HasFailure()) d.remove();
 }
 

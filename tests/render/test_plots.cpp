@@ -75,6 +75,22 @@ TEST(PlotAxis, HysteresisKeepsTheAxisUntilTheDataShrinksBelow40Percent) {
 
 // Units follow each actuated joint: one slider among revolutes (the
 // description only; nothing is simulated) names N / mm and N m / deg per series.
+// Six legend rows in a 640x360 frame's plot (its height 46 px, rows of 12 px)
+// stay inside the panel; rows that fit the plot centre on it.
+TEST(PlotLegend, RowsThatDoNotFitThePlotStayInsideThePanel) {
+  const float plot_top = 30, plot_bottom = 76, panel_top = 18, panel_bottom = 90;
+  const render::LegendRows six = render::legend_rows(6, 12, plot_top, plot_bottom, panel_top, panel_bottom);
+  EXPECT_GE(six.top, panel_top);
+  EXPECT_LE(six.top + 6 * six.row, panel_bottom);
+  EXPECT_GT(six.row, 11.0f) << "72 px hold six rows of 12 px: no squeeze needed";
+  const render::LegendRows nine = render::legend_rows(9, 12, plot_top, plot_bottom, panel_top, panel_bottom);
+  EXPECT_GE(nine.top, panel_top);
+  EXPECT_LE(nine.top + 9 * nine.row, panel_bottom + 1e-4f);
+  const render::LegendRows two = render::legend_rows(2, 12, plot_top, plot_bottom, panel_top, panel_bottom);
+  EXPECT_FLOAT_EQ(two.top, 0.5f * (plot_top + plot_bottom) - 12);
+  EXPECT_FLOAT_EQ(two.row, 12);
+}
+
 TEST(PlotUnits, AMixedMechanismNamesTheUnitOfEachSeries) {
   Scene s = test::scene("shoulder-track");
   const std::vector<PlotSettings> settings = {{PlotQuantity::Effort, PlotCorner::TopRight, 5.0},
