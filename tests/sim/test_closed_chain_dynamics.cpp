@@ -113,6 +113,62 @@ void check_statics(const std::string& scene_file) {
   }
 }
 
+// The actuator efforts that hold the mechanism (actuator_efforts of the
+// inverse dynamics at rest) do not depend on the independent coordinates
+// chosen: on partitions away from the actuated joints they still equal
+// dV/dq_a along the closure manifold (the differences taken on the actuated
+// partition, whose projection holds the actuated joints).
+template <int N>
+void check_holding_efforts_on_other_partitions(const std::string& scene_file) {
+  Simulator<N> sim(load_scene(scene_file));
+  const Model<N>& m = sim.model();
+  Data<N>& d = sim.data();
+  const Eigen::Vector3d g = sim.scene().gravity;
+  const JointVector<N> zero = JointVector<N>::Zero();
+  const std::array<int, N> actuated = d.indep;
+  auto potential = [&](const PhiVector<N>& phi) {
+    kinematics(m, d, ConstraintSettings{}, phi, zero);
+    Snapshot snap;
+    fill_observables(m, d, g, snap);
+    return snap.energy;
+  };
+  std::mt19937 rng(11);
+  const double h = 1e-5;
+  for (int pose = 0; pose < 3; ++pose) {
+    d.indep = actuated;
+    const PhiVector<N> phi = pose == 0 ? sim.phi() : test::random_closed_state(sim, rng, N == 3 ? 0.3 : 0.08);
+    JointVector<N> dV;
+    for (int i = 0; i < N; ++i) {
+      PhiVector<N> plus = phi, minus = phi;
+      plus[Model<N>::phi_index(i, m.chains[i].actuated)] += h;
+      minus[Model<N>::phi_index(i, m.chains[i].actuated)] -= h;
+      ASSERT_TRUE(project_to_closure(m, d, plus).converged);
+      ASSERT_TRUE(project_to_closure(m, d, minus).converged);
+      dV[i] = (potential(plus) - potential(minus)) / (2 * h);
+    }
+    for (int shift = 1; shift < N; ++shift) {
+      for (int r = 0; r < N; ++r) d.indep[r] = r % 2 ? actuated[r] : (actuated[r] + shift) % N;
+      for (Method method : kMethods) {
+        ConstraintSettings s;
+        s.method = method;
+        const JointVector<N> T = inverse_dynamics(m, d, s, g, phi, zero, zero);
+        JointVector<N> tau;
+        ASSERT_TRUE(actuator_efforts(m, d, T, tau)) << scene_file << " pose " << pose << " shift " << shift;
+        EXPECT_LT((tau - dV).cwiseAbs().maxCoeff(), kStatics * std::max(1.0, dV.cwiseAbs().maxCoeff()))
+            << scene_file << " pose " << pose << " shift " << shift << " " << method_name(method) << "\n"
+            << tau.transpose() << "\n" << dV.transpose();
+      }
+    }
+  }
+}
+
+TEST(ClosedChainDynamics, HoldingEffortsDoNotDependOnThePartitionOnPlanarShoulder) {
+  check_holding_efforts_on_other_partitions<3>(test::scene_path(test::shoulder));
+}
+TEST(ClosedChainDynamics, HoldingEffortsDoNotDependOnThePartitionOnStewartPlatform) {
+  check_holding_efforts_on_other_partitions<6>(test::scene_path(test::stewart));
+}
+
 // On the reference mechanisms and on their variants with the platform's
 // centre of mass off its frame origin and full inertias (tests/data/).
 TEST(ClosedChainDynamics, StaticEffortsEqualPotentialGradientOnPlanarShoulder) {
