@@ -203,13 +203,18 @@ TEST(VisualDefaults, JointSymbolsAreSizedFromTheirNeighbours) {
   // the reference mechanisms keep their sizes: the shoulder's pins 2.2 cm, the Stewart hub 3.9 cm
   const Scene shoulder = test::scene(test::shoulder);
   const MechanismView shv(shoulder.mechanism);
-  for (const DrawItem& it : home_items(shoulder, shv))
-    if (it.shape == Shape::Cylinder && (it.material == Material::Joint || it.material == Material::Actuated))
+  for (const DrawItem& it : home_items(shoulder, shv)) {
+    if (it.shape == Shape::Cylinder && (it.material == Material::Joint || it.material == Material::Actuated)) {
       EXPECT_NEAR(column(it, 0).norm(), 0.022, 1e-9);
+    }
+  }
   const Scene stewart = test::scene(test::stewart);
   const MechanismView sv(stewart.mechanism);
-  for (const DrawItem& it : home_items(stewart, sv))
-    if (it.shape == Shape::Box && it.material == Material::Joint) EXPECT_NEAR(column(it, 0).norm(), 0.039, 1e-6);
+  for (const DrawItem& it : home_items(stewart, sv)) {
+    if (it.shape == Shape::Box && it.material == Material::Joint) {
+      EXPECT_NEAR(column(it, 0).norm(), 0.039, 1e-6);
+    }
+  }
 }
 
 TEST(VisualDefaults, LinksAreNeverThinnerThanAFewPixels) {

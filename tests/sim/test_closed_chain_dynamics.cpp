@@ -203,8 +203,9 @@ TEST(ClosedChainDynamics, JointAccelerationsDoNotDependOnTheIndependentJoints) {
       forward_dynamics(m, d, s, g, phi, qdi, tau);
       const Eigen::Matrix<double, 6, 1> pdd = d.G_ap * d.qdd_a + d.Gd_p;
       PhiVector<3> out;
+      int k = 0;  // d.passive_index(r, j), counted
       for (int r = 0; r < 3; ++r)
-        for (int j = 0; j < 3; ++j) out[r * 3 + j] = j == indep[r] ? d.qdd_a[r] : pdd[d.passive_index(r, j)];
+        for (int j = 0; j < 3; ++j) out[r * 3 + j] = j == indep[r] ? d.qdd_a[r] : pdd[k++];
       return std::make_pair(out, PhiVector<3>(d.phid));
     };
     d.indep = {0, 0, 0};
