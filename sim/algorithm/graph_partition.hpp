@@ -1,0 +1,122 @@
+// Rank, partition and rate maps of a graph mechanism's loop constraints
+// (graph_constraints.hpp), the general form of the paper's PCDM/HOCM steps:
+//   - the rank r of A at a pose by pivoted QR of A^T, the independent rows
+//     kept and the redundant ones dropped; the degrees of freedom n - r;
+//   - a partition of q into independent coordinates a (the actuated joints
+//     first, then others while the DOF exceed them) and dependent p with A_p
+//     square and invertible (pivoted QR on the non-actuated columns);
+//   - qdot = G qdot_a, qddot = G qddot_a + g with A_p G_p = -A_a and
+//     A_p g_p = -b (eqs 48-50 in spirit);
+//   - a Newton projection of the dependent coordinates onto Phi = 0.
+// Thresholds are relative (GraphSettings::rank_tolerance).
+#pragma once
+
+#include <algorithm>
+#include <string>
+
+#include "sim/algorithm/graph_constraints.hpp"
+#include "sim/model/error.hpp"
+
+namespace loopsim {
+
+// d.rank, d.rows, d.redundant_rows and d.dof from A (graph_constraints).
+inline void graph_constraint_rank(GraphData& d) {
+  d.rows.clear();
+  d.redundant_rows.clear();
+  if (d.m == 0) {
+    d.rank = 0;
+  } else {
+    d.qr.setThreshold(d.settings.rank_tolerance);
+    d.qr.compute(d.A.transpose());
+    d.rank = static_cast<int>(d.qr.rank());
+    const auto& perm = d.qr.colsPermutation().indices();
+    for (int k = 0; k < d.m; ++k) (k < d.rank ? d.rows : d.redundant_rows).push_back(perm[k]);
+    std::sort(d.rows.begin(), d.rows.end());
+    std::sort(d.redundant_rows.begin(), d.redundant_rows.end());
+  }
+  d.dof = d.n - d.rank;
+}
+
+// The independent rows of A restricted to the columns `cols`.
+inline Eigen::MatrixXd graph_rows_cols(const GraphData& d, const std::vector<int>& cols) {
+  Eigen::MatrixXd out(d.rows.size(), cols.size());
+  for (size_t i = 0; i < d.rows.size(); ++i)
+    for (size_t k = 0; k < cols.size(); ++k) out(i, k) = d.A(d.rows[i], cols[k]);
+  return out;
+}
+
+// Chooses d.indep and d.dep at the current pose (needs graph_constraint_rank).
+// Throws SimulationError where the actuated joints cannot all be independent
+// (more of them than DOF, or a singular pose for them).
+inline void graph_partition(const GraphMechanism& g, GraphData& d) {
+  std::vector<int> actuated, passive;
+  for (int j = 0; j < d.n; ++j) (g.joints[j].actuated ? actuated : passive).push_back(j);
+  const Eigen::MatrixXd A_passive = graph_rows_cols(d, passive);
+  d.qr.setThreshold(d.settings.rank_tolerance);
+  d.qr.compute(A_passive);
+  if (static_cast<int>(passive.size()) < d.rank || d.qr.rank() < d.rank)
+    throw SimulationError("graph mechanism '" + g.name + "': the " + std::to_string(actuated.size()) +
+                          " actuated joints cannot all be independent (" + std::to_string(d.dof) + " DOF here)");
+  const auto& perm = d.qr.colsPermutation().indices();
+  std::vector<bool> is_dep(d.n, false);
+  for (int k = 0; k < d.rank; ++k) is_dep[passive[perm[k]]] = true;
+  d.indep = actuated;
+  d.dep.clear();
+  for (int j : passive) (is_dep[j] ? d.dep : d.indep).push_back(j);
+  d.partitioned = true;
+}
+
+// G (n x dof) from A at the current partition: G_a = 1, G_p = -A_p^-1 A_a.
+// Returns false where A_p is singular (rcond below settings.rcond_min).
+inline bool graph_rate_map(GraphData& d) {
+  d.lu_p.compute(graph_rows_cols(d, d.dep));
+  d.rcond_p = d.dep.empty() ? 1.0 : d.lu_p.rcond();
+  const int dof = static_cast<int>(d.indep.size());
+  d.G.setZero(d.n, dof);
+  for (int i = 0; i < dof; ++i) d.G(d.indep[i], i) = 1.0;
+  if (d.dep.empty()) return true;
+  const Eigen::MatrixXd Gp = -d.lu_p.solve(graph_rows_cols(d, d.indep));
+  for (size_t k = 0; k < d.dep.size(); ++k) d.G.row(d.dep[k]) = Gp.row(k);
+  return d.rcond_p >= d.settings.rcond_min;
+}
+
+// g (n) from b: g_a = 0, A_p g_p = -b (needs graph_rate_map's factorisation).
+inline void graph_acceleration_bias(GraphData& d) {
+  d.g.setZero(d.n);
+  if (d.dep.empty()) return;
+  Eigen::VectorXd b_rows(d.rows.size());
+  for (size_t i = 0; i < d.rows.size(); ++i) b_rows[i] = d.b[d.rows[i]];
+  const Eigen::VectorXd gp = -d.lu_p.solve(b_rows);
+  for (size_t k = 0; k < d.dep.size(); ++k) d.g[d.dep[k]] = gp[k];
+}
+
+struct GraphClosureResult {
+  bool converged = false;
+  int iterations = 0;
+  double residual = 0.0;  // largest |Phi| row at the end
+};
+
+// Newton on the dependent coordinates, the independent ones held, until every
+// row of Phi is below tol: A_p dq_p = -Phi on the independent rows. Leaves the
+// poses and A of the result in d (graph_positions, graph_constraints).
+inline GraphClosureResult graph_close_loops(const GraphMechanism& g, GraphData& d, Eigen::VectorXd& q,
+                                            double tol = 1e-13, int max_iterations = 30) {
+  GraphClosureResult r;
+  for (;; ++r.iterations) {
+    graph_positions(g, d, q);
+    graph_constraints(g, d, false);
+    r.residual = d.m ? d.phi.cwiseAbs().maxCoeff() : 0.0;
+    if (r.residual <= tol) {
+      r.converged = true;
+      return r;
+    }
+    if (r.iterations == max_iterations || !q.allFinite()) return r;
+    Eigen::VectorXd phi_rows(d.rows.size());
+    for (size_t i = 0; i < d.rows.size(); ++i) phi_rows[i] = d.phi[d.rows[i]];
+    d.lu_p.compute(graph_rows_cols(d, d.dep));
+    const Eigen::VectorXd step = d.lu_p.solve(phi_rows);
+    for (size_t k = 0; k < d.dep.size(); ++k) q[d.dep[k]] -= step[k];
+  }
+}
+
+}  // namespace loopsim
