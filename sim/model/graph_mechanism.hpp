@@ -94,8 +94,8 @@ inline std::string joint_field(const GraphMechanism& g, size_t i) {
   return "joints[" + std::to_string(i) + "] (" + g.joints[i].name + ")";
 }
 
-inline void require(bool ok, const GraphMechanism& g, const std::string& what) {
-  if (!ok) throw InputError("graph mechanism '" + g.name + "': " + what);
+[[noreturn]] inline void fail(const GraphMechanism& g, const std::string& what) {
+  throw InputError("graph mechanism '" + g.name + "': " + what);
 }
 
 // The joint whose child each body is (-1 for the ground), checking that every
@@ -105,15 +105,17 @@ inline std::vector<int> parent_joints(const GraphMechanism& g) {
   std::vector<int> parent(nb, -1);
   for (size_t i = 0; i < g.joints.size(); ++i) {
     const GraphJoint& j = g.joints[i];
-    require(j.parent >= 0 && j.parent < nb, g, joint_field(g, i) + ".parent: no body " + std::to_string(j.parent));
-    require(j.child >= 1 && j.child < nb, g, joint_field(g, i) + ".child: no body " + std::to_string(j.child) +
-                                                 " (the ground, body 0, has no parent joint)");
-    require(parent[j.child] < 0, g, "bodies[" + std::to_string(j.child) + "] (" + g.bodies[j.child].name +
-                                        "): two parent joints, " + g.joints[parent[j.child]].name + " and " + j.name);
+    const std::string f = joint_field(g, i);
+    if (j.parent < 0 || j.parent >= nb) fail(g, f + ".parent: no body " + std::to_string(j.parent));
+    if (j.child == 0) fail(g, f + ".child: the ground (body 0) has no parent joint");
+    if (j.child < 0 || j.child >= nb) fail(g, f + ".child: no body " + std::to_string(j.child));
+    if (parent[j.child] >= 0)
+      fail(g, "bodies[" + std::to_string(j.child) + "] (" + g.bodies[j.child].name + "): two parent joints, " +
+                  g.joints[parent[j.child]].name + " and " + j.name);
     parent[j.child] = static_cast<int>(i);
   }
   for (int b = 1; b < nb; ++b)
-    require(parent[b] >= 0, g, "bodies[" + std::to_string(b) + "] (" + g.bodies[b].name + "): no parent joint");
+    if (parent[b] < 0) fail(g, "bodies[" + std::to_string(b) + "] (" + g.bodies[b].name + "): no parent joint");
   return parent;
 }
 
@@ -125,8 +127,9 @@ inline void check_tree_reaches_ground(const GraphMechanism& g, const std::vector
       at = g.joints[parent[at]].parent;
       ++steps;
     }
-    require(at == 0, g, "bodies[" + std::to_string(b) + "] (" + g.bodies[b].name +
-                            "): its parent joints form a cycle that never reaches the ground");
+    if (at != 0)
+      fail(g, "bodies[" + std::to_string(b) + "] (" + g.bodies[b].name +
+                  "): its parent joints form a cycle that never reaches the ground");
   }
 }
 
@@ -136,21 +139,23 @@ inline void check_tree_reaches_ground(const GraphMechanism& g, const std::vector
 // a body with no or two parent joints, a joint naming a missing body, a cycle
 // in the tree, a non-unit axis, a negative mass, a cut naming a missing body.
 inline void validate(const GraphMechanism& g) {
-  using graph_detail::require;
-  require(!g.bodies.empty(), g, "bodies: empty (bodies[0] must be the ground)");
+  using graph_detail::fail;
+  if (g.bodies.empty()) fail(g, "bodies: empty (bodies[0] must be the ground)");
   for (size_t b = 1; b < g.bodies.size(); ++b)
-    require(g.bodies[b].mass >= 0.0, g, "bodies[" + std::to_string(b) + "] (" + g.bodies[b].name + ").mass: negative");
+    if (!(g.bodies[b].mass >= 0.0))
+      fail(g, "bodies[" + std::to_string(b) + "] (" + g.bodies[b].name + ").mass: negative");
   for (size_t i = 0; i < g.joints.size(); ++i)
-    require(std::abs(g.joints[i].axis.norm() - 1.0) < 1e-9, g, graph_detail::joint_field(g, i) + ".axis: not a unit vector");
+    if (!(std::abs(g.joints[i].axis.norm() - 1.0) < 1e-9))
+      fail(g, graph_detail::joint_field(g, i) + ".axis: not a unit vector");
   const std::vector<int> parent = graph_detail::parent_joints(g);
   graph_detail::check_tree_reaches_ground(g, parent);
   const int nb = static_cast<int>(g.bodies.size());
   for (size_t c = 0; c < g.cuts.size(); ++c) {
     const GraphCut& cut = g.cuts[c];
     const std::string f = "cuts[" + std::to_string(c) + "] (" + cut.name + ")";
-    require(cut.body_a >= 0 && cut.body_a < nb, g, f + ".body_a: no body " + std::to_string(cut.body_a));
-    require(cut.body_b >= 0 && cut.body_b < nb, g, f + ".body_b: no body " + std::to_string(cut.body_b));
-    require(cut.body_a != cut.body_b, g, f + ": body_a and body_b are the same body");
+    if (cut.body_a < 0 || cut.body_a >= nb) fail(g, f + ".body_a: no body " + std::to_string(cut.body_a));
+    if (cut.body_b < 0 || cut.body_b >= nb) fail(g, f + ".body_b: no body " + std::to_string(cut.body_b));
+    if (cut.body_a == cut.body_b) fail(g, f + ": body_a and body_b are the same body");
   }
 }
 
