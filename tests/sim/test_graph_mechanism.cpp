@@ -1,0 +1,196 @@
+// The graph mechanism's data (graph_mechanism.hpp, graph_from_chains.hpp):
+// validation messages, the conversion of the reference mechanisms, every cut
+// kind's constraint derivatives in space, and partitions other than the
+// actuated joints.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "fixtures.hpp"
+#include "graph_four_bar.hpp"
+#include "sim/model/graph_from_chains.hpp"
+
+namespace loopsim {
+namespace {
+
+using test::FourBarCut;
+
+// validate(g) throws an InputError whose message contains `field`.
+void expect_rejected(const GraphMechanism& g, const std::string& field) {
+  try {
+    validate(g);
+    ADD_FAILURE() << "accepted; expected an error naming " << field;
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(field), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << "one line: " << what;
+  }
+}
+
+TEST(GraphMechanism, ValidationNamesTheField) {
+  const GraphMechanism ok = test::four_bar(FourBarCut::Planar3);
+  EXPECT_NO_THROW(validate(ok));
+  GraphMechanism g = ok;
+  g.bodies.push_back(GraphBody{"loose", 1.0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Zero()});
+  expect_rejected(g, "bodies[5] (loose): no parent joint");
+  g = ok;
+  g.joints.push_back(test::revolute("extra", 1, 2, Pose{}));
+  expect_rejected(g, "bodies[2] (coupler): two parent joints");
+  g = ok;
+  g.cuts[0].body_b = 9;
+  expect_rejected(g, "cuts[0] (weld).body_b");
+  g = ok;
+  g.joints[1].axis = Eigen::Vector3d(0.0, 0.0, 1.1);
+  expect_rejected(g, "joints[1] (coupler).axis");
+  g = ok;
+  g.bodies[2].mass = -1.0;
+  expect_rejected(g, "bodies[2] (coupler).mass");
+  g = ok;
+  g.joints[0].child = 0;
+  expect_rejected(g, "joints[0] (crank).child");
+  g = ok;  // crank hangs from the coupler, the coupler from the crank
+  g.joints[0].parent = 2;
+  expect_rejected(g, "cycle");
+}
+
+TEST(GraphMechanism, ConversionKeepsTheMassAndCutsEveryChainToChainZero) {
+  for (const char* name : {test::shoulder, test::stewart}) {
+    const Scene scene = test::scene(name);
+    const MechanismDesc& m = scene.mechanism;
+    const GraphMechanism g = graph_from_chains(m);
+    EXPECT_NO_THROW(validate(g));
+    size_t joints = 0;
+    for (const ChainDesc& c : m.chains) joints += c.joints.size();
+    EXPECT_EQ(g.joints.size(), joints);
+    EXPECT_EQ(g.bodies.size(), joints + 1);
+    ASSERT_EQ(g.cuts.size(), m.chains.size() - 1);
+    const CutKind kind = m.task == TaskSpace::Planar ? CutKind::Planar3 : CutKind::Weld;
+    for (const GraphCut& c : g.cuts) EXPECT_EQ(c.kind, kind);
+    double mass = 0.0;
+    for (const GraphBody& b : g.bodies) mass += b.mass;
+    EXPECT_NEAR(mass, total_mass(m), 1e-12) << name;
+  }
+}
+
+TEST(GraphMechanism, MergedMassesKeepMassCentreAndInertiaAboutTheOrigin) {
+  GraphBody a{"a", 2.0, Eigen::Vector3d(0.1, 0.0, 0.3), Eigen::Vector3d(1.0, 2.0, 3.0).asDiagonal()};
+  GraphBody b{"b", 0.5, Eigen::Vector3d(-0.4, 0.2, 0.0), Eigen::Matrix3d::Identity() * 0.1};
+  const GraphBody s = merge_masses(a, b);
+  auto about_origin = [](const GraphBody& x) {
+    return Eigen::Matrix3d(x.inertia + x.mass * (x.com.squaredNorm() * Eigen::Matrix3d::Identity() -
+                                                 x.com * x.com.transpose()));
+  };
+  EXPECT_DOUBLE_EQ(s.mass, 2.5);
+  EXPECT_LT((s.mass * s.com - a.mass * a.com - b.mass * b.com).norm(), 1e-15);
+  EXPECT_LT((about_origin(s) - about_origin(a) - about_origin(b)).cwiseAbs().maxCoeff(), 1e-14);
+}
+
+// A spatial tree (two branches, general axes, a prismatic) with one cut of
+// every kind between the branches' ends, at random (open) poses.
+GraphMechanism every_cut_kind(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto unit = [&] { return Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized(); };
+  auto pose = [&] {
+    Pose p;
+    p.R = Eigen::AngleAxisd(3.0 * u(rng), unit()).toRotationMatrix();
+    p.p = 0.3 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+    return p;
+  };
+  GraphMechanism g;
+  g.name = "every-cut";
+  for (int b = 0; b < 6; ++b) g.bodies.push_back(GraphBody{"b" + std::to_string(b), 1.0, unit() * 0.1,
+                                                           Eigen::Matrix3d::Identity() * 0.01});
+  const int parents[5] = {0, 1, 2, 0, 4};
+  for (int j = 0; j < 5; ++j) {
+    GraphJoint gj = test::revolute("j" + std::to_string(j), parents[j], j + 1, pose());
+    gj.axis = unit();
+    if (j == 1) gj.type = JointType::Prismatic;
+    g.joints.push_back(gj);
+  }
+  for (CutKind k : {CutKind::Weld, CutKind::Point, CutKind::Revolute, CutKind::Universal, CutKind::Prismatic,
+                    CutKind::Planar3})
+    g.cuts.push_back(GraphCut{"cut", k, 3, 5, pose(), pose()});
+  return g;
+}
+
+TEST(GraphMechanism, EveryCutKindHasTheJacobianAndBiasOfItsResidual) {
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const GraphMechanism g = every_cut_kind(rng);
+  GraphData d = make_graph_data(g);
+  ASSERT_EQ(d.m, 6 + 3 + 5 + 4 + 5 + 3);
+  auto at = [&](const Eigen::VectorXd& q) {
+    graph_positions(g, d, q);
+    graph_constraints(g, d, false);
+  };
+  const double h = 1e-6;
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::VectorXd q = Eigen::VectorXd::NullaryExpr(d.n, [&] { return 2.0 * u(rng); });
+    const Eigen::VectorXd qd = Eigen::VectorXd::NullaryExpr(d.n, [&] { return 2.0 * u(rng); });
+    graph_positions(g, d, q);
+    graph_velocities(g, d, qd);
+    graph_constraints(g, d, true);
+    const Eigen::MatrixXd A = d.A;
+    const Eigen::VectorXd b = d.b;
+    Eigen::MatrixXd A_fd(d.m, d.n);
+    for (int j = 0; j < d.n; ++j) {
+      Eigen::VectorXd qp = q, qm = q;
+      qp[j] += h;
+      qm[j] -= h;
+      at(qp);
+      const Eigen::VectorXd pp = d.phi;
+      at(qm);
+      A_fd.col(j) = (pp - d.phi) / (2 * h);
+    }
+    at(q + h * qd);
+    const Eigen::MatrixXd Ap = d.A;
+    at(q - h * qd);
+    const Eigen::VectorXd b_fd = (Ap - d.A) / (2 * h) * qd;
+    EXPECT_LT((A - A_fd).cwiseAbs().maxCoeff(), 1e-7) << "trial " << trial;
+    EXPECT_LT((b - b_fd).cwiseAbs().maxCoeff(), 1e-7 * std::max(1.0, b.cwiseAbs().maxCoeff())) << "trial " << trial;
+  }
+}
+
+TEST(GraphMechanism, StewartPlatformHasSixDegreesOfFreedomAndNoRedundantRows) {
+  const Scene scene = test::scene(test::stewart);
+  const GraphMechanism g = graph_from_chains(scene.mechanism);
+  GraphData d = make_graph_data(g);
+  Simulator<6> sim(scene);
+  Eigen::VectorXd q(d.n);
+  for (int i = 0; i < d.n; ++i) q[i] = sim.phi()[i];  // chain-major, as Model<6>::phi_index
+  graph_kinematics(g, d, q, Eigen::VectorXd::Zero(6));
+  EXPECT_EQ(d.m, 30);
+  EXPECT_EQ(d.rank, 30);
+  EXPECT_EQ(d.dof, 6);
+  EXPECT_TRUE(d.redundant_rows.empty());
+  EXPECT_LT(d.phi.cwiseAbs().maxCoeff(), 1e-9);
+}
+
+// With no actuated joint the partition picks an independent coordinate of its
+// own; the motion still satisfies the Lagrange-multiplier equations.
+TEST(GraphMechanism, UnactuatedFourBarChoosesItsOwnIndependentCoordinate) {
+  GraphMechanism g = test::four_bar(FourBarCut::Point);
+  g.joints[0].actuated = false;
+  GraphData d = make_graph_data(g);
+  Eigen::VectorXd q = test::four_bar_state(FourBarCut::Point, 0.8);
+  graph_kinematics(g, d, q, Eigen::VectorXd::Zero(1));
+  ASSERT_EQ(d.indep.size(), 1u);
+  ASSERT_EQ(d.dep.size(), 2u);
+  const Eigen::VectorXd tau = Eigen::Vector3d(0.3, -0.2, 0.1);
+  graph_forward_dynamics(g, d, Eigen::Vector3d(0.0, -9.81, 0.0), q, Eigen::VectorXd::Constant(1, 1.3), tau);
+  // the Lagrange residual: M qdd + C - tau lies in the row space of A
+  const Eigen::VectorXd f = d.M * d.qdd + d.C - tau;
+  EXPECT_LT((d.G.transpose() * f).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((d.A * d.qdd + d.b).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(GraphMechanism, MoreActuatedJointsThanDegreesOfFreedomAreRejected) {
+  GraphMechanism g = test::four_bar(FourBarCut::Point);
+  g.joints[1].actuated = true;
+  GraphData d = make_graph_data(g);
+  EXPECT_THROW(graph_kinematics(g, d, test::four_bar_state(FourBarCut::Point, 0.8), Eigen::VectorXd::Zero(2)),
+               SimulationError);
+}
+
+}  // namespace
+}  // namespace loopsim
