@@ -94,6 +94,7 @@ target_link_libraries(loopsim_core PUBLIC Eigen3::Eigen)
 # --- io: mechanism, scene and torque files, outputs -----------------------------
 add_library(loopsim_io STATIC
   sim/io/json_reader.cpp
+  sim/io/graph_io.cpp
   sim/io/mechanism_io.cpp
   sim/io/ode_settings_file.cpp
   sim/io/output_file.cpp

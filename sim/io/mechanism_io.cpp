@@ -7,9 +7,9 @@
 
 #include "sim/model/error.hpp"
 #include "sim/io/json_reader.hpp"
+#include "sim/io/mechanism_fields.hpp"
 
 namespace loopsim {
-namespace {
 
 Pose read_pose(JsonObject o, const char* position_key) {
   Pose X;
@@ -36,6 +36,8 @@ Eigen::Matrix3d read_inertia(JsonObject& o, const std::string& key) {
   if (ev[0] + ev[1] < ev[2] * (1.0 - 1e-9)) o.fail(key, "principal moments violate the triangle inequality");
   return I;
 }
+
+namespace {
 
 // A length of a visual: positive and at most 1e3 m.
 double visual_length(JsonObject& o, const std::string& key) {

@@ -2,7 +2,7 @@
 // the torque-history reader, the flag parser, the viewer's script reader and
 // the command lines. The first byte picks the reader (0 scene, 1 mechanism,
 // 2 torque history, 3 simulate's flags, 4 viewer script, 5 a command line:
-// its first line the command), the rest is the input (written to a file: the
+// its first line the command, 6 a mechanism in the graph format), the rest is the input (written to a file: the
 // loaders read files; flags and command lines are one argument a line).
 // InputError is the expected way to refuse; anything else (a crash, another
 // exception, a sanitizer report, a hang past -timeout) is a finding.
@@ -21,6 +21,7 @@
 #include "app/view/view_script.hpp"
 #include "sim/model/actuator.hpp"
 #include "sim/model/error.hpp"
+#include "sim/io/graph_io.hpp"
 #include "sim/io/mechanism_io.hpp"
 #include "sim/model/scene.hpp"
 #include "sim/io/scene_file.hpp"
@@ -152,7 +153,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;
-  const int which = data[0] % 6;
+  const int which = data[0] % 7;
   ++data, --size;
   try {
     if (which == 0) {
@@ -180,8 +181,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         if (!e) break;
         (void)script.action(*e);
       }
-    } else {
+    } else if (which == 5) {
       command_line(data, size);
+    } else {
+      const fs::path p = g_dir / "mechanisms" / "graph.json";
+      write(p, data, size);
+      load_graph_mechanism(p.string());
     }
   } catch (const InputError&) {
   }

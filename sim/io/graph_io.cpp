@@ -1,0 +1,139 @@
+#include "sim/io/graph_io.hpp"
+
+#include <cmath>
+#include <map>
+
+#include "sim/io/json_reader.hpp"
+#include "sim/io/mechanism_fields.hpp"
+
+namespace loopsim {
+namespace {
+
+struct CutName {
+  const char* name;
+  CutKind kind;
+};
+constexpr CutName kCutNames[] = {{"weld", CutKind::Weld},           {"point", CutKind::Point},
+                                 {"spherical", CutKind::Point},     {"revolute", CutKind::Revolute},
+                                 {"universal", CutKind::Universal}, {"prismatic", CutKind::Prismatic},
+                                 {"planar", CutKind::Planar3}};
+
+// The joint that carries a body; its parent is resolved once every body is read.
+GraphJoint read_tree_joint(JsonObject o, std::string& parent) {
+  GraphJoint j;
+  j.name = o.name("name");
+  const std::string type = o.string("type");
+  if (type == "revolute") j.type = JointType::Revolute;
+  else if (type == "prismatic") j.type = JointType::Prismatic;
+  else o.fail("type", "unknown joint type '" + type + "' (revolute, prismatic)");
+  parent = o.name("parent");
+  if (o.has("origin")) j.origin = read_pose(o.object("origin"), "xyz");
+  j.axis = o.vec3("axis");
+  const double n = j.axis.norm();
+  if (!(std::abs(n - 1.0) <= 1e-9)) o.fail("axis", "must be a unit vector (norm " + std::to_string(n) + ")");
+  j.axis /= n;
+  j.actuated = o.boolean("actuated", false);
+  o.finish();
+  return j;
+}
+
+GraphBody read_graph_body(JsonObject& o) {
+  GraphBody b;
+  b.name = o.name("name");
+  b.mass = o.number("mass");
+  if (!(b.mass >= 0.0 && b.mass <= 1e9)) o.fail("mass", "must lie in [0, 1e9] kg, got " + std::to_string(b.mass));
+  b.com = o.has("com") ? o.vec3("com") : Eigen::Vector3d::Zero();
+  if (o.has("inertia")) b.inertia = read_inertia(o, "inertia");
+  return b;
+}
+
+// One side of a cut: {"body": NAME, "xyz": [..], "rpy" | "R": ..}.
+int read_cut_side(JsonObject o, const std::map<std::string, int>& index, Pose& frame) {
+  const std::string body = o.name("body");
+  const auto it = index.find(body);
+  if (it == index.end()) o.fail("body", "no body named '" + body + "'");
+  if (o.has("xyz")) frame.p = o.vec3("xyz");
+  frame.R = read_rotation(o);
+  o.finish();
+  return it->second;
+}
+
+}  // namespace
+
+bool is_graph_mechanism(const nlohmann::json& j) { return j.is_object() && j.contains("bodies") && !j.contains("chains"); }
+
+bool parse_cut_kind(const std::string& name, CutKind& kind) {
+  for (const CutName& c : kCutNames)
+    if (name == c.name) {
+      kind = c.kind;
+      return true;
+    }
+  return false;
+}
+
+const char* cut_kind_name(CutKind kind) {
+  for (const CutName& c : kCutNames)
+    if (c.kind == kind) return c.name;
+  return "?";
+}
+
+GraphMechanism read_graph_mechanism(const nlohmann::json& j, const std::string& file) {
+  JsonObject o(j, file, "");
+  GraphMechanism g;
+  g.name = o.name("name");
+  o.string("note", "");
+  GraphBody ground;
+  ground.name = o.has("ground") ? o.name("ground") : "ground";
+  g.bodies.push_back(ground);
+  std::map<std::string, int> index{{ground.name, 0}};
+  std::vector<JsonObject> body_objects = o.objects("bodies");
+  if (body_objects.empty()) o.fail("bodies", "no body: a mechanism needs at least one moving body");
+  std::vector<std::string> parents;
+  for (size_t k = 0; k < body_objects.size(); ++k) {
+    JsonObject& bo = body_objects[k];
+    GraphBody b = read_graph_body(bo);
+    if (!index.emplace(b.name, static_cast<int>(g.bodies.size())).second)
+      bo.fail("name", "a second body named '" + b.name + "'");
+    g.bodies.push_back(b);
+    parents.emplace_back();
+    GraphJoint joint = read_tree_joint(bo.object("joint"), parents.back());
+    joint.child = static_cast<int>(k) + 1;
+    g.joints.push_back(joint);
+    bo.finish();
+  }
+  std::map<std::string, int> joint_names;
+  for (size_t k = 0; k < g.joints.size(); ++k) {
+    const auto it = index.find(parents[k]);
+    if (it == index.end()) body_objects[k].object("joint").fail("parent", "no body named '" + parents[k] + "'");
+    g.joints[k].parent = it->second;
+    if (!joint_names.emplace(g.joints[k].name, static_cast<int>(k)).second)
+      body_objects[k].object("joint").fail("name", "a second joint named '" + g.joints[k].name + "'");
+  }
+  if (o.has("loops")) {
+    for (JsonObject& lo : o.objects("loops")) {
+      GraphCut c;
+      c.name = lo.name("name");
+      const std::string kind = lo.string("closes");
+      if (!parse_cut_kind(kind, c.kind))
+        lo.fail("closes", "unknown closure '" + kind + "' (weld, point, spherical, revolute, universal, prismatic, planar)");
+      c.body_a = read_cut_side(lo.object("a"), index, c.frame_a);
+      c.body_b = read_cut_side(lo.object("b"), index, c.frame_b);
+      if (c.body_a == c.body_b) lo.fail("b", "closes body '" + g.bodies[c.body_a].name + "' onto itself");
+      lo.finish();
+      g.cuts.push_back(c);
+    }
+  }
+  o.finish();
+  try {
+    validate(g);
+  } catch (const InputError& e) {
+    throw InputError(file + ": " + e.what());
+  }
+  return g;
+}
+
+GraphMechanism load_graph_mechanism(const std::string& path) {
+  return read_graph_mechanism(JsonObject::parse_file(path), path);
+}
+
+}  // namespace loopsim
