@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "fixtures.hpp"
+#include "sim/algorithm/graph_partition.hpp"
 #include "sim/io/graph_io.hpp"
 #include "sim/model/error.hpp"
 
@@ -85,6 +86,35 @@ TEST(GraphFile, BadFieldsAreRefusedNamingTheField) {
   expect_refused([](json& j) { j["bodies"] = json::array(); }, "bodies", "no body");
   // a cycle: the crank hangs from the coupler, which hangs from the crank
   expect_refused([](json& j) { j["bodies"][0]["joint"]["parent"] = "coupler"; }, "crank", "cycle");
+}
+
+// The file's four-bar through the general path: a revolute cut in a plane
+// holds 5 rows of which 2 are independent (the out-of-plane ones hold for
+// every planar motion), so 3 joints less 2 rows leave 1 DOF; closing the
+// loop from a rough guess with the crank held puts the coupler's end on the
+// rocker's (plane geometry written out here, not the path's kinematics).
+TEST(GraphFile, TheFourBarFileHasOneDofAndAssembles) {
+  const GraphMechanism g = load_graph_mechanism(test::data_path("graph-four-bar"));
+  GraphData d = make_graph_data(g);
+  Eigen::VectorXd q(3);
+  q << 1.0, -0.6, 1.6;  // crank 57 deg; coupler and rocker roughly
+  graph_positions(g, d, q);
+  graph_constraints(g, d, false);
+  graph_constraint_rank(d);
+  EXPECT_EQ(d.m, 5);
+  EXPECT_EQ(d.rank, 2);
+  EXPECT_EQ(d.dof, 1);
+  EXPECT_EQ(d.redundant_rows.size(), 3u);
+  graph_partition(g, d);
+  ASSERT_EQ(d.indep.size(), 1u);
+  EXPECT_EQ(d.indep[0], 0) << "the actuated crank is the independent coordinate";
+  const GraphClosureResult r = graph_close_loops(g, d, q);
+  ASSERT_TRUE(r.converged) << r.residual;
+  EXPECT_DOUBLE_EQ(q[0], 1.0) << "the crank is held";
+  const Eigen::Vector2d crank_end(0.1 * std::cos(q[0]), 0.1 * std::sin(q[0]));
+  const Eigen::Vector2d coupler_end = crank_end + 0.35 * Eigen::Vector2d(std::cos(q[0] + q[1]), std::sin(q[0] + q[1]));
+  const Eigen::Vector2d rocker_end = Eigen::Vector2d(0.4, 0) + 0.3 * Eigen::Vector2d(std::cos(q[2]), std::sin(q[2]));
+  EXPECT_LT((coupler_end - rocker_end).norm(), 1e-12) << coupler_end.transpose() << " / " << rocker_end.transpose();
 }
 
 }  // namespace
