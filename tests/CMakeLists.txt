@@ -25,7 +25,7 @@ endfunction()
 # --- sim: the core and the file readers (Eigen, nlohmann-json, GoogleTest) ---
 foreach(t actuator_law allocation assets chain_inverse chain_kinematics chain_pack closed_chain_dynamics
           assembly dormand_prince integrators lagrange loop_constraints platform_wrench scale scene_writer simulation sincos
-          solver_names graph_dynamics graph_io graph_mechanism
+          solver_names graph_dynamics graph_io graph_mechanism graph_simulator
           torque_distribution)
   loopsim_test(sim/test_${t} loopsim_io)
 endforeach()

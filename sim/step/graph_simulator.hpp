@@ -1,0 +1,107 @@
+// Stepping a graph mechanism (graph_mechanism.hpp) with the general path's
+// minimal-coordinate dynamics (sim/algorithm/graph_*.hpp), the general form of
+// the paper's simulation loop (section 4.3): the state is every tree
+// coordinate q and the independent rates qd_a (the others follow from
+// qd = G qd_a, so the rate constraint A qd = 0 holds by construction);
+// classical RK4 on y = (q, qd_a) under efforts held over the step, then a
+// Newton projection of the dependent coordinates onto Phi(q) = 0 (the
+// independent ones held), the counterpart of the fast path's projection.
+#pragma once
+
+#include <string>
+
+#include "sim/algorithm/graph_dynamics.hpp"
+#include "sim/algorithm/graph_partition.hpp"
+#include "sim/model/error.hpp"
+
+namespace loopsim {
+
+class GraphSimulator {
+ public:
+  // q0 need not close the loops: it is projected (the independent
+  // coordinates held) and refused with SimulationError where that fails.
+  GraphSimulator(GraphMechanism g, const Eigen::Vector3d& gravity, double dt, Eigen::VectorXd q0,
+                 GraphSettings settings = {})
+      : g_(std::move(g)), gravity_(gravity), dt_(dt), d_(make_graph_data(g_, settings)), q_(std::move(q0)) {
+    validate(g_);
+    if (q_.size() != g_.coordinates()) throw InputError("graph mechanism '" + g_.name + "': q0 has the wrong size");
+    graph_positions(g_, d_, q_);
+    graph_constraints(g_, d_, false);
+    graph_constraint_rank(d_);
+    graph_partition(g_, d_);
+    project();
+    qd_a_.setZero(d_.dof);
+    tau_.setZero(g_.coordinates());
+  }
+
+  // The independent rates (d().indep's joints), rad/s or m/s.
+  void set_independent_rates(const Eigen::VectorXd& qd_a) { qd_a_ = qd_a; }
+
+  // One step of dt under the tree efforts tau (n: one per joint, 0 for a passive one).
+  void step(const Eigen::VectorXd& tau) {
+    tau_ = tau;
+    for (int s = 0; s < 4; ++s) {
+      static constexpr double kStage[4] = {0.0, 0.5, 0.5, 1.0};
+      q_stage_ = q_;
+      qd_stage_ = qd_a_;
+      if (s > 0) {
+        q_stage_.noalias() += (kStage[s] * dt_) * kq_[s - 1];
+        qd_stage_.noalias() += (kStage[s] * dt_) * kv_[s - 1];
+      }
+      graph_forward_dynamics(g_, d_, gravity_, q_stage_, qd_stage_, tau_);
+      kq_[s] = d_.G * qd_stage_;
+      kv_[s] = d_.qdd_a;
+    }
+    q_.noalias() += (dt_ / 6.0) * (kq_[0] + 2.0 * kq_[1] + 2.0 * kq_[2] + kq_[3]);
+    qd_a_.noalias() += (dt_ / 6.0) * (kv_[0] + 2.0 * kv_[1] + 2.0 * kv_[2] + kv_[3]);
+    project();
+    ++steps_;
+  }
+
+  double time() const { return static_cast<double>(steps_) * dt_; }
+  long steps() const { return steps_; }
+  const Eigen::VectorXd& q() const { return q_; }
+  const Eigen::VectorXd& qd_a() const { return qd_a_; }
+  const GraphMechanism& mechanism() const { return g_; }
+  GraphData& data() { return d_; }
+  // Every tree rate, G qd_a at the current pose.
+  Eigen::VectorXd rates() {
+    graph_kinematics(g_, d_, q_, qd_a_);
+    return d_.G * qd_a_;
+  }
+  // Kinetic plus potential energy, J.
+  double energy() {
+    const Eigen::VectorXd qd = rates();
+    return graph_energy(g_, d_, gravity_, q_, qd);
+  }
+  // Kinetic energy 0.5 qd^T M qd, J.
+  double kinetic_energy() {
+    const Eigen::VectorXd qd = rates();
+    graph_mass_matrix(g_, d_);
+    return 0.5 * qd.dot(d_.M * qd);
+  }
+  // The largest |Phi| row now, m or rad.
+  double closure() {
+    graph_positions(g_, d_, q_);
+    graph_constraints(g_, d_, false);
+    return d_.m ? d_.phi.cwiseAbs().maxCoeff() : 0.0;
+  }
+
+ private:
+  void project() {
+    const GraphClosureResult r = graph_close_loops(g_, d_, q_);
+    if (!r.converged)
+      throw SimulationError("graph mechanism '" + g_.name + "': the loops do not close at t = " +
+                            std::to_string(time()) + " s (residual " + std::to_string(r.residual) + ")");
+  }
+
+  GraphMechanism g_;
+  Eigen::Vector3d gravity_;
+  double dt_;
+  GraphData d_;
+  Eigen::VectorXd q_, qd_a_, tau_, q_stage_, qd_stage_;
+  Eigen::VectorXd kq_[4], kv_[4];
+  long steps_ = 0;
+};
+
+}  // namespace loopsim

@@ -1,0 +1,86 @@
+// Stepping a graph mechanism (sim/step/graph_simulator.hpp): the four-bar of
+// tests/data/graph-four-bar.json swinging under gravity keeps its energy to
+// RK4's level and its loop closed at round-off; a held crank torque does the
+// work that the energy gains.
+#include <gtest/gtest.h>
+
+#include "fixtures.hpp"
+#include "sim/io/graph_io.hpp"
+#include "sim/step/graph_simulator.hpp"
+
+namespace loopsim {
+namespace {
+
+std::string sci(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", x);
+  return buf;
+}
+
+GraphSimulator four_bar(double dt) {
+  Eigen::VectorXd q0(3);
+  q0 << 1.0, -0.6, 1.6;  // crank 57 deg; coupler and rocker closed by the projection
+  return GraphSimulator(load_graph_mechanism(test::data_path("graph-four-bar")), Eigen::Vector3d(0, -9.81, 0), dt,
+                        q0);
+}
+
+TEST(GraphSimulator, TheFourBarCoastsWithItsEnergyAndItsLoopClosed) {
+  GraphSimulator sim = four_bar(1e-3);
+  ASSERT_EQ(sim.data().dof, 1);
+  sim.set_independent_rates(Eigen::VectorXd::Constant(1, 4.0));  // crank 4 rad/s
+  const double e0 = sim.energy();
+  const Eigen::VectorXd none = Eigen::VectorXd::Zero(3);
+  double change = 0.0, ke_peak = 0.0, closure = 0.0, crank_travel = 0.0;
+  double last = sim.q()[0];
+  for (int k = 0; k < 2000; ++k) {
+    sim.step(none);
+    change = std::max(change, std::abs(sim.energy() - e0));
+    ke_peak = std::max(ke_peak, sim.kinetic_energy());
+    closure = std::max(closure, sim.closure());
+    crank_travel += std::abs(sim.q()[0] - last);
+    last = sim.q()[0];
+  }
+  const double drift = change / ke_peak;  // of the motion's energy, as the fast path's balance
+  EXPECT_LT(drift, 1e-7) << "energy drift over 2 s at dt = 1 ms, of the largest kinetic energy " << ke_peak;
+  EXPECT_LT(closure, 1e-12) << "largest closure residual, m";
+  EXPECT_GT(crank_travel, 1.0) << "the mechanism moved";
+  RecordProperty("energy_drift", sci(drift));
+  RecordProperty("closure", sci(closure));
+}
+
+// A constant crank torque tau over a run: E(T) - E(0) = tau (q_crank(T) - q_crank(0)).
+TEST(GraphSimulator, AHeldCrankTorqueDoesTheWorkTheEnergyGains) {
+  GraphSimulator sim = four_bar(1e-3);
+  const double e0 = sim.energy(), q0 = sim.q()[0];
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(3);
+  tau[0] = 0.3;  // N m on the crank, the actuated joint
+  double ke_peak = 0.0;
+  for (int k = 0; k < 1000; ++k) {
+    sim.step(tau);
+    ke_peak = std::max(ke_peak, sim.kinetic_energy());
+  }
+  const double work = tau[0] * (sim.q()[0] - q0);
+  EXPECT_GT(std::abs(work), 0.1) << "the torque did work";
+  EXPECT_NEAR(sim.energy() - e0, work, 1e-7 * ke_peak) << "largest kinetic energy " << ke_peak;
+  RecordProperty("work", sci(work));
+  RecordProperty("balance_error", sci(sim.energy() - e0 - work));
+}
+
+// Halving the step cuts the error at t = 1 s by about 2^4 (RK4).
+TEST(GraphSimulator, RK4ConvergesAtFourthOrder) {
+  auto crank_at_one_second = [](double dt) {
+    GraphSimulator sim = four_bar(dt);
+    sim.set_independent_rates(Eigen::VectorXd::Constant(1, 4.0));
+    const Eigen::VectorXd none = Eigen::VectorXd::Zero(3);
+    const long n = std::lround(1.0 / dt);
+    for (long k = 0; k < n; ++k) sim.step(none);
+    return sim.q()[0];
+  };
+  const double a = crank_at_one_second(4e-3), b = crank_at_one_second(2e-3), c = crank_at_one_second(1e-3);
+  const double ratio = std::abs(a - b) / std::abs(b - c);
+  EXPECT_GT(ratio, 12.0) << a << " " << b << " " << c;
+  EXPECT_LT(ratio, 20.0) << a << " " << b << " " << c;
+}
+
+}  // namespace
+}  // namespace loopsim
