@@ -179,6 +179,7 @@ add_library(loopsim_app STATIC
   app/bench/bench_sweep.cpp
   app/commands/cmd_bench.cpp
   app/commands/cmd_inspect.cpp
+  app/commands/inspect_graph.cpp
   app/commands/cmd_render.cpp
   app/commands/cmd_simulate.cpp
   app/commands/cmd_view.cpp

@@ -3,6 +3,8 @@
 // (render also: 1 writing failed, 130 interrupted).
 #pragma once
 
+#include <string>
+
 namespace loopsim {
 
 int cmd_simulate(int argc, char** argv);
@@ -22,11 +24,14 @@ struct Command {
 };
 inline constexpr Command kCommands[] = {
     {"simulate", "SCENE", "integrate a scene and write its trajectory CSV", cmd_simulate},
-    {"inspect", "SCENE", "print the mechanism summary and its conditioning", cmd_inspect},
+    {"inspect", "SCENE | MECHANISM", "print the mechanism summary and its conditioning", cmd_inspect},
     {"render", "SCENE", "simulate a scene and draw its frames (PNG, MP4) off-screen", cmd_render},
     {"view", "SCENE", "the interactive window: watch, tune and record a scene", cmd_view},
     {"bench", "", "speed against error of every method, integrator and step; op counts", cmd_bench},
 };
+
+// inspect for a mechanism file in the graph format (inspect_graph.cpp).
+int inspect_graph(const std::string& path);
 
 class Simulation;
 // One stderr line per check that warned (simulator.hpp: energy defect, joint ranges).

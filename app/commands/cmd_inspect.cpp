@@ -11,6 +11,8 @@
 #include "app/commands.hpp"
 #include "sim/model/error.hpp"
 #include "sim/step/simulation.hpp"
+#include "sim/io/graph_io.hpp"
+#include "sim/io/json_reader.hpp"
 #include "sim/io/scene_file.hpp"
 
 namespace loopsim {
@@ -18,13 +20,17 @@ namespace loopsim {
 int cmd_inspect(int argc, char** argv) {
   cli::Args args(argc, argv, 2);
   if (args.help()) {
-    std::fputs("usage: loopsim inspect SCENE\n\nPrints the mechanism of SCENE: N_L, N_j, N_a, N_p, N_o, bodies,\n"
-               "actuated joints, the home pose and whether the start configuration is singular.\n",
+    std::fputs("usage: loopsim inspect SCENE | MECHANISM\n\nPrints the mechanism of SCENE: N_L, N_j, N_a, N_p, N_o, bodies,\n"
+               "actuated joints, the home pose and whether the start configuration is singular.\n"
+               "A mechanism file in the graph format: its bodies, joints and loops, the rank of the\n"
+               "loop closure, the degrees of freedom, the redundant rows, the independent and\n"
+               "dependent joints and the assembled home pose.\n",
                stdout);
     return 0;
   }
   const auto pos = args.positional();
   if (pos.size() != 1) throw InputError("inspect: expected one SCENE file (see loopsim inspect --help)");
+  if (is_graph_mechanism(JsonObject::parse_file(pos[0]))) return inspect_graph(pos[0]);
   const Scene scene = load_scene(pos[0]);
   Scene probe = scene;
   probe.solver.singular_rcond_min = 0.0;  // only a NaN condition still refuses to assemble

@@ -19,7 +19,7 @@ constexpr CutName kCutNames[] = {{"weld", CutKind::Weld},           {"point", Cu
                                  {"planar", CutKind::Planar3}};
 
 // The joint that carries a body; its parent is resolved once every body is read.
-GraphJoint read_tree_joint(JsonObject o, std::string& parent) {
+GraphJoint read_tree_joint(JsonObject o, std::string& parent, double& home) {
   GraphJoint j;
   j.name = o.name("name");
   const std::string type = o.string("type");
@@ -33,6 +33,8 @@ GraphJoint read_tree_joint(JsonObject o, std::string& parent) {
   if (!(std::abs(n - 1.0) <= 1e-9)) o.fail("axis", "must be a unit vector (norm " + std::to_string(n) + ")");
   j.axis /= n;
   j.actuated = o.boolean("actuated", false);
+  home = o.number("home", 0.0);
+  if (!(std::abs(home) <= 1e3)) o.fail("home", "must lie within 1e3 (rad or m)");
   o.finish();
   return j;
 }
@@ -77,9 +79,10 @@ const char* cut_kind_name(CutKind kind) {
   return "?";
 }
 
-GraphMechanism read_graph_mechanism(const nlohmann::json& j, const std::string& file) {
+GraphFile read_graph_file(const nlohmann::json& j, const std::string& file) {
   JsonObject o(j, file, "");
-  GraphMechanism g;
+  GraphFile out;
+  GraphMechanism& g = out.mechanism;
   g.name = o.name("name");
   o.string("note", "");
   GraphBody ground;
@@ -89,6 +92,7 @@ GraphMechanism read_graph_mechanism(const nlohmann::json& j, const std::string& 
   std::vector<JsonObject> body_objects = o.objects("bodies");
   if (body_objects.empty()) o.fail("bodies", "no body: a mechanism needs at least one moving body");
   std::vector<std::string> parents;
+  out.home.setZero(static_cast<Eigen::Index>(body_objects.size()));
   for (size_t k = 0; k < body_objects.size(); ++k) {
     JsonObject& bo = body_objects[k];
     GraphBody b = read_graph_body(bo);
@@ -96,7 +100,7 @@ GraphMechanism read_graph_mechanism(const nlohmann::json& j, const std::string& 
       bo.fail("name", "a second body named '" + b.name + "'");
     g.bodies.push_back(b);
     parents.emplace_back();
-    GraphJoint joint = read_tree_joint(bo.object("joint"), parents.back());
+    GraphJoint joint = read_tree_joint(bo.object("joint"), parents.back(), out.home[static_cast<Eigen::Index>(k)]);
     joint.child = static_cast<int>(k) + 1;
     g.joints.push_back(joint);
     bo.finish();
@@ -129,11 +133,29 @@ GraphMechanism read_graph_mechanism(const nlohmann::json& j, const std::string& 
   } catch (const InputError& e) {
     throw InputError(file + ": " + e.what());
   }
-  return g;
+  return out;
 }
 
-GraphMechanism load_graph_mechanism(const std::string& path) {
-  return read_graph_mechanism(JsonObject::parse_file(path), path);
+GraphMechanism read_graph_mechanism(const nlohmann::json& j, const std::string& file) {
+  return read_graph_file(j, file).mechanism;
+}
+
+GraphFile load_graph_file(const std::string& path) { return read_graph_file(JsonObject::parse_file(path), path); }
+
+GraphMechanism load_graph_mechanism(const std::string& path) { return load_graph_file(path).mechanism; }
+
+const char* cut_row_name(CutKind kind, int row) {
+  static const char* const kPoint[] = {"x", "y", "z"};
+  static const char* const kRot[] = {"rot x", "rot y", "rot z"};
+  switch (kind) {
+    case CutKind::Weld: return row < 3 ? kPoint[row] : kRot[row - 3];
+    case CutKind::Point: return kPoint[row];
+    case CutKind::Revolute: return row < 3 ? kPoint[row] : row == 3 ? "x_a.z_b" : "y_a.z_b";
+    case CutKind::Universal: return row < 3 ? kPoint[row] : "z_a.z_b";
+    case CutKind::Prismatic: return row < 2 ? kPoint[row] : kRot[row - 2];
+    case CutKind::Planar3: return row < 2 ? kPoint[row] : "rot z";
+  }
+  return "?";
 }
 
 }  // namespace loopsim

@@ -19,7 +19,16 @@
 
 namespace loopsim {
 
+// A graph file: the mechanism and its home guess, each joint's "home"
+// coordinate (rad or m, default 0), from which the loops are closed.
+struct GraphFile {
+  GraphMechanism mechanism;
+  Eigen::VectorXd home;
+};
+
 // Every error is an InputError naming the file and the field.
+GraphFile read_graph_file(const nlohmann::json& j, const std::string& file);
+GraphFile load_graph_file(const std::string& path);
 GraphMechanism load_graph_mechanism(const std::string& path);
 GraphMechanism read_graph_mechanism(const nlohmann::json& j, const std::string& file);
 
@@ -29,5 +38,8 @@ bool is_graph_mechanism(const nlohmann::json& j);
 // "weld", "point" (or "spherical"), "revolute", "universal", "prismatic", "planar".
 bool parse_cut_kind(const std::string& name, CutKind& kind);
 const char* cut_kind_name(CutKind kind);
+// What row k of a cut of this kind holds (graph_mechanism.hpp's table), e.g.
+// "x" (the offset along x_a), "rot z", "x_a.z_b".
+const char* cut_row_name(CutKind kind, int row);
 
 }  // namespace loopsim
