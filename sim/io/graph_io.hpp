@@ -1,0 +1,45 @@
+// Reading a mechanism file in the graph format (docs/scene-format.md, "Graph
+// mechanisms"): bodies, each carried by one 1-DOF joint from a parent body
+// (the ground or another body), and loops, each a cut that closes a chain of
+// bodies back onto another body.
+//
+//   {"name": "crank-rocker", "ground": "ground",
+//    "bodies": [{"name": "crank", "mass": 0.5, "com": [0.05, 0, 0], "inertia": [..],
+//                "joint": {"name": "crank.pin", "type": "revolute", "parent": "ground",
+//                          "origin": {"xyz": [0, 0, 0]}, "axis": [0, 0, 1], "actuated": true}}, ...],
+//    "loops": [{"name": "rocker.pin", "closes": "revolute",
+//               "a": {"body": "coupler", "xyz": [0.35, 0, 0]}, "b": {"body": "rocker", "xyz": [0.3, 0, 0]}}]}
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "sim/model/graph_mechanism.hpp"
+
+namespace loopsim {
+
+// A graph file: the mechanism and its home guess, each joint's "home"
+// coordinate (rad or m, default 0), from which the loops are closed.
+struct GraphFile {
+  GraphMechanism mechanism;
+  Eigen::VectorXd home;
+};
+
+// Every error is an InputError naming the file and the field.
+GraphFile read_graph_file(const nlohmann::json& j, const std::string& file);
+GraphFile load_graph_file(const std::string& path);
+GraphMechanism load_graph_mechanism(const std::string& path);
+GraphMechanism read_graph_mechanism(const nlohmann::json& j, const std::string& file);
+
+// A file in the graph format has "bodies" and no "chains".
+bool is_graph_mechanism(const nlohmann::json& j);
+
+// "weld", "point" (or "spherical"), "revolute", "universal", "prismatic", "planar".
+bool parse_cut_kind(const std::string& name, CutKind& kind);
+const char* cut_kind_name(CutKind kind);
+// What row k of a cut of this kind holds (graph_mechanism.hpp's table), e.g.
+// "x" (the offset along x_a), "rot z", "x_a.z_b".
+const char* cut_row_name(CutKind kind, int row);
+
+}  // namespace loopsim
