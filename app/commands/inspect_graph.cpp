@@ -26,8 +26,8 @@ std::string row_name(const GraphMechanism& g, int r) {
 
 std::string joint_list(const GraphMechanism& g, const std::vector<int>& joints) {
   std::string s;
-  for (int j : joints) s += " " + g.joints[j].name;
-  return s.empty() ? " (none)" : s;
+  for (int j : joints) s += (s.empty() ? "" : " ") + g.joints[j].name;
+  return s.empty() ? "(none)" : s;
 }
 
 void print_structure(const GraphMechanism& g, const std::string& path) {
@@ -67,8 +67,8 @@ int inspect_graph(const std::string& path) {
                      std::to_string(d.rank) + " independent closure rows");
   }
   graph_partition(g, d);  // SimulationError where the actuated joints cannot be independent
-  std::printf("independent%s\n", joint_list(g, d.indep).c_str());
-  std::printf("dependent  %s\n", joint_list(g, d.dep).c_str());
+  std::printf("independent %s\n", joint_list(g, d.indep).c_str());
+  std::printf("dependent   %s\n", joint_list(g, d.dep).c_str());
   const GraphClosureResult r = graph_close_loops(g, d, q);
   if (!r.converged) {
     std::fflush(stdout);

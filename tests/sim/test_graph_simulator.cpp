@@ -17,6 +17,13 @@ std::string sci(double x) {
   return buf;
 }
 
+// The crank's rate as the one independent rate.
+Eigen::VectorXd crank_rate(double w) {
+  Eigen::VectorXd v(1);
+  v << w;
+  return v;
+}
+
 GraphSimulator four_bar(double dt) {
   Eigen::VectorXd q0(3);
   q0 << 1.0, -0.6, 1.6;  // crank 57 deg; coupler and rocker closed by the projection
@@ -27,7 +34,7 @@ GraphSimulator four_bar(double dt) {
 TEST(GraphSimulator, TheFourBarCoastsWithItsEnergyAndItsLoopClosed) {
   GraphSimulator sim = four_bar(1e-3);
   ASSERT_EQ(sim.data().dof, 1);
-  sim.set_independent_rates(Eigen::VectorXd::Constant(1, 4.0));  // crank 4 rad/s
+  sim.set_independent_rates(crank_rate(4.0));  // crank 4 rad/s
   const double e0 = sim.energy();
   const Eigen::VectorXd none = Eigen::VectorXd::Zero(3);
   double change = 0.0, ke_peak = 0.0, closure = 0.0, crank_travel = 0.0;
@@ -70,7 +77,7 @@ TEST(GraphSimulator, AHeldCrankTorqueDoesTheWorkTheEnergyGains) {
 TEST(GraphSimulator, RK4ConvergesAtFourthOrder) {
   auto crank_at_one_second = [](double dt) {
     GraphSimulator sim = four_bar(dt);
-    sim.set_independent_rates(Eigen::VectorXd::Constant(1, 4.0));
+    sim.set_independent_rates(crank_rate(4.0));
     const Eigen::VectorXd none = Eigen::VectorXd::Zero(3);
     const long n = std::lround(1.0 / dt);
     for (long k = 0; k < n; ++k) sim.step(none);
