@@ -95,6 +95,7 @@ target_link_libraries(loopsim_core PUBLIC Eigen3::Eigen)
 add_library(loopsim_io STATIC
   sim/io/json_reader.cpp
   sim/io/graph_io.cpp
+  sim/io/graph_scene.cpp
   sim/io/mechanism_io.cpp
   sim/io/ode_settings_file.cpp
   sim/io/output_file.cpp
@@ -180,6 +181,7 @@ add_library(loopsim_app STATIC
   app/commands/cmd_bench.cpp
   app/commands/cmd_inspect.cpp
   app/commands/inspect_graph.cpp
+  app/commands/simulate_graph.cpp
   app/commands/cmd_render.cpp
   app/commands/cmd_simulate.cpp
   app/commands/cmd_view.cpp

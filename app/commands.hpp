@@ -32,6 +32,11 @@ inline constexpr Command kCommands[] = {
 
 // inspect for a mechanism file in the graph format (inspect_graph.cpp).
 int inspect_graph(const std::string& path);
+namespace cli {
+struct SolverFlags;
+}
+// simulate for a scene whose mechanism is in the graph format (simulate_graph.cpp).
+int simulate_graph(const std::string& scene_path, std::string out, long every, const cli::SolverFlags& flags);
 
 class Simulation;
 // One stderr line per check that warned (simulator.hpp: energy defect, joint ranges).

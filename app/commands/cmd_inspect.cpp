@@ -12,6 +12,7 @@
 #include "sim/model/error.hpp"
 #include "sim/step/simulation.hpp"
 #include "sim/io/graph_io.hpp"
+#include "sim/io/graph_scene.hpp"
 #include "sim/io/json_reader.hpp"
 #include "sim/io/scene_file.hpp"
 
@@ -31,6 +32,11 @@ int cmd_inspect(int argc, char** argv) {
   const auto pos = args.positional();
   if (pos.size() != 1) throw InputError("inspect: expected one SCENE file (see loopsim inspect --help)");
   if (is_graph_mechanism(JsonObject::parse_file(pos[0]))) return inspect_graph(pos[0]);
+  if (is_graph_scene(pos[0])) {
+    const GraphScene scene = load_graph_scene(pos[0]);  // its own fields checked too
+    std::printf("scene      %s (%s)\n", scene.name.c_str(), scene.file.c_str());
+    return inspect_graph(scene.mechanism_file);
+  }
   const Scene scene = load_scene(pos[0]);
   Scene probe = scene;
   probe.solver.singular_rcond_min = 0.0;  // only a NaN condition still refuses to assemble

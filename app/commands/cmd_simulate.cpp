@@ -13,6 +13,7 @@
 #include "sim/ode/ode_compare.hpp"
 #include "sim/io/output_file.hpp"
 #include "sim/step/simulation.hpp"
+#include "sim/io/graph_scene.hpp"
 #include "sim/io/scene_file.hpp"
 
 namespace loopsim {
@@ -116,6 +117,10 @@ int cmd_simulate(int argc, char** argv) {
   const bool compare_ode = ode_flags.compare;
   const std::vector<std::string> pos = args.positional();
   if (pos.size() != 1) throw InputError("simulate: expected one SCENE file (see loopsim simulate --help)");
+  if (is_graph_scene(pos[0])) {
+    if (compare_ode) throw InputError("--compare-ode: the ODE world is built for chain mechanisms only for now");
+    return simulate_graph(pos[0], out, every, flags);
+  }
   Scene scene = load_scene(pos[0]);
   cli::apply_solver_flags(flags, scene);
   cli::apply_ode_flags(ode_flags, scene);

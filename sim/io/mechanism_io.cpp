@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "sim/model/error.hpp"
+#include "sim/io/graph_io.hpp"
 #include "sim/io/json_reader.hpp"
 #include "sim/io/mechanism_fields.hpp"
 
@@ -171,6 +172,9 @@ JointDesc read_joint(JsonObject o) {
 
 MechanismDesc load_mechanism(const std::string& path) {
   const nlohmann::json j = JsonObject::parse_file(path);
+  if (is_graph_mechanism(j))
+    throw InputError(path + ": a mechanism in the graph format: `loopsim simulate` and `loopsim inspect` run it; "
+                     "render, view and bench take the chain format for now");
   JsonObject o(j, path, "");
   MechanismDesc m;
   m.file = path;

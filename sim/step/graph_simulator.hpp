@@ -9,6 +9,10 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/LU>
 
 #include "sim/algorithm/graph_dynamics.hpp"
 #include "sim/algorithm/graph_partition.hpp"
@@ -36,6 +40,31 @@ class GraphSimulator {
 
   // The independent rates (d().indep's joints), rad/s or m/s.
   void set_independent_rates(const Eigen::VectorXd& qd_a) { qd_a_ = qd_a; }
+
+  // Rates from some joints' (joint index, rate): the closed rates qd = G qd_a
+  // that match them and have the least Euclidean norm over all joints,
+  //   min |G qd_a|^2  subject to  (G qd_a)_given = rates_given,
+  // from its KKT system. InputError where the given rates are more than the
+  // freedoms or contradict the closure (the system is singular).
+  void set_joint_rates(const std::vector<std::pair<int, double>>& given) {
+    graph_kinematics(g_, d_, q_, Eigen::VectorXd::Zero(d_.dof));
+    const int f = d_.dof, k = static_cast<int>(given.size());
+    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(f + k, f + k);
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(f + k);
+    K.topLeftCorner(f, f) = d_.G.transpose() * d_.G;
+    for (int i = 0; i < k; ++i) {
+      K.block(f + i, 0, 1, f) = d_.G.row(given[i].first);
+      K.block(0, f + i, f, 1) = d_.G.row(given[i].first).transpose();
+      rhs[f + i] = given[i].second;
+    }
+    const Eigen::FullPivLU<Eigen::MatrixXd> lu(K);
+    if (k > f || !lu.isInvertible())
+      throw InputError("graph mechanism '" + g_.name + "': " + std::to_string(k) +
+                       " given joint rates do not fit its " + std::to_string(f) + " degrees of freedom here");
+    qd_a_ = lu.solve(rhs).head(f);
+  }
+
+  double dt() const { return dt_; }
 
   // One step of dt under the tree efforts tau (n: one per joint, 0 for a passive one).
   void step(const Eigen::VectorXd& tau) {

@@ -1,0 +1,38 @@
+// A scene whose mechanism file is in the graph format (graph_io.hpp), for the
+// general path: what `loopsim simulate` and `loopsim inspect` need to run it.
+//
+//   {"name": "crank-rocker-swing", "mechanism": "four_bar.json",
+//    "duration": 2.0, "gravity": [0, -9.81, 0],
+//    "initial": {"rates": {"crank.pin": 4.0}},
+//    "actuator": {"law": "constant", "efforts": {"crank.pin": 0.3}},
+//    "solver": {"dt": 0.001, "integrator": "rk4"}}
+//
+// The general path steps with rk4 and the loop-closure projection; the other
+// laws and integrators of a chain scene are refused by name.
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "sim/io/graph_io.hpp"
+
+namespace loopsim {
+
+struct GraphScene {
+  std::string name, file, description;
+  GraphFile mechanism;
+  std::string mechanism_file;
+  Eigen::Vector3d gravity = Eigen::Vector3d::Zero();
+  double duration = 1.0, dt = 1e-3;
+  std::map<std::string, double> initial_rates;  // joint name -> rad/s or m/s
+  Eigen::VectorXd efforts;                       // per tree joint, held (0 for a passive one)
+};
+
+// Whether the scene file at `path` names a mechanism in the graph format
+// (false for a chain mechanism; errors of either file are left to the loaders).
+bool is_graph_scene(const std::string& path);
+
+// Every error is an InputError naming the file and the field.
+GraphScene load_graph_scene(const std::string& path);
+
+}  // namespace loopsim

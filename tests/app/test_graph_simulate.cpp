@@ -1,0 +1,133 @@
+// loopsim simulate on a scene whose mechanism is in the graph format (the
+// general path): the four-bar's CSV keeps the loop closed by plane geometry
+// written out here, its energy, and the work of a held crank effort; the
+// fields and flags the general path does not take are refused by name.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "fixtures.hpp"
+#include "run_loopsim.hpp"
+
+namespace loopsim::test {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+// The example scene with its mechanism path made absolute, edited.
+std::string scene_copy(const ScratchDir& d, const std::function<void(json&)>& edit = {}) {
+  std::ifstream in(fs::path(LOOPSIM_ASSETS) / "scenes/four-bar-swing.json");
+  json j = json::parse(in);
+  j["mechanism"] = (fs::path(LOOPSIM_ASSETS) / "mechanisms/four_bar.json").string();
+  if (edit) edit(j);
+  const std::string p = (d.path() / "scene.json").string();
+  std::ofstream(p) << j.dump(2);
+  return p;
+}
+
+std::vector<std::vector<double>> csv_rows(const fs::path& p, std::vector<std::string>& header) {
+  std::ifstream in(p);
+  std::string line;
+  std::getline(in, line);
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) header.push_back(c);
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::vector<double> r;
+    for (std::string c; std::getline(ls, c, ',');) r.push_back(std::stod(c));
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+// Columns: t, crank, coupler (relative), rocker, their rates, energy, work, closure.
+// The coupler's end and the rocker's end, and their velocities, from plane geometry.
+void expect_closed(const std::vector<double>& r) {
+  const double a = r[1], b = r[1] + r[2], c = r[3], da = r[4], db = r[4] + r[5], dc = r[6];
+  const double ex = 0.1 * std::cos(a) + 0.35 * std::cos(b) - (0.4 + 0.3 * std::cos(c));
+  const double ey = 0.1 * std::sin(a) + 0.35 * std::sin(b) - 0.3 * std::sin(c);
+  const double vx = -0.1 * std::sin(a) * da - 0.35 * std::sin(b) * db + 0.3 * std::sin(c) * dc;
+  const double vy = 0.1 * std::cos(a) * da + 0.35 * std::cos(b) * db - 0.3 * std::cos(c) * dc;
+  EXPECT_LT(std::hypot(ex, ey), 1e-12) << "t = " << r[0];
+  EXPECT_LT(std::hypot(vx, vy), 1e-11) << "t = " << r[0];
+}
+
+TEST(GraphSimulate, TheFourBarSwingsClosedAndKeepsItsEnergy) {
+  ScratchDir d("graph_simulate");
+  const RunResult r = run_loopsim({"simulate", scene_copy(d), "--out", (d.path() / "fb.csv").string()}, d.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("general path (graph: 3 joints, 1 loops, 1 DOF)"), std::string::npos) << r.out;
+  std::vector<std::string> header;
+  const auto rows = csv_rows(d.path() / "fb.csv", header);
+  ASSERT_EQ(header.size(), 10u);
+  EXPECT_EQ(header[1], "crank.pin");
+  EXPECT_EQ(header[7], "energy");
+  ASSERT_EQ(rows.size(), 2001u);
+  EXPECT_DOUBLE_EQ(rows[0][4], 4.0) << "the given crank rate";
+  for (const auto& row : rows) expect_closed(row);
+  EXPECT_LT(std::abs(rows.back()[7] - rows[0][7]), 1e-7) << "J over 2 s, no effort";
+  EXPECT_GT(std::abs(rows.back()[1] - rows[0][1]), 0.5) << "the crank moved";
+  d.remove();
+}
+
+// Without given rates the four-bar starts at rest; a held crank effort does
+// work tau (q(T) - q(0)), and the energy gains it.
+TEST(GraphSimulate, AHeldCrankEffortDoesTheWorkTheEnergyGains) {
+  ScratchDir d("graph_simulate_work");
+  const std::string s = scene_copy(d, [](json& j) {
+    j.erase("initial");
+    j["actuator"] = {{"law", "constant"}, {"efforts", {{"crank.pin", 0.3}}}};
+  });
+  const RunResult r = run_loopsim({"simulate", s, "--out", (d.path() / "w.csv").string(), "--duration", "1"}, d.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::vector<std::string> header;
+  const auto rows = csv_rows(d.path() / "w.csv", header);
+  ASSERT_EQ(rows.size(), 1001u);
+  EXPECT_DOUBLE_EQ(rows[0][4], 0.0);
+  const auto& last = rows.back();
+  const double work = 0.3 * (last[1] - rows[0][1]);
+  EXPECT_NEAR(last[8], work, 1e-12);
+  EXPECT_GT(std::abs(work), 0.05);
+  EXPECT_NEAR(last[7] - rows[0][7], work, 1e-7) << "energy change against the work, J";
+  for (const auto& row : rows) expect_closed(row);
+  d.remove();
+}
+
+void expect_refused(const std::vector<std::string>& args, const std::string& what) {
+  ScratchDir d("graph_simulate_bad");
+  const RunResult r = run_loopsim(args, d.path());
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  d.remove();
+}
+
+TEST(GraphSimulate, WhatTheGeneralPathDoesNotTakeIsRefusedByName) {
+  ScratchDir d("graph_simulate_fields");
+  expect_refused({"simulate", scene_copy(d, [](json& j) { j["actuator"]["law"] = "pd"; })}, "field 'actuator.law'");
+  expect_refused({"simulate", scene_copy(d, [](json& j) {
+                    j["actuator"] = {{"law", "constant"}, {"efforts", {{"coupler.pin", 1.0}}}};
+                  })},
+                 "is not actuated");
+  expect_refused({"simulate", scene_copy(d, [](json& j) { j["initial"]["rates"] = {{"elbow", 1.0}}; })},
+                 "no joint named 'elbow'");
+  expect_refused({"simulate", scene_copy(d, [](json& j) {
+                    j["initial"]["rates"] = {{"crank.pin", 1.0}, {"rocker.base", 1.0}};
+                  })},
+                 "do not fit its 1 degrees of freedom");
+  expect_refused({"simulate", scene_copy(d, [](json& j) { j["solver"]["integrator"] = "rk45"; })},
+                 "field 'solver.integrator'");
+  expect_refused({"simulate", scene_copy(d), "--method", "ictm"}, "--method");
+  expect_refused({"simulate", scene_copy(d), "--compare-ode"}, "--compare-ode");
+  expect_refused({"render", scene_copy(d), "--out", (d.path() / "frames").string()}, "graph format");
+  d.remove();
+}
+
+}  // namespace
+}  // namespace loopsim::test
