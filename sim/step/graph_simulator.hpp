@@ -8,6 +8,7 @@
 // independent ones held), the counterpart of the fast path's projection.
 #pragma once
 
+#include <algorithm>
 #include <string>
 #include <utility>
 #include <vector>
@@ -69,6 +70,7 @@ class GraphSimulator {
   // One step of dt under the tree efforts tau (n: one per joint, 0 for a passive one).
   void step(const Eigen::VectorXd& tau) {
     tau_ = tau;
+    repartition_if_ill_conditioned();
     for (int s = 0; s < 4; ++s) {
       static constexpr double kStage[4] = {0.0, 0.5, 0.5, 1.0};
       q_stage_ = q_;
@@ -88,6 +90,7 @@ class GraphSimulator {
   }
 
   double time() const { return static_cast<double>(steps_) * dt_; }
+  long partition_switches() const { return switches_; }
   long steps() const { return steps_; }
   const Eigen::VectorXd& q() const { return q_; }
   const Eigen::VectorXd& qd_a() const { return qd_a_; }
@@ -117,6 +120,32 @@ class GraphSimulator {
   }
 
  private:
+  // The adaptive partition: where A_p of the current independent joints is
+  // ill-conditioned (a singularity of those joints ahead: G grows without
+  // bound), the joints a pivoted QR of A picks first become the dependent
+  // ones, the best-conditioned A_p at this pose; the independent rates are
+  // read off the closed rates, so the state does not change.
+  void repartition_if_ill_conditioned() {
+    graph_kinematics(g_, d_, q_, qd_a_);
+    if (d_.rcond_p >= kSwitchRcond) return;
+    const Eigen::VectorXd qd = d_.G * qd_a_;
+    std::vector<int> all(g_.coordinates());
+    for (int j = 0; j < g_.coordinates(); ++j) all[j] = j;
+    d_.qr.compute(graph_rows_cols(d_, all));
+    const auto& perm = d_.qr.colsPermutation().indices();
+    std::vector<int> dep(perm.data(), perm.data() + d_.rank), indep;
+    std::sort(dep.begin(), dep.end());
+    for (int j = 0; j < g_.coordinates(); ++j)
+      if (!std::binary_search(dep.begin(), dep.end(), j)) indep.push_back(j);
+    if (dep == d_.dep) return;  // already the best there is
+    d_.dep = dep;
+    d_.indep = indep;
+    for (size_t i = 0; i < indep.size(); ++i) qd_a_[static_cast<Eigen::Index>(i)] = qd[indep[i]];
+    ++switches_;
+  }
+
+  static constexpr double kSwitchRcond = 0.1;  // of A_p: below it the partition is chosen again
+
   void project() {
     const GraphClosureResult r = graph_close_loops(g_, d_, q_);
     if (!r.converged)
@@ -130,7 +159,7 @@ class GraphSimulator {
   GraphData d_;
   Eigen::VectorXd q_, qd_a_, tau_, q_stage_, qd_stage_;
   Eigen::VectorXd kq_[4], kv_[4];
-  long steps_ = 0;
+  long steps_ = 0, switches_ = 0;
 };
 
 }  // namespace loopsim

@@ -99,6 +99,39 @@ TEST(GraphSimulate, AHeldCrankEffortDoesTheWorkTheEnergyGains) {
   d.remove();
 }
 
+// The five-bar's closure by plane geometry: the left distal end on the right one.
+void expect_five_bar_closed(const std::vector<double>& r) {
+  const double a = r[1], b = r[1] + r[2], c = r[3], e = r[3] + r[4];
+  const double ex = 0.25 * std::cos(a) + 0.3 * std::cos(b) - (0.2 + 0.25 * std::cos(c) + 0.3 * std::cos(e));
+  const double ey = 0.25 * std::sin(a) + 0.3 * std::sin(b) - (0.25 * std::sin(c) + 0.3 * std::sin(e));
+  EXPECT_LT(std::hypot(ex, ey), 1e-12) << "t = " << r[0];
+}
+
+// The five-bar swings through the pose where its distal links are stretched
+// in line (its motors' partition singular there): the partition switches,
+// the loop stays closed, and the energy balance is RK4's, shrinking about
+// 2^4 when dt halves.
+TEST(GraphSimulate, TheFiveBarSwingsThroughItsStretchedPose) {
+  ScratchDir d("graph_simulate_five_bar");
+  const std::string scene = (fs::path(LOOPSIM_ASSETS) / "scenes/five-bar-swing.json").string();
+  double balance[2];
+  for (int k = 0; k < 2; ++k) {
+    const std::string out = (d.path() / ("fb" + std::to_string(k) + ".csv")).string();
+    const RunResult r = run_loopsim({"simulate", scene, "--out", out, "--dt", k ? "0.0005" : "0.001"}, d.path());
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("2 DOF"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("partition switches 0 "), std::string::npos) << "it passes the stretched pose: " << r.out;
+    std::vector<std::string> header;
+    const auto rows = csv_rows(out, header);
+    ASSERT_EQ(header.size(), 12u);
+    for (const auto& row : rows) expect_five_bar_closed(row);
+    balance[k] = std::abs(rows.back()[9] - rows[0][9]);  // no effort: the energy change is the balance error
+  }
+  EXPECT_LT(balance[0], 1e-3) << "J over 2 s at 1 ms";
+  EXPECT_GT(balance[0] / balance[1], 8.0) << balance[0] << " " << balance[1];
+  d.remove();
+}
+
 void expect_refused(const std::vector<std::string>& args, const std::string& what) {
   ScratchDir d("graph_simulate_bad");
   const RunResult r = run_loopsim(args, d.path());
