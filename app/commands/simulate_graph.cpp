@@ -125,10 +125,10 @@ int simulate_graph(const std::string& scene_path, std::string out, long every, c
     return 130;
   }
   const double e1 = sim.energy(), balance = e1 - e0 - work;
-  std::printf("simulate %s: general path (graph: %d joints, %zu loops, %d DOF) rk4 dt=%g projection=on: %ld steps, "
+  std::printf("simulate %s: general path (graph: %d joints, %zu loop%s, %d DOF) rk4 dt=%g projection=on: %ld steps, "
               "%.0f ns/step, largest closure %.2e, energy change %.6g J (work %.6g J, balance error %.3g J, %.3g of "
               "the largest kinetic energy), partition switches %ld -> %s\n",
-              scene.name.c_str(), g.coordinates(), g.cuts.size(), sim.data().dof, scene.dt, sim.steps(),
+              scene.name.c_str(), g.coordinates(), g.cuts.size(), g.cuts.size() == 1 ? "" : "s", sim.data().dof, scene.dt, sim.steps(),
               1e9 * step_seconds / std::max(1L, sim.steps()), closure_max, e1 - e0, work, balance,
               ke_peak > 0 ? std::abs(balance) / ke_peak : 0.0, sim.partition_switches(), out.c_str());
   return 0;

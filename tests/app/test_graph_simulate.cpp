@@ -62,7 +62,7 @@ TEST(GraphSimulate, TheFourBarSwingsClosedAndKeepsItsEnergy) {
   ScratchDir d("graph_simulate");
   const RunResult r = run_loopsim({"simulate", scene_copy(d), "--out", (d.path() / "fb.csv").string()}, d.path());
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("general path (graph: 3 joints, 1 loops, 1 DOF)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("general path (graph: 3 joints, 1 loop, 1 DOF)"), std::string::npos) << r.out;
   std::vector<std::string> header;
   const auto rows = csv_rows(d.path() / "fb.csv", header);
   ASSERT_EQ(header.size(), 10u);

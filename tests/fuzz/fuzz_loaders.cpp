@@ -1,6 +1,6 @@
 // libFuzzer target for the input readers: the scene and mechanism loaders,
 // the torque-history reader, the flag parser, the viewer's script reader and
-// the command lines. The first byte picks the reader (0 scene, 1 mechanism,
+// the command lines. The first byte picks the reader (0 scene, of either format, 1 mechanism,
 // 2 torque history, 3 simulate's flags, 4 viewer script, 5 a command line:
 // its first line the command, 6 a mechanism in the graph format), the rest is the input (written to a file: the
 // loaders read files; flags and command lines are one argument a line).
@@ -22,6 +22,7 @@
 #include "sim/model/actuator.hpp"
 #include "sim/model/error.hpp"
 #include "sim/io/graph_io.hpp"
+#include "sim/io/graph_scene.hpp"
 #include "sim/io/mechanism_io.hpp"
 #include "sim/model/scene.hpp"
 #include "sim/io/scene_file.hpp"
@@ -159,7 +160,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (which == 0) {
       const fs::path p = g_dir / "scenes" / "fuzz.json";
       write(p, data, size);
-      load_scene(p.string());
+      if (is_graph_scene(p.string())) load_graph_scene(p.string());
+      else load_scene(p.string());
     } else if (which == 1) {
       const fs::path p = g_dir / "mechanisms" / "fuzz.json";
       write(p, data, size);
