@@ -89,5 +89,31 @@ TEST(GraphSimulator, RK4ConvergesAtFourthOrder) {
   EXPECT_LT(ratio, 20.0) << a << " " << b << " " << c;
 }
 
+// Rates from the left motor's alone on the five-bar (2 DOF): they match it,
+// close the loop (A qd = 0), and have the least norm among all closed rates
+// that match it, so they are orthogonal to the closed rates that keep the
+// left motor still.
+TEST(GraphSimulator, GivenRatesAreMatchedWithTheLeastNormClosedRates) {
+  Eigen::VectorXd q0(4);
+  q0 << 1.745, -0.6, 1.396, 0.6;
+  GraphSimulator sim(load_graph_mechanism(std::string(LOOPSIM_ASSETS) + "/mechanisms/five_bar.json"),
+                     Eigen::Vector3d(0, -9.81, 0), 1e-3, q0);
+  ASSERT_EQ(sim.data().dof, 2);
+  sim.set_joint_rates({{0, 1.5}});
+  const Eigen::VectorXd qd = sim.rates();
+  EXPECT_NEAR(qd[0], 1.5, 1e-12);
+  const GraphData& d = sim.data();
+  EXPECT_LT((d.A * qd).cwiseAbs().maxCoeff(), 1e-12) << "closed";
+  // the closed rates with the left motor still: G z with (G z)_0 = 0
+  const Eigen::MatrixXd& G = d.G;
+  Eigen::Vector2d z(-G(0, 1), G(0, 0));
+  const Eigen::VectorXd still = G * z;
+  ASSERT_LT(std::abs(still[0]), 1e-12);
+  ASSERT_GT(still.norm(), 1e-3);
+  EXPECT_LT(std::abs(qd.dot(still)) / (qd.norm() * still.norm()), 1e-12) << "least norm: orthogonal to them";
+  // every other matching closed rate is longer
+  for (double t : {-0.3, 0.1, 0.4}) EXPECT_GT((qd + t * still).norm(), qd.norm());
+}
+
 }  // namespace
 }  // namespace loopsim
