@@ -1,11 +1,19 @@
 // Google Benchmark: one forward-dynamics evaluation (state in, phi_a_ddot
 // out) and one full integrator step, per method and mechanism; and the
 // loop-constraint evaluation alone (paper step 2) against the open-chain
-// dynamics (step 1) it is said to be dominated by.
+// dynamics (step 1) it is said to be dominated by. The general path
+// (Graph/...): one forward-dynamics evaluation and one step on the graph
+// examples, on the reference mechanisms written as graphs (against
+// ForwardDynamics/.../hocm of the fast path), and on ladders of 1..16
+// four-bar loops (how the cost grows with the loops).
 #include <benchmark/benchmark.h>
 
-#include "sim/step/simulator.hpp"
+#include "../sim/graph_ladder.hpp"
+#include "sim/io/graph_io.hpp"
 #include "sim/io/scene_file.hpp"
+#include "sim/model/graph_from_chains.hpp"
+#include "sim/step/graph_simulator.hpp"
+#include "sim/step/simulator.hpp"
 
 namespace loopsim {
 namespace {
@@ -69,6 +77,77 @@ void BM_OpenChainDynamics(benchmark::State& st, const char* name) {
   }
 }
 
+// A moving state of `sim`, then one evaluation (or one step) per iteration.
+void BM_GraphForwardDynamics(benchmark::State& st, GraphSimulator sim) {
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(sim.mechanism().coordinates());
+  for (int i = 0; i < 50; ++i) sim.step(tau);
+  const Eigen::VectorXd q = sim.q(), qd_a = sim.qd_a();
+  const Eigen::Vector3d g(0, -9.81, 0);
+  for (auto _ : st) {
+    graph_forward_dynamics(sim.mechanism(), sim.data(), g, q, qd_a, tau);
+    benchmark::DoNotOptimize(sim.data().qdd_a);
+  }
+  st.counters["joints"] = sim.mechanism().coordinates();
+  st.counters["dof"] = sim.data().dof;
+}
+
+void BM_GraphStep(benchmark::State& st, GraphSimulator sim) {
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(sim.mechanism().coordinates());
+  for (auto _ : st) sim.step(tau);
+  st.counters["joints"] = sim.mechanism().coordinates();
+}
+
+GraphSimulator graph_file(const char* name) {
+  const GraphFile f = load_graph_file(std::string(LOOPSIM_ASSETS) + "/mechanisms/" + name + ".json");
+  GraphSimulator sim(f.mechanism, Eigen::Vector3d(0, -9.81, 0), 1e-3, f.home);
+  Eigen::VectorXd v = Eigen::VectorXd::Constant(sim.data().dof, 1.0);
+  sim.set_independent_rates(v);
+  return sim;
+}
+
+GraphSimulator ladder(int k) {
+  GraphSimulator sim(test::ladder(k), Eigen::Vector3d(0, -9.81, 0), 1e-3, test::ladder_home(k));
+  sim.set_independent_rates(Eigen::VectorXd::Constant(k, 0.3));
+  return sim;
+}
+
+// A reference mechanism as a graph, at its scene's start pose.
+GraphSimulator reference_as_graph(const char* scene_name) {
+  const Scene s = scene(scene_name);
+  const MechanismDesc& m = s.mechanism;
+  const ChainGraphIndex ix = chain_graph_index(m);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(0);
+  auto at_start = [&](auto& sim) {
+    const int n = static_cast<int>(m.chains.size());
+    q.setZero(n * n);
+    for (int r = 0; r < n; ++r)
+      for (int j = 0; j < n; ++j) q[ix.chain_joint(r, j)] = sim.phi()[r * n + j];
+  };
+  if (m.task == TaskSpace::Planar) {
+    Simulator<3> sim(s);
+    at_start(sim);
+  } else {
+    Simulator<6> sim(s);
+    at_start(sim);
+  }
+  return GraphSimulator(graph_from_chains(m), s.gravity, s.solver.dt, q);
+}
+
+void register_graph() {
+  using benchmark::RegisterBenchmark;
+  for (const char* name : {"four_bar", "five_bar"}) {
+    const std::string n = name;
+    RegisterBenchmark(("Graph/ForwardDynamics/" + n).c_str(), [=](benchmark::State& st) { BM_GraphForwardDynamics(st, graph_file(n.c_str())); });
+    RegisterBenchmark(("Graph/Step/" + n + "/rk4").c_str(), [=](benchmark::State& st) { BM_GraphStep(st, graph_file(n.c_str())); });
+  }
+  for (const char* name : {"shoulder-track", "stewart-track"}) {
+    const std::string n = name;
+    RegisterBenchmark(("Graph/ForwardDynamics/" + n).c_str(), [=](benchmark::State& st) { BM_GraphForwardDynamics(st, reference_as_graph(n.c_str())); });
+  }
+  for (int k : {1, 2, 4, 8, 16})
+    RegisterBenchmark(("Graph/ForwardDynamics/ladder/" + std::to_string(k)).c_str(), [=](benchmark::State& st) { BM_GraphForwardDynamics(st, ladder(k)); });
+}
+
 const std::pair<const char*, Method> kMethods[] = {{"ictm", Method::Ictm}, {"hocm", Method::Hocm}, {"pcdm", Method::Pcdm}};
 
 void register_all() {
@@ -102,6 +181,7 @@ void register_all() {
 
 int main(int argc, char** argv) {
   loopsim::register_all();
+  loopsim::register_graph();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "fixtures.hpp"
+#include "graph_ladder.hpp"
 #include "sim/io/graph_io.hpp"
 #include "sim/step/graph_simulator.hpp"
 
@@ -113,6 +114,30 @@ TEST(GraphSimulator, GivenRatesAreMatchedWithTheLeastNormClosedRates) {
   EXPECT_LT(std::abs(qd.dot(still)) / (qd.norm() * still.norm()), 1e-12) << "least norm: orthogonal to them";
   // every other matching closed rate is longer
   for (double t : {-0.3, 0.1, 0.4}) EXPECT_GT((qd + t * still).norm(), qd.norm());
+}
+
+// The ladder of k four-bar loops: k degrees of freedom by rank, its rectangles
+// closed at home, and pushed sideways it sways with its energy and loops kept.
+TEST(GraphSimulator, ALadderOfFourBarsHasOneFreedomPerLoopAndSwaysClosed) {
+  for (int k : {1, 2, 4, 8}) {
+    GraphSimulator sim(test::ladder(k), Eigen::Vector3d(0, -9.81, 0), 1e-3, test::ladder_home(k));
+    EXPECT_EQ(sim.data().dof, k) << k << " loops";
+    EXPECT_EQ(sim.data().redundant_rows.size(), static_cast<size_t>(3 * k)) << "the out-of-plane rows";
+    EXPECT_LT(sim.closure(), 1e-13);
+    std::vector<std::pair<int, double>> push;
+    for (int i = 0; i < k; ++i) push.emplace_back(3 * i, i == 0 ? 0.5 : -0.2);  // the left columns' pins
+    sim.set_joint_rates(push);
+    const double e0 = sim.energy(), ke0 = sim.kinetic_energy();
+    const Eigen::VectorXd none = Eigen::VectorXd::Zero(3 * k);
+    double closure = 0.0, change = 0.0;
+    for (int s = 0; s < 300; ++s) {
+      sim.step(none);
+      closure = std::max(closure, sim.closure());
+      change = std::max(change, std::abs(sim.energy() - e0));
+    }
+    EXPECT_LT(closure, 1e-12) << k << " loops";
+    EXPECT_LT(change, 1e-7 * std::max(ke0, 1e-3)) << k << " loops, kinetic energy at the start " << ke0;
+  }
 }
 
 }  // namespace
