@@ -55,6 +55,7 @@ TEST(GraphDynamics, FourBarJacobianMatchesDifferencesOfTheResidual) {
   FourBar fb(FourBarCut::Planar3);
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double worst = 0.0;
   for (int trial = 0; trial < 10; ++trial) {
     Eigen::VectorXd q = fb.closed(3.0 * u(rng));
     if (trial % 2) q += 0.2 * Eigen::VectorXd::NullaryExpr(q.size(), [&] { return u(rng); });
@@ -75,7 +76,9 @@ TEST(GraphDynamics, FourBarJacobianMatchesDifferencesOfTheResidual) {
       A_fd.col(j) = (pp - fb.d.phi) / (2 * h);
     }
     EXPECT_LT(max_abs(A - A_fd), kDerivative) << "trial " << trial << "\n" << A << "\n\n" << A_fd;
+    worst = std::max(worst, max_abs(A - A_fd));
   }
+  std::printf("four-bar A vs differences of Phi: largest difference %.3g\n", worst);
 }
 
 // b = Adot qd: central differences of A along qd, times qd.
@@ -83,6 +86,7 @@ TEST(GraphDynamics, FourBarBiasMatchesDifferencesOfTheJacobianAlongTheRates) {
   FourBar fb(FourBarCut::Planar3);
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double worst = 0.0;
   for (int trial = 0; trial < 10; ++trial) {
     const Eigen::VectorXd q = fb.closed(3.0 * u(rng));
     const Eigen::VectorXd qd = 2.0 * Eigen::VectorXd::NullaryExpr(q.size(), [&] { return u(rng); });
@@ -98,7 +102,9 @@ TEST(GraphDynamics, FourBarBiasMatchesDifferencesOfTheJacobianAlongTheRates) {
     graph_constraints(fb.g, fb.d, false);
     const Eigen::VectorXd b_fd = (Ap - fb.d.A) / (2 * h) * qd;
     EXPECT_LT(max_abs(b - b_fd), kDerivative * std::max(1.0, max_abs(b))) << "trial " << trial;
+    worst = std::max(worst, max_abs(b - b_fd) / std::max(1.0, max_abs(b)));
   }
+  std::printf("four-bar b vs differences of A along qd: largest relative difference %.3g\n", worst);
 }
 
 // [M A^T; A 0] [qdd; lambda] = [tau - C; -b] on the independent rows.
@@ -124,6 +130,7 @@ std::vector<double> crank_accelerations(FourBarCut cut) {
   std::mt19937 rng(4);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<double> out;
+  double worst = 0.0;
   for (int trial = 0; trial < 10; ++trial) {
     const double t = 3.0 * u(rng);
     const Eigen::VectorXd qd_a = Eigen::VectorXd::Constant(1, 3.0 * u(rng));
@@ -136,7 +143,10 @@ std::vector<double> crank_accelerations(FourBarCut cut) {
         << "trial " << trial << "\n" << fb.d.qdd.transpose() << "\n" << qdd.transpose();
     EXPECT_LT(max_abs(fb.d.A * fb.d.qdd + fb.d.b), 1e-10) << "the accelerations close the loop";
     out.push_back(fb.d.qdd_a[0]);
+    worst = std::max(worst, max_abs(fb.d.qdd - qdd) / std::max(1.0, max_abs(qdd)));
   }
+  std::printf("four-bar cut %d (n = %d): qdd vs Lagrange multipliers, largest relative difference %.6g\n",
+              static_cast<int>(cut), fb.d.n, worst);
   return out;
 }
 
@@ -221,8 +231,9 @@ TEST(GraphDynamics, FourBarConservesEnergyUnderRk4WithProjection) {
 // The graph path on a fully parallel reference mechanism against the fast
 // fixed-size path (forward_dynamics.hpp): independent = actuated joints.
 template <int N>
-void check_against_fast_path(const std::string& scene_name) {
-  Simulator<N> sim(test::scene(scene_name));
+void check_against_fast_path(const std::string& scene_file) {
+  const std::string& scene_name = scene_file;
+  Simulator<N> sim(load_scene(scene_file));
   const Model<N>& m = sim.model();
   Data<N>& fast = sim.data();
   const Eigen::Vector3d gravity = sim.scene().gravity;
@@ -251,11 +262,23 @@ void check_against_fast_path(const std::string& scene_name) {
     EXPECT_LT(err, kAgreement) << scene_name << " trial " << trial << "\n"
                                << d.qdd_a.transpose() << "\n" << fast_qdd.transpose();
   }
-  std::printf("%s: graph vs fast path, largest relative qdd_a difference %.3g\n", scene_name.c_str(), worst);
+  std::printf("%s: graph vs fast path, largest relative qdd_a difference %.3g\n",
+              scene_name.substr(scene_name.rfind('/') + 1).c_str(), worst);
 }
 
-TEST(GraphDynamics, AgreesWithTheFastPathOnThePlanarShoulder) { check_against_fast_path<3>(test::shoulder); }
-TEST(GraphDynamics, AgreesWithTheFastPathOnTheStewartPlatform) { check_against_fast_path<6>(test::stewart); }
+TEST(GraphDynamics, AgreesWithTheFastPathOnThePlanarShoulder) {
+  check_against_fast_path<3>(test::scene_path(test::shoulder));
+}
+TEST(GraphDynamics, AgreesWithTheFastPathOnTheStewartPlatform) {
+  check_against_fast_path<6>(test::scene_path(test::stewart));
+}
+// The variants with the platform's centre of mass off its frame and full inertias (tests/data/).
+TEST(GraphDynamics, AgreesWithTheFastPathOnTheOffCentreFullInertiaShoulder) {
+  check_against_fast_path<3>(test::data_path("shoulder-offset-track"));
+}
+TEST(GraphDynamics, AgreesWithTheFastPathOnTheOffCentreFullInertiaStewartPlatform) {
+  check_against_fast_path<6>(test::data_path("stewart-offset-track"));
+}
 
 }  // namespace
 }  // namespace loopsim
