@@ -202,7 +202,7 @@ TEST(GraphDynamics, FourBarConservesEnergyUnderRk4WithProjection) {
   Eigen::VectorXd q = fb.closed(0.4), v = Eigen::VectorXd::Zero(1);
   graph_kinematics(g, d, q, v);
   const double E0 = graph_energy(g, d, kGravity, q, d.G * v);
-  double drift = 0.0, closure = 0.0, peak_ke = 0.0;
+  double drift = 0.0, closure = 0.0, peak_ke = 0.0, rate_closure = 0.0;
   const double dt = 1e-3;
   for (int step = 0; step < 2000; ++step) {
     Eigen::VectorXd k1q, k1v, k2q, k2v, k3q, k3v, k4q, k4v;
@@ -217,15 +217,17 @@ TEST(GraphDynamics, FourBarConservesEnergyUnderRk4WithProjection) {
     closure = std::max(closure, cr.residual);
     graph_kinematics(g, d, q, v);
     const Eigen::VectorXd qd = d.G * v;
+    rate_closure = std::max(rate_closure, max_abs(d.A * qd));
     const double E = graph_energy(g, d, kGravity, q, qd);
     peak_ke = std::max(peak_ke, 0.5 * qd.dot(d.M * qd));
     drift = std::max(drift, std::abs(E - E0));
   }
   std::printf("four-bar RK4 2 s: energy drift %.3g J of peak kinetic %.4g J (relative %.3g), closure %.3g m, "
-              "crank at %.4f rad\n", drift, peak_ke, drift / peak_ke, closure, q[0]);
+              "|A qd| %.3g, crank at %.4f rad\n", drift, peak_ke, drift / peak_ke, closure, rate_closure, q[0]);
   EXPECT_GT(peak_ke, 0.1) << "the four-bar must actually swing";
   EXPECT_LT(drift / peak_ke, 1e-8);
   EXPECT_LT(closure, 1e-12);
+  EXPECT_LT(rate_closure, 1e-12);
 }
 
 // The graph path on a fully parallel reference mechanism against the fast

@@ -4,6 +4,7 @@
 // actuated joints.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "fixtures.hpp"
@@ -190,6 +191,30 @@ TEST(GraphMechanism, MoreActuatedJointsThanDegreesOfFreedomAreRejected) {
   GraphData d = make_graph_data(g);
   EXPECT_THROW(graph_kinematics(g, d, test::four_bar_state(FourBarCut::Point, 0.8), Eigen::VectorXd::Zero(2)),
                SimulationError);
+}
+
+// A second cut repeating the first's closure (a Point cut on the Planar3's
+// frames): its in-plane rows are nonzero but dependent, and are dropped.
+TEST(GraphMechanism, RepeatedClosureRowsAreFoundRedundantAndChangeNothing) {
+  const GraphMechanism single = test::four_bar(FourBarCut::Planar3);
+  GraphMechanism twice = single;
+  GraphCut again = single.cuts[0];
+  again.kind = CutKind::Point;
+  twice.cuts.push_back(again);
+  GraphData d1 = make_graph_data(single), d2 = make_graph_data(twice);
+  const Eigen::VectorXd q = test::four_bar_state(FourBarCut::Planar3, 1.1);
+  const Eigen::VectorXd qd_a = Eigen::VectorXd::Constant(1, -0.7);
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(4);
+  tau[0] = 0.4;
+  const Eigen::Vector3d gravity(0.0, -9.81, 0.0);
+  graph_forward_dynamics(single, d1, gravity, q, qd_a, tau);
+  graph_forward_dynamics(twice, d2, gravity, q, qd_a, tau);
+  EXPECT_EQ(d2.m, 6);
+  EXPECT_EQ(d2.rank, 3);
+  EXPECT_EQ(d2.redundant_rows.size(), 3u);
+  EXPECT_NE(std::find(d2.redundant_rows.begin(), d2.redundant_rows.end(), 5), d2.redundant_rows.end())
+      << "the Point cut's out-of-plane row";
+  EXPECT_NEAR(d2.qdd_a[0], d1.qdd_a[0], 1e-9 * std::max(1.0, std::abs(d1.qdd_a[0])));
 }
 
 }  // namespace
