@@ -217,5 +217,72 @@ TEST(GraphMechanism, RepeatedClosureRowsAreFoundRedundantAndChangeNothing) {
   EXPECT_NEAR(d2.qdd_a[0], d1.qdd_a[0], 1e-9 * std::max(1.0, std::abs(d1.qdd_a[0])));
 }
 
+// A spatial RSSR linkage: a crank about z, a coupler on a spherical joint
+// (three revolutes about x, y, z) at the crank's end, a rocker about x, the
+// coupler's other end pinned to the rocker's by a Point cut (a second
+// spherical). 5 coordinates, 3 rows: 2 DOF (the crank and the coupler's idle
+// spin), so one passive joint joins the actuated crank as independent.
+GraphMechanism rssr() {
+  GraphMechanism g;
+  g.name = "rssr";
+  const Eigen::Vector3d A(0.1, 0.0, 0.0), B(0.3, 0.15, 0.2), O4(0.3, 0.15, -0.1);
+  auto body = [](const std::string& name, double mass, const Eigen::Vector3d& com) {
+    return GraphBody{name, mass, com, Eigen::Vector3d(2e-3, 3e-3, 1e-3).asDiagonal() * mass};
+  };
+  g.bodies = {body("ground", 0.0, A), body("crank", 1.0, A / 2), body("s1", 0.0, A), body("s2", 0.0, A),
+              body("coupler", 1.5, (B - A) / 2 + Eigen::Vector3d(0.0, 0.01, 0.0)),
+              body("rocker", 0.8, (B - O4) / 2)};
+  g.joints.push_back(test::revolute("crank", 0, 1, Pose{}, true));
+  const Eigen::Vector3d axes[3] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()};
+  for (int k = 0; k < 3; ++k) {
+    GraphJoint j = test::revolute("sphere" + std::to_string(k), k + 1, k + 2, k == 0 ? test::at(A.x()) : Pose{});
+    j.axis = axes[k];
+    g.joints.push_back(j);
+  }
+  Pose rocker_origin;
+  rocker_origin.p = O4;
+  GraphJoint rocker = test::revolute("rocker", 0, 5, rocker_origin);
+  rocker.axis = Eigen::Vector3d::UnitX();
+  g.joints.push_back(rocker);
+  Pose on_coupler, on_rocker;
+  on_coupler.p = B - A;
+  on_rocker.p = B - O4;
+  g.cuts.push_back(GraphCut{"sphere2", CutKind::Point, 4, 5, on_coupler, on_rocker});
+  return g;
+}
+
+TEST(GraphMechanism, SpatialRssrWithTwoDegreesOfFreedomAgreesWithLagrangeMultipliers) {
+  const GraphMechanism g = rssr();
+  GraphData d = make_graph_data(g);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(5);
+  graph_kinematics(g, d, q, Eigen::VectorXd::Zero(2));
+  ASSERT_EQ(d.dof, 2);
+  ASSERT_EQ(d.indep.size(), 2u);
+  EXPECT_EQ(d.indep[0], 0);
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Eigen::Vector3d gravity(0.0, 0.0, -9.81);
+  for (int trial = 0; trial < 10; ++trial) {
+    const double dq0 = 0.05 * u(rng), dq1 = 0.05 * u(rng);
+    for (int s = 0; s < 5; ++s) {  // continuation keeps the assembly branch
+      q[d.indep[0]] += dq0;
+      q[d.indep[1]] += dq1;
+      ASSERT_TRUE(graph_close_loops(g, d, q).converged) << "trial " << trial;
+    }
+    const Eigen::VectorXd qd_a = Eigen::Vector2d(u(rng), u(rng));
+    const Eigen::VectorXd tau = Eigen::VectorXd::NullaryExpr(5, [&] { return u(rng); });
+    graph_forward_dynamics(g, d, gravity, q, qd_a, tau);
+    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(8, 8);
+    Eigen::VectorXd rhs(8);
+    K.topLeftCorner(5, 5) = d.M;
+    K.topRightCorner(5, 3) = d.A.transpose();
+    K.bottomLeftCorner(3, 5) = d.A;
+    rhs << tau - d.C, -d.b;
+    const Eigen::VectorXd qdd = K.fullPivLu().solve(rhs).head(5);
+    EXPECT_LT((d.qdd - qdd).cwiseAbs().maxCoeff(), 1e-9 * std::max(1.0, qdd.cwiseAbs().maxCoeff()))
+        << "trial " << trial << "\n" << d.qdd.transpose() << "\n" << qdd.transpose();
+  }
+}
+
 }  // namespace
 }  // namespace loopsim
