@@ -38,7 +38,8 @@ inline GraphBody merge_masses(const GraphBody& a, const GraphBody& b) {
   return s;
 }
 
-// A BodyDesc's mass expressed in the frame `in` of which the body's frame is `pose`.
+// A BodyDesc's mass, centre of mass and inertia in a frame F, given `pose`, its
+// own frame's pose in F.
 inline GraphBody mass_in_frame(const BodyDesc& d, const Pose& pose) {
   GraphBody g;
   g.mass = d.mass;
@@ -95,7 +96,9 @@ inline GraphMechanism graph_from_chains(const MechanismDesc& m) {
   g.bodies.push_back(GraphBody{"ground", 0.0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Zero()});
   const ChainGraphIndex ix = chain_graph_index(m);
   for (size_t r = 0; r < m.chains.size(); ++r) {
-    if (m.chains[r].joints.empty()) throw InputError("mechanism '" + m.name + "': chain " + m.chains[r].name + " has no joints");
+    if (m.chains[r].joints.empty())
+      throw InputError("mechanism '" + m.name + "': chains[" + std::to_string(r) + "] (" + m.chains[r].name +
+                       ").joints: empty");
     graph_detail::add_chain(m.chains[r], ix.first_joint[r], g);
   }
   if (m.chains.empty()) return g;
