@@ -19,13 +19,6 @@ namespace loopsim {
 
 namespace graph_detail {
 
-// The two frames of a cut and the relative position terms.
-struct CutMotion {
-  FrameMotion a, b;
-  Eigen::Vector3d d, dd, ddd0;                  // p_b - p_a, its rate, its qdd = 0 acceleration
-  Eigen::Matrix<double, 3, Eigen::Dynamic> Jd;  // d(dd)/d(qd)
-};
-
 // Rate and qdd = 0 acceleration of a unit vector U fixed in a frame of
 // angular velocity w: Udot = w x U, Uddot0 = alpha0 x U + w x (w x U).
 inline Eigen::Vector3d turned_rate(const FrameMotion& f, const Eigen::Vector3d& U) { return f.w.cross(U); }
@@ -95,7 +88,7 @@ inline void cut_rows_at(const GraphCut& cut, const CutMotion& c, int first, Grap
 // Phi and A at the poses of graph_positions; with_bias also b, which needs the
 // motions of graph_velocities.
 inline void graph_constraints(const GraphMechanism& g, GraphData& d, bool with_bias) {
-  graph_detail::CutMotion c;
+  CutMotion& c = d.cut_motion;
   int first = 0;
   for (const GraphCut& cut : g.cuts) {
     frame_motion(d, cut.body_a, cut.frame_a, c.a);

@@ -50,15 +50,6 @@ inline void body_jacobian(const GraphData& d, int body, Eigen::Matrix<double, 6,
   for (int j : d.path[body]) J.col(j) = d.S.col(j);
 }
 
-// A frame fixed on a body: its world pose, its angular velocity and the
-// classical velocity of its origin, their velocity-product accelerations, and
-// the Jacobians of both (3 x n each).
-struct FrameMotion {
-  Eigen::Matrix3d R;
-  Eigen::Vector3d p, w, v, alpha0, acc0;
-  Eigen::Matrix<double, 3, Eigen::Dynamic> Jw, Jv;
-};
-
 // The frame `local` of `body`: v_o = v_O + w x o and
 // a_o = A_lin + A_ang x o + w x v_o (spatial.hpp).
 inline void frame_motion(const GraphData& d, int body, const Pose& local, FrameMotion& f) {

@@ -37,12 +37,17 @@ inline void graph_constraint_rank(GraphData& d) {
   d.dof = d.n - d.rank;
 }
 
-// The independent rows of A restricted to the columns `cols`.
-inline Eigen::MatrixXd graph_rows_cols(const GraphData& d, const std::vector<int>& cols) {
-  Eigen::MatrixXd out(d.rows.size(), cols.size());
+// out = the independent rows of A restricted to the columns `cols`.
+inline void graph_rows_cols(const GraphData& d, const std::vector<int>& cols, Eigen::MatrixXd& out) {
+  out.resize(d.rows.size(), cols.size());
   for (size_t i = 0; i < d.rows.size(); ++i)
     for (size_t k = 0; k < cols.size(); ++k) out(i, k) = d.A(d.rows[i], cols[k]);
-  return out;
+}
+
+// out = the independent rows of v.
+inline void graph_rows_of(const GraphData& d, const Eigen::VectorXd& v, Eigen::VectorXd& out) {
+  out.resize(d.rows.size());
+  for (size_t i = 0; i < d.rows.size(); ++i) out[i] = v[d.rows[i]];
 }
 
 // Chooses d.indep and d.dep at the current pose (needs graph_constraint_rank).
@@ -51,9 +56,9 @@ inline Eigen::MatrixXd graph_rows_cols(const GraphData& d, const std::vector<int
 inline void graph_partition(const GraphMechanism& g, GraphData& d) {
   std::vector<int> actuated, passive;
   for (int j = 0; j < d.n; ++j) (g.joints[j].actuated ? actuated : passive).push_back(j);
-  const Eigen::MatrixXd A_passive = graph_rows_cols(d, passive);
+  graph_rows_cols(d, passive, d.A_p);
   d.qr.setThreshold(d.settings.rank_tolerance);
-  d.qr.compute(A_passive);
+  d.qr.compute(d.A_p);
   if (static_cast<int>(passive.size()) < d.rank || d.qr.rank() < d.rank)
     throw SimulationError("graph mechanism '" + g.name + "': the " + std::to_string(actuated.size()) +
                           " actuated joints cannot all be independent (" + std::to_string(d.dof) + " DOF here)");
@@ -69,14 +74,16 @@ inline void graph_partition(const GraphMechanism& g, GraphData& d) {
 // G (n x dof) from A at the current partition: G_a = 1, G_p = -A_p^-1 A_a.
 // Returns false where A_p is singular (rcond below settings.rcond_min).
 inline bool graph_rate_map(GraphData& d) {
-  d.lu_p.compute(graph_rows_cols(d, d.dep));
+  graph_rows_cols(d, d.dep, d.A_p);
+  d.lu_p.compute(d.A_p);
   d.rcond_p = d.dep.empty() ? 1.0 : d.lu_p.rcond();
   const int dof = static_cast<int>(d.indep.size());
   d.G.setZero(d.n, dof);
   for (int i = 0; i < dof; ++i) d.G(d.indep[i], i) = 1.0;
   if (d.dep.empty()) return true;
-  const Eigen::MatrixXd Gp = -d.lu_p.solve(graph_rows_cols(d, d.indep));
-  for (size_t k = 0; k < d.dep.size(); ++k) d.G.row(d.dep[k]) = Gp.row(k);
+  graph_rows_cols(d, d.indep, d.A_a);
+  d.G_p.noalias() = d.lu_p.solve(d.A_a);
+  for (size_t k = 0; k < d.dep.size(); ++k) d.G.row(d.dep[k]) = -d.G_p.row(k);
   return d.rcond_p >= d.settings.rcond_min;
 }
 
@@ -84,10 +91,9 @@ inline bool graph_rate_map(GraphData& d) {
 inline void graph_acceleration_bias(GraphData& d) {
   d.g.setZero(d.n);
   if (d.dep.empty()) return;
-  Eigen::VectorXd b_rows(d.rows.size());
-  for (size_t i = 0; i < d.rows.size(); ++i) b_rows[i] = d.b[d.rows[i]];
-  const Eigen::VectorXd gp = -d.lu_p.solve(b_rows);
-  for (size_t k = 0; k < d.dep.size(); ++k) d.g[d.dep[k]] = gp[k];
+  graph_rows_of(d, d.b, d.rows_rhs);
+  d.rows_rhs = d.lu_p.solve(d.rows_rhs).eval();
+  for (size_t k = 0; k < d.dep.size(); ++k) d.g[d.dep[k]] = -d.rows_rhs[k];
 }
 
 struct GraphClosureResult {
@@ -111,11 +117,11 @@ inline GraphClosureResult graph_close_loops(const GraphMechanism& g, GraphData& 
       return r;
     }
     if (r.iterations == max_iterations || !q.allFinite()) return r;
-    Eigen::VectorXd phi_rows(d.rows.size());
-    for (size_t i = 0; i < d.rows.size(); ++i) phi_rows[i] = d.phi[d.rows[i]];
-    d.lu_p.compute(graph_rows_cols(d, d.dep));
-    const Eigen::VectorXd step = d.lu_p.solve(phi_rows);
-    for (size_t k = 0; k < d.dep.size(); ++k) q[d.dep[k]] -= step[k];
+    graph_rows_of(d, d.phi, d.rows_rhs);
+    graph_rows_cols(d, d.dep, d.A_p);
+    d.lu_p.compute(d.A_p);
+    d.rows_rhs = d.lu_p.solve(d.rows_rhs).eval();
+    for (size_t k = 0; k < d.dep.size(); ++k) q[d.dep[k]] -= d.rows_rhs[k];
   }
 }
 

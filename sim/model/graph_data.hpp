@@ -24,6 +24,22 @@ struct GraphSettings {
   double rcond_min = 1e-12;  // of A_p: below it the partition is singular here
 };
 
+// A frame fixed on a body: its world pose, its angular velocity and the
+// classical velocity of its origin, their velocity-product accelerations, and
+// the Jacobians of both (3 x n each).
+struct FrameMotion {
+  Eigen::Matrix3d R;
+  Eigen::Vector3d p, w, v, alpha0, acc0;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> Jw, Jv;
+};
+
+// The two frames of a cut and the relative position terms.
+struct CutMotion {
+  FrameMotion a, b;
+  Eigen::Vector3d d, dd, ddd0;                  // p_b - p_a, its rate, its qdd = 0 acceleration
+  Eigen::Matrix<double, 3, Eigen::Dynamic> Jd;  // d(dd)/d(qd)
+};
+
 struct GraphData {
   int n = 0;   // tree coordinates
   int m = 0;   // constraint rows, redundant ones included
@@ -65,6 +81,11 @@ struct GraphData {
   std::vector<SpatialInertia> Ic;  // composite inertias
   std::vector<Vec6<double>> F;     // subtree forces (n_O; f)
 
+  // Scratch, sized once: a cut's frames, A's independent rows at the
+  // dependent and independent columns, G_p, and b's independent rows.
+  CutMotion cut_motion;
+  Eigen::MatrixXd A_p, A_a, G_p;
+  Eigen::VectorXd rows_rhs;
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_p;
   Eigen::LLT<Eigen::MatrixXd> llt;
@@ -123,6 +144,11 @@ inline GraphData make_graph_data(const GraphMechanism& g, const GraphSettings& s
   d.qdd = Eigen::VectorXd::Zero(d.n);
   d.g = Eigen::VectorXd::Zero(d.n);
   d.Ic.assign(d.nb, SpatialInertia{});
+  for (FrameMotion* f : {&d.cut_motion.a, &d.cut_motion.b}) {
+    f->Jw.setZero(3, d.n);
+    f->Jv.setZero(3, d.n);
+  }
+  d.cut_motion.Jd.setZero(3, d.n);
   d.F.assign(d.nb, Vec6<double>::Zero());
   return d;
 }
