@@ -131,7 +131,8 @@ class GraphSimulator {
     const Eigen::VectorXd qd = d_.G * qd_a_;
     std::vector<int> all(g_.coordinates());
     for (int j = 0; j < g_.coordinates(); ++j) all[j] = j;
-    d_.qr.compute(graph_rows_cols(d_, all));
+    graph_rows_cols(d_, all, A_all_);
+    d_.qr.compute(A_all_);
     const auto& perm = d_.qr.colsPermutation().indices();
     std::vector<int> dep(perm.data(), perm.data() + d_.rank), indep;
     std::sort(dep.begin(), dep.end());
@@ -159,6 +160,7 @@ class GraphSimulator {
   GraphData d_;
   Eigen::VectorXd q_, qd_a_, tau_, q_stage_, qd_stage_;
   Eigen::VectorXd kq_[4], kv_[4];
+  Eigen::MatrixXd A_all_;  // the independent rows of A, every column (the adaptive partition)
   long steps_ = 0, switches_ = 0;
 };
 
