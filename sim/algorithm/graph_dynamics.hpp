@@ -62,15 +62,17 @@ inline void graph_bias_forces(const GraphMechanism& g, GraphData& d, const Eigen
   }
 }
 
-// Everything kinematic at (q, qd_a): poses, Phi, A, rank, partition (chosen
+// Everything kinematic at (q, qd_a): poses, Phi, A, rank and partition (found
 // here the first time, or when d.partitioned is cleared), G, qd = G qd_a,
 // motions, b and g. Throws SimulationError where A_p is singular.
 inline void graph_kinematics(const GraphMechanism& g, GraphData& d, const Eigen::VectorXd& q,
                              const Eigen::VectorXd& qd_a) {
   graph_positions(g, d, q);
   graph_constraints(g, d, false);
-  graph_constraint_rank(d);
-  if (!d.partitioned) graph_partition(g, d);
+  if (!d.partitioned) {  // the rank and the rows it keeps are the partition's, until it is chosen again
+    graph_constraint_rank(d);
+    graph_partition(g, d);
+  }
   if (static_cast<int>(d.dep.size()) != d.rank || !graph_rate_map(d))
     throw SimulationError("graph mechanism '" + g.name + "': the dependent coordinates' A_p is singular here");
   graph_velocities(g, d, d.G * qd_a);
