@@ -35,6 +35,7 @@ class GraphSimulator {
     graph_constraint_rank(d_);
     graph_partition(g_, d_);
     project();
+    check_rank_at_home();
     qd_a_.setZero(d_.dof);
     tau_.setZero(g_.coordinates());
   }
@@ -120,6 +121,34 @@ class GraphSimulator {
   }
 
  private:
+  // The closure's rank at the assembled home against its rank nearby (the
+  // home moved by 1e-4 rad or m per joint, a fixed pattern): where it is
+  // lower at home, the pose is isolated or locked (a four-bar folded flat
+  // at its change point, a Delta whose crank lines meet) and is refused
+  // with SimulationError naming both ranks. Otherwise the rank and the
+  // partition are those of the assembled home.
+  void check_rank_at_home() {
+    graph_positions(g_, d_, q_);
+    graph_constraints(g_, d_, false);
+    graph_constraint_rank(d_);
+    const int at_home = d_.rank;
+    Eigen::VectorXd near = q_;
+    for (int j = 0; j < near.size(); ++j) near[j] += 1e-4 * (1.0 + 0.37 * ((j * 7) % 5));
+    graph_positions(g_, d_, near);
+    graph_constraints(g_, d_, false);
+    graph_constraint_rank(d_);
+    const int nearby = d_.rank;
+    if (at_home < nearby)
+      throw SimulationError("graph mechanism '" + g_.name + "': the loop closure's rank drops at the home pose (" +
+                            std::to_string(at_home) + " of " + std::to_string(d_.m) + " rows there, " +
+                            std::to_string(nearby) + " nearby): an isolated or locked assembly, not run");
+    graph_positions(g_, d_, q_);
+    graph_constraints(g_, d_, false);
+    graph_constraint_rank(d_);
+    d_.partitioned = false;
+    graph_partition(g_, d_);
+  }
+
   // The adaptive partition: where A_p of the current independent joints is
   // ill-conditioned (a singularity of those joints ahead: G grows without
   // bound), the joints a pivoted QR of A picks first become the dependent

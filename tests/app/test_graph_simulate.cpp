@@ -132,6 +132,29 @@ TEST(GraphSimulate, TheFiveBarSwingsThroughItsStretchedPose) {
   d.remove();
 }
 
+// A four-bar at its change point (0.1 + 0.5 = 0.4 + 0.2), assembled folded
+// flat along x: the closure's rank is 1 there and 2 nearby, so the run stops
+// before its first step (exit 3) naming both ranks.
+TEST(GraphSimulate, AHomeWhereTheClosureLosesRankIsRefused) {
+  ScratchDir d("graph_simulate_flat");
+  std::ifstream in(fs::path(LOOPSIM_ASSETS) / "mechanisms/four_bar.json");
+  json m = json::parse(in);
+  m["name"] = "flat-four-bar";
+  for (int b = 0; b < 3; ++b) m["bodies"][b]["joint"]["home"] = 0.0;
+  m["bodies"][2]["joint"]["origin"]["xyz"] = {0.4, 0, 0};
+  m["loops"][0]["a"]["xyz"] = {0.5, 0, 0};  // the coupler 0.5 m
+  m["loops"][0]["b"]["xyz"] = {0.2, 0, 0};  // the rocker 0.2 m
+  std::ofstream(d.path() / "flat.json") << m.dump(2);
+  const std::string s = scene_copy(d, [&](json& j) {
+    j["mechanism"] = (d.path() / "flat.json").string();
+    j.erase("initial");
+  });
+  const RunResult r = run_loopsim({"simulate", s, "--out", (d.path() / "flat.csv").string()}, d.path());
+  EXPECT_EQ(r.code, 3) << r.out << r.err;
+  EXPECT_NE(r.err.find("rank drops at the home pose (1 of 5 rows there, 2 nearby)"), std::string::npos) << r.err;
+  d.remove();
+}
+
 void expect_refused(const std::vector<std::string>& args, const std::string& what) {
   ScratchDir d("graph_simulate_bad");
   const RunResult r = run_loopsim(args, d.path());
