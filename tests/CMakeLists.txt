@@ -23,12 +23,17 @@ function(loopsim_binary_test path library)
 endfunction()
 
 # --- sim: the core and the file readers (Eigen, nlohmann-json, GoogleTest) ---
+# LOOPSIM_CORE_TESTS=OFF leaves them out of a full build whose core tests run
+# in a core-only build beside it (scripts/test: each is compiled once).
+option(LOOPSIM_CORE_TESTS "Build the core's tests (always on with LOOPSIM_CORE_ONLY)" ON)
+if(LOOPSIM_CORE_TESTS OR LOOPSIM_CORE_ONLY)
 foreach(t actuator_law allocation assets chain_inverse chain_kinematics chain_pack closed_chain_dynamics
           assembly dormand_prince integrators lagrange loop_constraints platform_wrench scale scene_writer simulation sincos
           solver_names graph_dynamics graph_io graph_mechanism graph_simulator
           torque_distribution)
   loopsim_test(sim/test_${t} loopsim_io)
 endforeach()
+endif()
 add_test(NAME ChainPack.IsaObjectsExportOnlyTheirEntryPoints
          COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DOBJECTS=$<TARGET_OBJECTS:loopsim_core>"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_isa_objects.cmake)
