@@ -44,20 +44,24 @@ class GraphCsv {
   ~GraphCsv() {
     if (fd_ >= 0) ::close(fd_);
   }
+  // A whole row or nothing: a non-finite cell is SimulationError, and the
+  // rows before it stay.
   void row(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, double e, double w, double closure) {
     char buf[40];
+    row_.clear();
     auto cell = [&](double v) {
       if (!std::isfinite(v)) throw SimulationError("diverged: a non-finite value at t = " + std::to_string(t) + " s");
       std::snprintf(buf, sizeof buf, ",%.17g", v);
-      text_ += buf;
+      row_ += buf;
     };
     std::snprintf(buf, sizeof buf, "%.17g", t);
-    text_ += buf;
+    row_ += buf;
     for (double v : q) cell(v);
     for (double v : qd) cell(v);
     cell(e);
     cell(w);
     cell(closure);
+    text_ += row_;
     text_ += "\n";
     if (text_.size() > (64u << 10)) flush();
   }
@@ -72,7 +76,7 @@ class GraphCsv {
   }
 
  private:
-  std::string path_, text_;
+  std::string path_, text_, row_;
   int fd_;
 };
 
