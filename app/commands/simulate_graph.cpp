@@ -99,9 +99,10 @@ int simulate_graph(const std::string& scene_path, std::string out, long every, c
   if (out.empty()) out = scene.name + ".csv";
   check_output_file("--out", out);
   GraphCsv csv(out, g);
-  const double e0 = sim.energy();
-  double work = 0.0, closure_max = sim.closure(), ke_peak = sim.kinetic_energy();
-  csv.row(0.0, sim.q(), sim.rates(), e0, 0.0, closure_max);
+  const GraphSimulator::Observation start = sim.observe();
+  const double e0 = start.energy;
+  double work = 0.0, closure_max = start.closure, ke_peak = start.kinetic, e1 = e0;
+  csv.row(0.0, sim.q(), start.qd, e0, 0.0, closure_max);
   const long n_steps = std::lround(scene.duration / scene.dt);
   double step_seconds = 0.0;
   InterruptGuard interrupt;
@@ -113,10 +114,11 @@ int simulate_graph(const std::string& scene_path, std::string out, long every, c
       step_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       work += scene.efforts.dot(sim.q() - q_before);  // held efforts: exact over the step
       if (i % every == 0 || i == n_steps) {
-        const double c = sim.closure();
-        closure_max = std::max(closure_max, c);
-        ke_peak = std::max(ke_peak, sim.kinetic_energy());
-        csv.row(sim.time(), sim.q(), sim.rates(), sim.energy(), work, c);
+        const GraphSimulator::Observation o = sim.observe();
+        closure_max = std::max(closure_max, o.closure);
+        ke_peak = std::max(ke_peak, o.kinetic);
+        e1 = o.energy;
+        csv.row(sim.time(), sim.q(), o.qd, o.energy, work, o.closure);
       }
     }
   } catch (const SimulationError&) {
@@ -128,7 +130,7 @@ int simulate_graph(const std::string& scene_path, std::string out, long every, c
     std::fprintf(stderr, "loopsim: interrupted at t = %.6f s: %s holds the rows until then\n", sim.time(), out.c_str());
     return 130;
   }
-  const double e1 = sim.energy(), balance = e1 - e0 - work;
+  const double balance = e1 - e0 - work;  // e1: the last step's row (every last step has one)
   std::printf("simulate %s: general path (graph: %d joints, %zu loop%s, %d DOF) rk4 dt=%g projection=on: %ld steps, "
               "%.0f ns/step, largest closure %.2e, energy change %.6g J (work %.6g J, balance error %.3g J, %.3g of "
               "the largest kinetic energy), partition switches %ld -> %s\n",

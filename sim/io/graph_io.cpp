@@ -22,16 +22,8 @@ constexpr CutName kCutNames[] = {{"weld", CutKind::Weld},           {"point", Cu
 GraphJoint read_tree_joint(JsonObject o, std::string& parent, double& home) {
   GraphJoint j;
   j.name = o.name("name");
-  const std::string type = o.string("type");
-  if (type == "revolute") j.type = JointType::Revolute;
-  else if (type == "prismatic") j.type = JointType::Prismatic;
-  else o.fail("type", "unknown joint type '" + type + "' (revolute, prismatic)");
+  read_joint_motion(o, j.type, j.origin, j.axis);
   parent = o.name("parent");
-  if (o.has("origin")) j.origin = read_pose(o.object("origin"), "xyz");
-  j.axis = o.vec3("axis");
-  const double n = j.axis.norm();
-  if (!(std::abs(n - 1.0) <= 1e-9)) o.fail("axis", "must be a unit vector (norm " + std::to_string(n) + ")");
-  j.axis /= n;
   j.actuated = o.boolean("actuated", false);
   home = o.number("home", 0.0);
   if (!(std::abs(home) <= 1e3)) o.fail("home", "must lie within 1e3 (rad or m)");

@@ -9,14 +9,6 @@
 namespace loopsim {
 namespace {
 
-std::string mechanism_path(JsonObject& o, const std::string& scene_file) {
-  std::filesystem::path mech = o.string("mechanism");
-  if (mech.is_relative()) mech = std::filesystem::path(scene_file).parent_path() / mech;
-  if (const std::string why = input_file_problem(mech.string(), kMaxJsonBytes); !why.empty())
-    o.fail("mechanism", mech.string() + ": " + why);
-  return mech.string();
-}
-
 int joint_index(const GraphMechanism& g, const std::string& name) {
   for (size_t j = 0; j < g.joints.size(); ++j)
     if (g.joints[j].name == name) return static_cast<int>(j);
@@ -70,11 +62,9 @@ void read_solver(JsonObject o, GraphScene& s) {
 bool is_graph_scene(const std::string& path) {
   try {
     const nlohmann::json j = JsonObject::parse_file(path);
-    if (!j.is_object() || !j.contains("mechanism") || !j["mechanism"].is_string()) return false;
-    std::filesystem::path mech = j["mechanism"].get<std::string>();
-    if (mech.is_relative()) mech = std::filesystem::path(path).parent_path() / mech;
-    if (!input_file_problem(mech.string(), kMaxJsonBytes).empty()) return false;
-    return is_graph_mechanism(JsonObject::parse_file(mech.string()));
+    if (!j.is_object() || !j.contains("mechanism")) return false;
+    JsonObject o(j, path, "");
+    return is_graph_mechanism(JsonObject::parse_file(referenced_file(o, "mechanism")));
   } catch (const InputError&) {
     return false;
   }
@@ -85,10 +75,9 @@ GraphScene load_graph_scene(const std::string& path) {
   JsonObject o(j, path, "");
   GraphScene s;
   s.file = path;
-  s.name = o.name("name");
-  if (s.name.find('/') != std::string::npos) o.fail("name", "must not contain '/' (it names the output file)");
+  s.name = scene_name(o);
   s.description = o.string("description", "");
-  s.mechanism_file = mechanism_path(o, path);
+  s.mechanism_file = referenced_file(o, "mechanism");
   s.mechanism = load_graph_file(s.mechanism_file);
   if (o.has("gravity")) s.gravity = o.vec3("gravity");
   if (!(s.gravity.norm() <= 1e3)) o.fail("gravity", "must be at most 1e3 m/s^2");

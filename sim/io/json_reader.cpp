@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 
 #include <Eigen/Geometry>
 
@@ -293,6 +294,19 @@ std::vector<JsonObject> JsonObject::objects(const std::string& key) {
 void JsonObject::finish() const {
   for (auto it = j_.begin(); it != j_.end(); ++it)
     if (!used_.count(it.key())) throw InputError(where(it.key()) + ": unknown field");
+}
+
+std::string referenced_file(JsonObject& o, const std::string& key, std::size_t max_bytes) {
+  std::filesystem::path p = o.string(key);
+  if (p.is_relative()) p = std::filesystem::path(o.file()).parent_path() / p;
+  if (const std::string why = input_file_problem(p.string(), max_bytes); !why.empty()) o.fail(key, p.string() + ": " + why);
+  return p.lexically_normal().string();
+}
+
+std::string scene_name(JsonObject& o) {
+  std::string name = o.name("name");
+  if (name.find('/') != std::string::npos) o.fail("name", "must not contain '/' (it names the output file)");
+  return name;
 }
 
 Eigen::Matrix3d read_rotation(JsonObject& o) {

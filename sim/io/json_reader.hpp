@@ -56,6 +56,14 @@ class JsonObject {
   const nlohmann::json& get(const std::string& key);
 };
 
+// The file that field `key` names (a path relative to o's file's folder, or
+// absolute), checked to be readable as an input file of at most max_bytes;
+// fails naming the field.
+std::string referenced_file(JsonObject& o, const std::string& key, std::size_t max_bytes = kMaxJsonBytes);
+
+// A scene's "name": a name (JsonObject::name) without '/', since it names the output file.
+std::string scene_name(JsonObject& o);
+
 // A rotation given as "rpy" (roll, pitch, yaw in rad: R = Rz Ry Rx) or as "R"
 // (9 numbers, row-major, checked to be a rotation).
 Eigen::Matrix3d read_rotation(JsonObject& o);

@@ -19,4 +19,8 @@ Pose read_pose(JsonObject o, const char* position_key);
 // positive semi-definite and within the triangle inequality.
 Eigen::Matrix3d read_inertia(JsonObject& o, const std::string& key);
 
+// A joint's "type" (revolute, prismatic), "origin" (optional, identity) and
+// "axis" (unit within 1e-9, then normalised).
+void read_joint_motion(JsonObject& o, JointType& type, Pose& origin, Eigen::Vector3d& axis);
+
 }  // namespace loopsim

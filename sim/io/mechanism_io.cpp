@@ -38,6 +38,19 @@ Eigen::Matrix3d read_inertia(JsonObject& o, const std::string& key) {
   return I;
 }
 
+void read_joint_motion(JsonObject& o, JointType& type, Pose& origin, Eigen::Vector3d& axis) {
+  const std::string t = o.string("type");
+  if (t == "revolute") type = JointType::Revolute;
+  else if (t == "prismatic") type = JointType::Prismatic;
+  else o.fail("type", "unknown joint type '" + t + "' (revolute, prismatic)");
+  if (o.has("origin")) origin = read_pose(o.object("origin"), "xyz");
+  axis = o.vec3("axis");
+  const double n = axis.norm();
+  if (!(n > 1e-12)) o.fail("axis", "zero axis");
+  if (!(std::abs(n - 1.0) <= 1e-9)) o.fail("axis", "axis must be a unit vector (norm " + std::to_string(n) + ")");
+  axis /= n;
+}
+
 namespace {
 
 // A length of a visual: positive and at most 1e3 m.
@@ -132,16 +145,7 @@ BodyDesc read_body(JsonObject o, const ChainDesc* chain) {
 JointDesc read_joint(JsonObject o) {
   JointDesc j;
   j.name = o.name("name");
-  const std::string type = o.string("type");
-  if (type == "revolute") j.type = JointType::Revolute;
-  else if (type == "prismatic") j.type = JointType::Prismatic;
-  else o.fail("type", "unknown joint type '" + type + "' (revolute, prismatic)");
-  if (o.has("origin")) j.origin = read_pose(o.object("origin"), "xyz");
-  j.axis = o.vec3("axis");
-  const double n = j.axis.norm();
-  if (!(n > 1e-12)) o.fail("axis", "zero axis");
-  if (std::abs(n - 1.0) > 1e-9) o.fail("axis", "axis must be a unit vector (norm " + std::to_string(n) + ")");
-  j.axis /= n;
+  read_joint_motion(o, j.type, j.origin, j.axis);
   j.actuated = o.boolean("actuated", false);
   j.seed = o.number("seed", 0.0);
   // "range": a limit of the motion (a stroke), checked at assembly and while

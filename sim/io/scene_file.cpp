@@ -100,15 +100,10 @@ Scene load_scene(const std::string& path) {
   JsonObject o(j, path, "");
   Scene s;
   s.file = path;
-  s.name = o.name("name");
-  if (s.name.find('/') != std::string::npos) o.fail("name", "must not contain '/' (it names the output file)");
+  s.name = scene_name(o);
   s.description = o.string("description", "");
-  std::filesystem::path mech = o.string("mechanism");
   const std::string dir = std::filesystem::path(path).parent_path().string();
-  if (mech.is_relative()) mech = std::filesystem::path(dir) / mech;
-  if (const std::string why = input_file_problem(mech.string(), kMaxJsonBytes); !why.empty())
-    o.fail("mechanism", mech.string() + ": " + why);
-  s.mechanism = load_mechanism(mech.lexically_normal().string());
+  s.mechanism = load_mechanism(referenced_file(o, "mechanism"));
   const int n = task_dim(s.mechanism.task);
   s.gravity = o.vec3("gravity");
   s.duration = o.positive("duration");

@@ -96,29 +96,29 @@ class GraphSimulator {
   const Eigen::VectorXd& q() const { return q_; }
   const Eigen::VectorXd& qd_a() const { return qd_a_; }
   const GraphMechanism& mechanism() const { return g_; }
+  // The workspace, for reading (and for evaluating at q(): step() expects
+  // it to hold A at q() between steps).
   GraphData& data() { return d_; }
-  // Every tree rate, G qd_a at the current pose.
-  Eigen::VectorXd rates() {
+  // What the state shows: every tree rate (G qd_a), the energy, its kinetic
+  // part and the largest |Phi| row, from one evaluation of the kinematics
+  // and one of the mass matrix.
+  struct Observation {
+    Eigen::VectorXd qd;
+    double energy = 0, kinetic = 0, closure = 0;  // J, J, m or rad
+  };
+  Observation observe() {
+    Observation o;
     graph_kinematics(g_, d_, q_, qd_a_);
-    return d_.G * qd_a_;
+    o.closure = d_.m ? d_.phi.cwiseAbs().maxCoeff() : 0.0;
+    o.qd = d_.G * qd_a_;
+    o.energy = graph_energy(g_, d_, gravity_, q_, o.qd);  // d_.M at q_
+    o.kinetic = 0.5 * o.qd.dot(d_.M * o.qd);
+    return o;
   }
-  // Kinetic plus potential energy, J.
-  double energy() {
-    const Eigen::VectorXd qd = rates();
-    return graph_energy(g_, d_, gravity_, q_, qd);
-  }
-  // Kinetic energy 0.5 qd^T M qd, J.
-  double kinetic_energy() {
-    const Eigen::VectorXd qd = rates();
-    graph_mass_matrix(g_, d_);
-    return 0.5 * qd.dot(d_.M * qd);
-  }
-  // The largest |Phi| row now, m or rad.
-  double closure() {
-    graph_positions(g_, d_, q_);
-    graph_constraints(g_, d_, false);
-    return d_.m ? d_.phi.cwiseAbs().maxCoeff() : 0.0;
-  }
+  Eigen::VectorXd rates() { return observe().qd; }
+  double energy() { return observe().energy; }
+  double kinetic_energy() { return observe().kinetic; }
+  double closure() { return observe().closure; }
 
  private:
   // The closure's rank at the assembled home against its rank nearby (the
@@ -128,23 +128,19 @@ class GraphSimulator {
   // with SimulationError naming both ranks. Otherwise the rank and the
   // partition are those of the assembled home.
   void check_rank_at_home() {
-    graph_positions(g_, d_, q_);
-    graph_constraints(g_, d_, false);
-    graph_constraint_rank(d_);
-    const int at_home = d_.rank;
+    auto rank_at = [&](const Eigen::VectorXd& q) {
+      graph_positions(g_, d_, q);
+      graph_constraints(g_, d_, false);
+      graph_constraint_rank(d_);
+      return d_.rank;
+    };
     Eigen::VectorXd near = q_;
     for (int j = 0; j < near.size(); ++j) near[j] += 1e-4 * (1.0 + 0.37 * ((j * 7) % 5));
-    graph_positions(g_, d_, near);
-    graph_constraints(g_, d_, false);
-    graph_constraint_rank(d_);
-    const int nearby = d_.rank;
+    const int nearby = rank_at(near), at_home = rank_at(q_);
     if (at_home < nearby)
       throw SimulationError("graph mechanism '" + g_.name + "': the loop closure's rank drops at the home pose (" +
                             std::to_string(at_home) + " of " + std::to_string(d_.m) + " rows there, " +
                             std::to_string(nearby) + " nearby): an isolated or locked assembly, not run");
-    graph_positions(g_, d_, q_);
-    graph_constraints(g_, d_, false);
-    graph_constraint_rank(d_);
     d_.partitioned = false;
     graph_partition(g_, d_);
   }
@@ -154,8 +150,10 @@ class GraphSimulator {
   // bound), the joints a pivoted QR of A picks first become the dependent
   // ones, the best-conditioned A_p at this pose; the independent rates are
   // read off the closed rates, so the state does not change.
+  // Between steps d_ holds A at q_ (the projection, observe() and
+  // set_joint_rates leave it so): one LU of A_p gives its condition and G.
   void repartition_if_ill_conditioned() {
-    graph_kinematics(g_, d_, q_, qd_a_);
+    graph_rate_map(d_);
     if (d_.rcond_p >= kSwitchRcond) return;
     const Eigen::VectorXd qd = d_.G * qd_a_;
     std::vector<int> all(g_.coordinates());
