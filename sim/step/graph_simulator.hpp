@@ -9,6 +9,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cstdio>
 #include <string>
 #include <utility>
 #include <vector>
@@ -34,7 +35,7 @@ class GraphSimulator {
     graph_constraints(g_, d_, false);
     graph_constraint_rank(d_);
     graph_partition(g_, d_);
-    project();
+    project(false);
     check_rank_at_home();
     qd_a_.setZero(d_.dof);
     tau_.setZero(g_.coordinates());
@@ -86,7 +87,7 @@ class GraphSimulator {
     }
     q_.noalias() += (dt_ / 6.0) * (kq_[0] + 2.0 * kq_[1] + 2.0 * kq_[2] + kq_[3]);
     qd_a_.noalias() += (dt_ / 6.0) * (kv_[0] + 2.0 * kv_[1] + 2.0 * kv_[2] + kv_[3]);
-    project();
+    project(true);
     ++steps_;
   }
 
@@ -174,11 +175,17 @@ class GraphSimulator {
 
   static constexpr double kSwitchRcond = 0.1;  // of A_p: below it the partition is chosen again
 
-  void project() {
+  // Newton on the dependent joints; `after_step`: in step(), else the assembly.
+  void project(bool after_step) {
     const GraphClosureResult r = graph_close_loops(g_, d_, q_);
-    if (!r.converged)
-      throw SimulationError("graph mechanism '" + g_.name + "': the loops do not close at t = " +
-                            std::to_string(time()) + " s (residual " + std::to_string(r.residual) + ")");
+    if (r.converged) return;
+    char buf[160];
+    if (after_step)
+      std::snprintf(buf, sizeof buf, "the loops do not close after the step from t = %.6f s (residual %.3g)", time(),
+                    r.residual);
+    else
+      std::snprintf(buf, sizeof buf, "no assembly from the joints' home guesses (closest residual %.3g)", r.residual);
+    throw SimulationError("graph mechanism '" + g_.name + "': " + buf);
   }
 
   GraphMechanism g_;
