@@ -31,7 +31,7 @@ int cmd_inspect(int argc, char** argv) {
   }
   const auto pos = args.positional();
   if (pos.size() != 1) throw InputError("inspect: expected one SCENE file (see loopsim inspect --help)");
-  if (is_graph_mechanism(JsonObject::parse_file(pos[0]))) return inspect_graph(pos[0]);
+  if (runs_on_general_path(JsonObject::parse_file(pos[0]), pos[0])) return inspect_graph(pos[0]);
   if (is_graph_scene(pos[0])) {
     const GraphScene scene = load_graph_scene(pos[0]);  // its own fields checked too
     std::printf("scene      %s (%s)\n", scene.name.c_str(), scene.file.c_str());

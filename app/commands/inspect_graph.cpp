@@ -8,6 +8,7 @@
 #include <string>
 
 #include "app/commands.hpp"
+#include "sim/algorithm/graph_assembly.hpp"
 #include "sim/algorithm/graph_partition.hpp"
 #include "sim/io/graph_io.hpp"
 #include "sim/model/error.hpp"
@@ -30,8 +31,10 @@ std::string joint_list(const GraphMechanism& g, const std::vector<int>& joints) 
   return s.empty() ? "(none)" : s;
 }
 
-void print_structure(const GraphMechanism& g, const std::string& path) {
-  std::printf("mechanism  %s (%s), graph format\n", g.name.c_str(), path.c_str());
+void print_structure(const GraphMechanism& g, const std::string& path, bool chain_format) {
+  std::printf("mechanism  %s (%s), %s\n", g.name.c_str(), path.c_str(),
+              chain_format ? "chain format, not fully parallel: the general path (joints named chain/joint)"
+                           : "graph format");
   std::printf("bodies     %zu moving, ground '%s'\n", g.bodies.size() - 1, g.bodies[0].name.c_str());
   for (const GraphJoint& j : g.joints)
     std::printf("  %-14s %8.4f kg on %-9s %s from %s%s\n", g.bodies[j.child].name.c_str(), g.bodies[j.child].mass,
@@ -49,8 +52,13 @@ int inspect_graph(const std::string& path) {
   GraphFile file = load_graph_file(path);
   const GraphMechanism& g = file.mechanism;
   GraphData d = make_graph_data(g);
-  print_structure(g, path);
+  print_structure(g, path, !file.home_targets.empty());
   Eigen::VectorXd q = file.home;
+  if (!file.home_targets.empty()) {
+    const GraphReachResult reach = graph_reach_targets(g, file.home_targets, q);
+    std::printf("home       each chain towards the platform's home pose from its seeds: largest residual %.2e\n",
+                reach.residual);
+  }
   graph_positions(g, d, q);
   graph_constraints(g, d, false);
   graph_constraint_rank(d);
@@ -67,6 +75,18 @@ int inspect_graph(const std::string& path) {
                      std::to_string(d.rank) + " independent closure rows");
   }
   graph_partition(g, d);  // SimulationError where the actuated joints cannot be independent
+  int actuated = 0;
+  for (const GraphJoint& j : g.joints) actuated += j.actuated;
+  if (actuated > d.dof)
+    std::printf("actuation  %d actuated joints over %d DOF: redundant by %d (a pd law's efforts are distributed by "
+                "minimum weighted norm, eqs 56-59)\n", actuated, d.dof, actuated - d.dof);
+  else if (actuated < d.dof)
+    std::printf("actuation  %d actuated joints, %d DOF: %d passive freedom%s\n", actuated, d.dof, d.dof - actuated,
+                d.dof - actuated == 1 ? "" : "s");
+  else
+    std::printf("actuation  %d actuated joints, %d DOF\n", actuated, d.dof);
+  std::printf("method     general path on every loop: each cut's position constraints and their derivatives in "
+              "closed form (PCDM, 3.1), G and g from the dependent columns\n");
   std::printf("independent %s\n", joint_list(g, d.indep).c_str());
   std::printf("dependent   %s\n", joint_list(g, d.dep).c_str());
   const GraphClosureResult r = graph_close_loops(g, d, q);

@@ -1,12 +1,15 @@
 // loopsim simulate for a scene whose mechanism is in the graph format
 // (sim/io/graph_scene.hpp): the general path's minimal-coordinate dynamics,
-// stepped by GraphSimulator (rk4 and the loop-closure projection). The CSV
-// has a row per step written: t, every joint's coordinate and rate, the
-// energy, the work of the held efforts and the closure residual; the summary
-// line gives the energy balance as the chain path's does.
+// stepped by GraphSimulator (rk4 or rk45, and the loop-closure projection)
+// under the scene's law (GraphEfforts: efforts distributed by eqs 56-59 where
+// the actuation is redundant). The CSV has a row per step written: t, every
+// joint's coordinate and rate, each actuated joint's effort (a law other than
+// none), the energy, the work of the held efforts and the closure residual;
+// the summary line gives the energy balance as the chain path's does.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <string>
 #include <unistd.h>
 
@@ -16,6 +19,7 @@
 #include "sim/io/graph_scene.hpp"
 #include "sim/io/output_file.hpp"
 #include "sim/model/error.hpp"
+#include "sim/step/graph_actuator_law.hpp"
 #include "sim/step/graph_simulator.hpp"
 
 namespace loopsim {
@@ -24,21 +28,24 @@ namespace {
 // The flags of a chain scene that the general path does not take.
 void refuse_chain_flags(const cli::SolverFlags& f) {
   const std::pair<const char*, const std::string*> only_chains[] = {
-      {"--method", &f.method},         {"--projection", &f.projection}, {"--independent", &f.independent},
-      {"--tol", &f.tol},               {"--on-defect", &f.on_defect}};
+      {"--method", &f.method}, {"--projection", &f.projection}, {"--independent", &f.independent},
+      {"--on-defect", &f.on_defect}};
   for (const auto& [flag, value] : only_chains)
     if (!value->empty())
-      throw InputError(std::string(flag) + ": a graph mechanism runs the general path (rk4, projection on)");
-  if (!f.integrator.empty() && f.integrator != "rk4")
-    throw InputError("--integrator: '" + f.integrator + "': a graph mechanism steps with rk4 for now");
+      throw InputError(std::string(flag) + ": a graph mechanism runs the general path (projection on, adaptive partition)");
+  if (!f.integrator.empty() && f.integrator != "rk4" && f.integrator != "rk45")
+    throw InputError("--integrator: '" + f.integrator + "': a graph mechanism steps with rk4 or rk45");
 }
 
 class GraphCsv {
  public:
-  GraphCsv(const std::string& path, const GraphMechanism& g) : path_(path), fd_(open_in_place(path, true, "--out")) {
+  // efforts: the actuated joints whose effort columns the rows carry.
+  GraphCsv(const std::string& path, const GraphMechanism& g, const std::vector<int>& efforts)
+      : path_(path), fd_(open_in_place(path, true, "--out")), efforts_(efforts) {
     text_ = "t";
     for (const GraphJoint& j : g.joints) text_ += "," + j.name;
     for (const GraphJoint& j : g.joints) text_ += "," + j.name + ".rate";
+    for (int j : efforts_) text_ += "," + g.joints[j].name + ".effort";
     text_ += ",energy,work,closure\n";
   }
   ~GraphCsv() {
@@ -46,7 +53,8 @@ class GraphCsv {
   }
   // A whole row or nothing: a non-finite cell is SimulationError, and the
   // rows before it stay.
-  void row(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, double e, double w, double closure) {
+  void row(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& tau, double e,
+           double w, double closure) {
     char buf[40];
     row_.clear();
     auto cell = [&](double v) {
@@ -58,6 +66,7 @@ class GraphCsv {
     row_ += buf;
     for (double v : q) cell(v);
     for (double v : qd) cell(v);
+    for (int j : efforts_) cell(tau[j]);
     cell(e);
     cell(w);
     cell(closure);
@@ -78,6 +87,7 @@ class GraphCsv {
  private:
   std::string path_, text_, row_;
   int fd_;
+  std::vector<int> efforts_;
 };
 
 }  // namespace
@@ -89,36 +99,47 @@ int simulate_graph(const std::string& scene_path, std::string out, long every, c
   if (!flags.duration.empty()) scene.duration = cli::parse_double("--duration", flags.duration);
   if (!(scene.dt > 0 && scene.dt <= 0.1)) throw InputError("--dt: must lie in (0, 0.1] s");
   if (!(scene.duration > 0 && scene.duration / scene.dt <= 1e9)) throw InputError("--duration: must be positive, at most 1e9 steps");
+  std::string integrator = flags.integrator.empty() ? scene.integrator : flags.integrator;
+  if (!flags.tol.empty()) {
+    scene.tol = cli::parse_double("--tol", flags.tol);
+    if (!(scene.tol >= 1e-15 && scene.tol <= 1.0)) throw InputError("--tol: must lie in [1e-15, 1]");
+    if (integrator != "rk45") throw InputError("--tol: only rk45 takes a tolerance (--integrator rk45)");
+  }
   const GraphMechanism& g = scene.mechanism.mechanism;
-  GraphSimulator sim(g, scene.gravity, scene.dt, scene.mechanism.home);
+  GraphSimulator sim(g, scene.gravity, scene.dt, scene.mechanism.home, {}, scene.mechanism.home_targets);
+  if (integrator == "rk45") sim.use_rk45(scene.tol);
   std::vector<std::pair<int, double>> given;
   for (const auto& [name, v] : scene.initial_rates)
     for (int j = 0; j < g.coordinates(); ++j)
       if (g.joints[j].name == name) given.emplace_back(j, v);
   sim.set_joint_rates(given);
+  GraphEfforts law(g, scene.law, sim.q(), sim.data().dof);
   if (out.empty()) out = scene.name + ".csv";
   check_output_file("--out", out);
-  GraphCsv csv(out, g);
+  const bool effort_columns = scene.law.kind != GraphLaw::Kind::None;
+  GraphCsv csv(out, g, effort_columns ? law.actuated() : std::vector<int>{});
   const GraphSimulator::Observation start = sim.observe();
   const double e0 = start.energy;
   double work = 0.0, closure_max = start.closure, ke_peak = start.kinetic, e1 = e0;
-  csv.row(0.0, sim.q(), start.qd, e0, 0.0, closure_max);
+  Eigen::VectorXd tau = law.evaluate(sim), q_before;
+  csv.row(0.0, sim.q(), start.qd, tau, e0, 0.0, closure_max);
   const long n_steps = std::lround(scene.duration / scene.dt);
   double step_seconds = 0.0;
   InterruptGuard interrupt;
   try {
     for (long i = 1; i <= n_steps && !interrupt.interrupted(); ++i) {
-      const Eigen::VectorXd q_before = sim.q();
+      q_before = sim.q();
       const auto t0 = std::chrono::steady_clock::now();
-      sim.step(scene.efforts);
+      sim.step(tau);
+      work += tau.dot(sim.q() - q_before);  // held efforts: exact over the step
+      tau = law.evaluate(sim);              // the next step's, as the row shows them
       step_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      work += scene.efforts.dot(sim.q() - q_before);  // held efforts: exact over the step
       if (i % every == 0 || i == n_steps) {
         const GraphSimulator::Observation o = sim.observe();
         closure_max = std::max(closure_max, o.closure);
         ke_peak = std::max(ke_peak, o.kinetic);
         e1 = o.energy;
-        csv.row(sim.time(), sim.q(), o.qd, o.energy, work, o.closure);
+        csv.row(sim.time(), sim.q(), o.qd, tau, o.energy, work, o.closure);
       }
     }
   } catch (const SimulationError&) {
@@ -131,12 +152,29 @@ int simulate_graph(const std::string& scene_path, std::string out, long every, c
     return 130;
   }
   const double balance = e1 - e0 - work;  // e1: the last step's row (every last step has one)
-  std::printf("simulate %s: general path (graph: %d joints, %zu loop%s, %d DOF) rk4 dt=%g projection=on: %ld steps, "
-              "%.0f ns/step, largest closure %.2e, energy change %.6g J (work %.6g J, balance error %.3g J, %.3g of "
-              "the largest kinetic energy), partition switches %ld -> %s\n",
-              scene.name.c_str(), g.coordinates(), g.cuts.size(), g.cuts.size() == 1 ? "" : "s", sim.data().dof, scene.dt, sim.steps(),
-              1e9 * step_seconds / std::max(1L, sim.steps()), closure_max, e1 - e0, work, balance,
-              ke_peak > 0 ? std::abs(balance) / ke_peak : 0.0, sim.partition_switches(), out.c_str());
+  char solver[96], actuation[200] = "";
+  if (sim.rk45())
+    std::snprintf(solver, sizeof solver, "rk45 tol=%g dt=%g (%ld steps taken, %ld rejected)", scene.tol, scene.dt,
+                  sim.rk45_accepted(), sim.rk45_rejected());
+  else
+    std::snprintf(solver, sizeof solver, "rk4 dt=%g", scene.dt);
+  if (law.distributes())
+    std::snprintf(actuation, sizeof actuation, ", efforts of %zu actuated joints over %d DOF distributed by minimum "
+                  "weighted norm (eqs 56-59)", law.actuated().size(), sim.data().dof);
+  if (scene.law.has_limits())
+    std::snprintf(actuation + std::strlen(actuation), sizeof actuation - std::strlen(actuation),
+                  ", peak effort %.3g of its half range from the middle (%ld evaluations beyond a limit)",
+                  law.peak_limit_use(), law.beyond_limits());
+  std::printf("simulate %s: general path (graph: %d joints, %zu loop%s, %d DOF) %s projection=on: %ld steps, "
+              "%.0f ns/step, initial rates %s, largest closure %.2e, energy change %.6g J (work %.6g J, balance "
+              "error %.3g J, %.3g of the largest kinetic energy), partition switches %ld%s -> %s\n",
+              scene.name.c_str(), g.coordinates(), g.cuts.size(), g.cuts.size() == 1 ? "" : "s", sim.data().dof,
+              solver, sim.steps(), 1e9 * step_seconds / std::max(1L, sim.steps()),
+              given.size() == static_cast<size_t>(g.coordinates()) ? "as given"
+              : given.empty() ? "zero"
+                              : "the least-norm closed rates matching the given ones",
+              closure_max, e1 - e0, work, balance, ke_peak > 0 ? std::abs(balance) / ke_peak : 0.0,
+              sim.partition_switches(), actuation, out.c_str());
   return 0;
 }
 

@@ -3,8 +3,9 @@
 //   - the rank r of A at a pose by pivoted QR of A^T, the independent rows
 //     kept and the redundant ones dropped; the degrees of freedom n - r;
 //   - a partition of q into independent coordinates a (the actuated joints
-//     first, then others while the DOF exceed them) and dependent p with A_p
-//     square and invertible (pivoted QR on the non-actuated columns);
+//     first, then others while the DOF exceed them; with redundant actuation
+//     DOF of the actuated ones) and dependent p with A_p square and
+//     invertible (pivoted QR on the passive columns, then the actuated);
 //   - qdot = G qdot_a, qddot = G qddot_a + g with A_p G_p = -A_a and
 //     A_p g_p = -b (eqs 48-50 in spirit);
 //   - a Newton projection of the dependent coordinates onto Phi = 0.
@@ -50,24 +51,48 @@ inline void graph_rows_of(const GraphData& d, const Eigen::VectorXd& v, Eigen::V
   for (size_t i = 0; i < d.rows.size(); ++i) out[i] = v[d.rows[i]];
 }
 
-// Chooses d.indep and d.dep at the current pose (needs graph_constraint_rank).
-// Throws SimulationError where the actuated joints cannot all be independent
-// (more of them than DOF, or a singular pose for them).
+// Chooses d.indep and d.dep at the current pose (needs graph_constraint_rank):
+// the dependent coordinates are passive joints where the passive columns of A
+// reach its rank (pivoted QR), so the actuated joints are all independent.
+// With more actuated joints than degrees of freedom (redundant actuation,
+// section 4.2) the passive columns cannot reach the rank: every passive joint
+// whose column adds to it is dependent, and the rest of the rank is made up
+// from the actuated columns that are best conditioned against those (pivoted
+// QR of their part outside the passive columns' span); the other actuated
+// joints come first among the independent ones. Throws SimulationError where
+// the actuated joints are at most the DOF but cannot all be independent (a
+// singular pose for them), or the columns cannot reach the rank.
 inline void graph_partition(const GraphMechanism& g, GraphData& d) {
   std::vector<int> actuated, passive;
   for (int j = 0; j < d.n; ++j) (g.joints[j].actuated ? actuated : passive).push_back(j);
+  const std::string who = "graph mechanism '" + g.name + "': the " + std::to_string(actuated.size()) +
+                          " actuated joints ";
   graph_rows_cols(d, passive, d.A_p);
   d.qr.setThreshold(d.settings.rank_tolerance);
-  d.qr.compute(d.A_p);
-  if (static_cast<int>(passive.size()) < d.rank || d.qr.rank() < d.rank)
-    throw SimulationError("graph mechanism '" + g.name + "': the " + std::to_string(actuated.size()) +
-                          " actuated joints cannot all be independent (" + std::to_string(d.dof) + " DOF here)");
-  const auto& perm = d.qr.colsPermutation().indices();
+  if (!passive.empty()) d.qr.compute(d.A_p);
+  const int passive_rank = passive.empty() ? 0 : static_cast<int>(d.qr.rank());
   std::vector<bool> is_dep(d.n, false);
-  for (int k = 0; k < d.rank; ++k) is_dep[passive[perm[k]]] = true;
-  d.indep = actuated;
+  for (int k = 0; k < passive_rank; ++k) is_dep[passive[d.qr.colsPermutation().indices()[k]]] = true;
+  const bool redundant = static_cast<int>(actuated.size()) > d.dof;
+  if (passive_rank < d.rank && !redundant)
+    throw SimulationError(who + "cannot all be independent (" + std::to_string(d.dof) + " DOF here)");
+  if (passive_rank < d.rank) {
+    // The actuated columns' part outside the span of the passive ones: Q^T A_act below the passive rank.
+    graph_rows_cols(d, actuated, d.A_a);
+    const Eigen::MatrixXd outside =
+        passive.empty() ? d.A_a
+                        : Eigen::MatrixXd((d.qr.householderQ().transpose() * d.A_a).bottomRows(d.rank - passive_rank));
+    d.qr.compute(outside);
+    if (static_cast<int>(d.qr.rank()) < d.rank - passive_rank)
+      throw SimulationError(who + "and the passive ones do not reach the closure's rank " + std::to_string(d.rank) +
+                            " here");
+    for (int k = 0; k < d.rank - passive_rank; ++k) is_dep[actuated[d.qr.colsPermutation().indices()[k]]] = true;
+  }
+  d.indep.clear();
   d.dep.clear();
+  for (int j : actuated) (is_dep[j] ? d.dep : d.indep).push_back(j);
   for (int j : passive) (is_dep[j] ? d.dep : d.indep).push_back(j);
+  std::sort(d.dep.begin(), d.dep.end());
   d.partitioned = true;
 }
 

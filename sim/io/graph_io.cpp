@@ -4,6 +4,8 @@
 #include <map>
 
 #include "sim/io/json_reader.hpp"
+#include "sim/io/mechanism_io.hpp"
+#include "sim/model/graph_from_chains.hpp"
 #include "sim/io/mechanism_fields.hpp"
 
 namespace loopsim {
@@ -132,7 +134,40 @@ GraphMechanism read_graph_mechanism(const nlohmann::json& j, const std::string& 
   return read_graph_file(j, file).mechanism;
 }
 
-GraphFile load_graph_file(const std::string& path) { return read_graph_file(JsonObject::parse_file(path), path); }
+GraphFile graph_file_from_chains(const MechanismDesc& m) {
+  GraphFile f;
+  f.mechanism = graph_from_chains(m);
+  const ChainGraphIndex ix = chain_graph_index(m);
+  f.home.setZero(f.mechanism.coordinates());
+  for (size_t r = 0; r < m.chains.size(); ++r) {
+    const ChainDesc& c = m.chains[r];
+    for (size_t j = 0; j < c.joints.size(); ++j) f.home[ix.chain_joint(static_cast<int>(r), static_cast<int>(j))] = c.joints[j].seed;
+    GraphCut target;
+    target.name = c.name + "/home";
+    target.kind = m.task == TaskSpace::Planar ? CutKind::Planar3 : CutKind::Weld;
+    target.body_a = 0;
+    target.frame_a = m.home;
+    target.body_b = ix.chain_joint(static_cast<int>(r), static_cast<int>(c.joints.size()) - 1) + 1;
+    target.frame_b = c.platform_frame;
+    f.home_targets.push_back(target);
+  }
+  return f;
+}
+
+bool runs_on_general_path(const nlohmann::json& j, const std::string& path) {
+  if (is_graph_mechanism(j)) return true;
+  try {
+    return !fully_parallel_problem(read_chain_mechanism(j, path)).empty();
+  } catch (const InputError&) {
+    return false;  // the chain loader names the error
+  }
+}
+
+GraphFile load_graph_file(const std::string& path) {
+  const nlohmann::json j = JsonObject::parse_file(path);
+  if (is_graph_mechanism(j)) return read_graph_file(j, path);
+  return graph_file_from_chains(read_chain_mechanism(j, path));
+}
 
 GraphMechanism load_graph_mechanism(const std::string& path) { return load_graph_file(path).mechanism; }
 

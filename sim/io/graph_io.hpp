@@ -12,6 +12,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -20,13 +21,26 @@
 namespace loopsim {
 
 // A graph file: the mechanism and its home guess, each joint's "home"
-// coordinate (rad or m, default 0), from which the loops are closed.
+// coordinate (rad or m, default 0), from which the loops are closed. A file in
+// the chain format adds, per chain, a target for the assembly: the chain's
+// platform frame at the mechanism's home pose (graph_reach_targets).
 struct GraphFile {
   GraphMechanism mechanism;
   Eigen::VectorXd home;
+  std::vector<GraphCut> home_targets;
 };
 
+// A chain-format mechanism as a graph (graph_from_chains.hpp: joints named
+// "chain/joint"), its joints' seeds as the home guess and the home targets.
+GraphFile graph_file_from_chains(const MechanismDesc& m);
+
+// Whether a mechanism file runs on the general path: the graph format, or
+// the chain format with chains that are not fully parallel (other counts
+// or lengths, other actuated joints).
+bool runs_on_general_path(const nlohmann::json& j, const std::string& path);
+
 // Every error is an InputError naming the file and the field.
+// load_graph_file reads either format (a chain file through graph_file_from_chains).
 GraphFile read_graph_file(const nlohmann::json& j, const std::string& file);
 GraphFile load_graph_file(const std::string& path);
 GraphMechanism load_graph_mechanism(const std::string& path);

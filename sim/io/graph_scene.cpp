@@ -31,20 +31,90 @@ std::map<std::string, double> joint_values(JsonObject& o, const std::string& key
   return out;
 }
 
+// values[j] = v for each {"joint": v} (actuated joints only).
+void actuated_values(JsonObject& o, const std::string& key, const GraphMechanism& g, Eigen::VectorXd& values) {
+  for (const auto& [name, v] : joint_values(o, key, g)) {
+    const int j = joint_index(g, name);
+    if (!g.joints[j].actuated) o.fail(key, "joint '" + name + "' is not actuated");
+    values[j] = v;
+  }
+}
+
+// "limits": {"joint": [min, max]} for every actuated joint, min < max.
+void read_limits(JsonObject& o, const GraphMechanism& g, GraphLaw& law) {
+  const nlohmann::json& raw = o.raw("limits");
+  if (!raw.is_object()) o.fail("limits", "expected an object {\"actuated joint\": [min, max], ...}");
+  JsonObject limits = o.object("limits");
+  const int n = g.coordinates();
+  law.limit_min.setConstant(n, -1.0);
+  law.limit_max.setConstant(n, 1.0);
+  std::vector<bool> given(n, false);
+  for (const auto& item : raw.items()) {
+    const int j = joint_index(g, item.key());
+    if (j < 0) limits.fail(item.key(), "no joint named '" + item.key() + "'");
+    if (!g.joints[j].actuated) limits.fail(item.key(), "joint '" + item.key() + "' is not actuated");
+    const std::vector<double> mm = limits.numbers(item.key(), 2);
+    if (!(mm[0] < mm[1]) || !(std::abs(mm[0]) <= 1e9 && std::abs(mm[1]) <= 1e9))
+      limits.fail(item.key(), "expected [min, max] with min < max, within 1e9");
+    law.limit_min[j] = mm[0];
+    law.limit_max[j] = mm[1];
+    given[j] = true;
+  }
+  limits.finish();
+  for (int j = 0; j < n; ++j)
+    if (g.joints[j].actuated && !given[j]) o.fail("limits", "no limits for actuated joint '" + g.joints[j].name + "'");
+}
+
 void read_actuator(JsonObject o, GraphScene& s) {
   const GraphMechanism& g = s.mechanism.mechanism;
-  s.efforts.setZero(g.coordinates());
-  const std::string law = o.string("law", "none");
-  if (law == "none") {
-    o.finish();
-    return;
+  const int n = g.coordinates();
+  GraphLaw& law = s.law;
+  s.efforts.setZero(n);
+  law.effort.setZero(n);
+  const std::string kind = o.string("law", "none");
+  if (kind == "none") {
+    law.kind = GraphLaw::Kind::None;
+  } else if (kind == "constant") {
+    law.kind = GraphLaw::Kind::Constant;
+    actuated_values(o, "efforts", g, law.effort);
+    s.efforts = law.effort;
+  } else if (kind == "pd") {
+    law.kind = GraphLaw::Kind::Pd;
+    law.kp = o.number("kp");
+    law.kd = o.number("kd");
+    if (!(law.kp >= 0 && law.kp <= 1e9)) o.fail("kp", "must lie in [0, 1e9]");
+    if (!(law.kd >= 0 && law.kd <= 1e9)) o.fail("kd", "must lie in [0, 1e9]");
+    law.amplitude.setZero(n);
+    law.phase.setZero(n);
+    if (o.has("reference")) {
+      JsonObject ref = o.object("reference");
+      if (ref.has("amplitude")) actuated_values(ref, "amplitude", g, law.amplitude);
+      if (ref.has("phase")) actuated_values(ref, "phase", g, law.phase);
+      law.frequency = ref.number("frequency", 0.0);
+      if (!(law.frequency >= 0 && law.frequency <= 1e6)) ref.fail("frequency", "must lie in [0, 1e6] Hz");
+      if (ref.has("offset")) {
+        if (ref.raw("offset").is_string()) {
+          if (ref.string("offset") != "home") ref.fail("offset", "expected \"home\" or {\"joint\": value, ...}");
+        } else {
+          law.offset = s.mechanism.home;  // joints not named keep their home
+          actuated_values(ref, "offset", g, law.offset);
+          s.offset_given = true;
+        }
+      }
+      ref.finish();
+    }
+  } else {
+    o.fail("law", "'" + kind + "': a graph mechanism runs \"none\", \"constant\" or \"pd\"");
   }
-  if (law != "constant")
-    o.fail("law", "'" + law + "': a graph mechanism runs \"none\" or \"constant\" (held efforts) for now");
-  for (const auto& [name, v] : joint_values(o, "efforts", g)) {
-    const int j = joint_index(g, name);
-    if (!g.joints[j].actuated) o.fail("efforts", "joint '" + name + "' is not actuated");
-    s.efforts[j] = v;
+  if (o.has("limits")) read_limits(o, g, law);
+  if (o.has("weights")) {
+    law.weight.setZero(n);  // 0: not given
+    for (const auto& [name, v] : joint_values(o, "weights", g)) {
+      const int j = joint_index(g, name);
+      if (!g.joints[j].actuated) o.fail("weights", "joint '" + name + "' is not actuated");
+      if (!(v > 0.0)) o.fail("weights", "joint '" + name + "': must be positive");
+      law.weight[j] = v;
+    }
   }
   o.finish();
 }
@@ -52,8 +122,11 @@ void read_actuator(JsonObject o, GraphScene& s) {
 void read_solver(JsonObject o, GraphScene& s) {
   if (o.has("dt")) s.dt = o.positive("dt");
   if (!(s.dt <= 0.1)) o.fail("dt", "must lie in (0, 0.1] s");
-  const std::string integrator = o.string("integrator", "rk4");
-  if (integrator != "rk4") o.fail("integrator", "'" + integrator + "': a graph mechanism steps with rk4 for now");
+  s.integrator = o.string("integrator", "rk4");
+  if (s.integrator != "rk4" && s.integrator != "rk45")
+    o.fail("integrator", "'" + s.integrator + "': a graph mechanism steps with rk4 or rk45");
+  if (o.has("tol")) s.tol = o.positive("tol");
+  if (!(s.tol >= 1e-15 && s.tol <= 1.0)) o.fail("tol", "must lie in [1e-15, 1]");
   o.finish();
 }
 
@@ -64,7 +137,8 @@ bool is_graph_scene(const std::string& path) {
     const nlohmann::json j = JsonObject::parse_file(path);
     if (!j.is_object() || !j.contains("mechanism")) return false;
     JsonObject o(j, path, "");
-    return is_graph_mechanism(JsonObject::parse_file(referenced_file(o, "mechanism")));
+    const std::string mechanism = referenced_file(o, "mechanism");
+    return runs_on_general_path(JsonObject::parse_file(mechanism), mechanism);
   } catch (const InputError&) {
     return false;
   }
@@ -88,8 +162,12 @@ GraphScene load_graph_scene(const std::string& path) {
     if (init.has("rates")) s.initial_rates = joint_values(init, "rates", s.mechanism.mechanism);
     init.finish();
   }
-  if (o.has("actuator")) read_actuator(o.object("actuator"), s);
-  else s.efforts.setZero(s.mechanism.mechanism.coordinates());
+  if (o.has("actuator")) {
+    read_actuator(o.object("actuator"), s);
+  } else {
+    s.efforts.setZero(s.mechanism.mechanism.coordinates());
+    s.law.effort = s.efforts;
+  }
   if (o.has("solver")) read_solver(o.object("solver"), s);
   if (!(s.duration / s.dt <= 1e9)) o.fail("duration", "gives more than 1e9 steps of dt");
   o.finish();

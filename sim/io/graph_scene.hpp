@@ -7,7 +7,10 @@
 //    "actuator": {"law": "constant", "efforts": {"crank.pin": 0.3}},
 //    "solver": {"dt": 0.001, "integrator": "rk4"}}
 //
-// The general path steps with rk4 and the loop-closure projection; the other
+// Laws: none, constant {"efforts"}, pd {"kp", "kd", "reference": {"amplitude",
+// "phase", "offset": "home" or per joint, "frequency"}}, each per actuated
+// joint by name, with optional "limits" {"joint": [min, max]} and "weights"
+// (sim/model/graph_actuator.hpp). Integrators: rk4, rk45 ("tol"). The other
 // laws and integrators of a chain scene are refused by name.
 #pragma once
 
@@ -15,6 +18,7 @@
 #include <string>
 
 #include "sim/io/graph_io.hpp"
+#include "sim/model/graph_actuator.hpp"
 
 namespace loopsim {
 
@@ -25,7 +29,11 @@ struct GraphScene {
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();
   double duration = 1.0, dt = 1e-3;
   std::map<std::string, double> initial_rates;  // joint name -> rad/s or m/s
-  Eigen::VectorXd efforts;                       // per tree joint, held (0 for a passive one)
+  GraphLaw law;
+  bool offset_given = false;                     // pd: the reference offset is the file's, not the home
+  Eigen::VectorXd efforts;                       // the constant law's, per tree joint (0 otherwise)
+  std::string integrator = "rk4";
+  double tol = 1e-9;                             // rk45's absolute tolerance
 };
 
 // Whether the scene file at `path` names a mechanism in the graph format

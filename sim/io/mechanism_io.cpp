@@ -179,6 +179,12 @@ MechanismDesc load_mechanism(const std::string& path) {
   if (is_graph_mechanism(j))
     throw InputError(path + ": a mechanism in the graph format: `loopsim simulate` and `loopsim inspect` run it; "
                      "render, view and bench take the chain format for now");
+  MechanismDesc m = read_chain_mechanism(j, path);
+  validate(m);
+  return m;
+}
+
+MechanismDesc read_chain_mechanism(const nlohmann::json& j, const std::string& path) {
   JsonObject o(j, path, "");
   MechanismDesc m;
   m.file = path;
@@ -204,26 +210,42 @@ MechanismDesc load_mechanism(const std::string& path) {
     m.chains.push_back(std::move(c));
   }
   o.finish();
-  validate(m);
+  validate_chains(m);
   return m;
 }
 
-void validate(const MechanismDesc& m) {
+std::string fully_parallel_problem(const MechanismDesc& m) {
   const int no = task_dim(m.task);
   const std::string f = m.file + ": ";
   if (static_cast<int>(m.chains.size()) != no)
-    throw InputError(f + "field 'chains': a fully parallel " + std::string(no == 3 ? "planar" : "spatial") +
-                     " mechanism needs " + std::to_string(no) + " chains, got " + std::to_string(m.chains.size()));
+    return f + "field 'chains': a fully parallel " + std::string(no == 3 ? "planar" : "spatial") + " mechanism needs " +
+           std::to_string(no) + " chains, got " + std::to_string(m.chains.size());
   for (size_t r = 0; r < m.chains.size(); ++r) {
     const ChainDesc& c = m.chains[r];
     const std::string where = f + "field 'chains[" + std::to_string(r) + "].joints': ";
     if (static_cast<int>(c.joints.size()) != no)
-      throw InputError(where + "each chain needs N_j = N_o = " + std::to_string(no) + " joints, got " +
-                       std::to_string(c.joints.size()));
+      return where + "each chain needs N_j = N_o = " + std::to_string(no) + " joints, got " +
+             std::to_string(c.joints.size());
     int actuated = 0;
     for (const JointDesc& jd : c.joints) actuated += jd.actuated ? 1 : 0;
-    if (actuated != 1)
-      throw InputError(where + "exactly one actuated joint per chain is required, got " + std::to_string(actuated));
+    if (actuated != 1) return where + "exactly one actuated joint per chain is required, got " + std::to_string(actuated);
+  }
+  return "";
+}
+
+void validate(const MechanismDesc& m) {
+  const std::string problem = fully_parallel_problem(m);
+  if (!problem.empty()) throw InputError(problem);
+  validate_chains(m);
+}
+
+void validate_chains(const MechanismDesc& m) {
+  const std::string f = m.file + ": ";
+  if (m.chains.empty()) throw InputError(f + "field 'chains': empty");
+  for (size_t r = 0; r < m.chains.size(); ++r) {
+    const ChainDesc& c = m.chains[r];
+    const std::string where = f + "field 'chains[" + std::to_string(r) + "].joints': ";
+    if (c.joints.empty()) throw InputError(where + "empty");
     if (m.task == TaskSpace::Planar) {
       // planar: every joint frame must keep z along world z, revolutes about z, prismatics in the plane
       Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
@@ -237,7 +259,7 @@ void validate(const MechanismDesc& m) {
                            "along z, prismatic axes and offsets in the xy plane)");
       }
     }
-    if (static_cast<int>(c.bodies.size()) > no)
+    if (c.bodies.size() > c.joints.size())
       throw InputError(f + "chain '" + c.name + "' has more bodies than joints");
   }
   // Names identify chains in messages, joints within a chain (a body's "link")

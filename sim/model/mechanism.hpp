@@ -95,6 +95,12 @@ struct MechanismDesc {
 // Throws loopsim::InputError naming the file and field on any inconsistency
 // (chain count, joint count, actuated joints, masses, inertia, planar axes).
 void validate(const MechanismDesc& m);
+// The same without the fully parallel conditions (any chain count and
+// length, any actuated joints): what the general path takes.
+void validate_chains(const MechanismDesc& m);
+// Why m is not fully parallel (the first failed condition as validate words
+// it), or "" where it is.
+std::string fully_parallel_problem(const MechanismDesc& m);
 
 // The platform's and every chain body's mass, kg.
 inline double total_mass(const MechanismDesc& m) {

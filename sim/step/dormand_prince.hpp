@@ -17,23 +17,37 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "sim/step/integrators.hpp"
 
 namespace loopsim {
 
-template <int N>
-struct Dopri5Workspace {
-  PhiVector<N> kp[7], phi_stage, phi_new;
-  JointVector<N> kv[7], qd_stage, qd_new;
+// The stages of a step over states (P positions, V rates): fixed-size on the
+// fast path (Dopri5Workspace<N>), dynamic on the general path (resize first).
+template <class P, class V>
+struct Dopri5States {
+  P kp[7], phi_stage, phi_new;
+  V kv[7], qd_stage, qd_new;
   double h = 0.0;  // the step to try next; carried from interval to interval
   // Stages are sums over all six slopes, the later ones with coefficient 0:
   // they must start finite (0 x NaN is NaN).
-  Dopri5Workspace() {
+  Dopri5States() {
     for (auto& k : kp) k.setZero();
     for (auto& k : kv) k.setZero();
   }
+  void resize(Eigen::Index np, Eigen::Index nv) {
+    for (auto& k : kp) k.setZero(np);
+    for (auto& k : kv) k.setZero(nv);
+    phi_stage.setZero(np);
+    phi_new.setZero(np);
+    qd_stage.setZero(nv);
+    qd_new.setZero(nv);
+  }
 };
+
+template <int N>
+struct Dopri5Workspace : Dopri5States<PhiVector<N>, JointVector<N>> {};
 
 struct Dopri5Result {
   bool ok = true;         // false: the step size fell below h_min
@@ -48,9 +62,9 @@ struct Dopri5Result {
 //   the evaluation at the new state: a further error of the step in units of tol (the simulator's energy
 //   balance); Accept: bool(), called when a step is taken; true when it re-expressed the state (the
 //   simulator's change of independent joints), which then needs a fresh first stage.
-template <int N, class Deriv, class Check, class Accept>
-Dopri5Result dopri5_advance(Dopri5Workspace<N>& w, PhiVector<N>& phi, JointVector<N>& qd, double T, double tol,
-                            Deriv&& f, Check&& check, Accept&& accepted) {
+template <class P, class V, class Deriv, class Check, class Accept>
+Dopri5Result dopri5_integrate(Dopri5States<P, V>& w, P& phi, V& qd, double T, double tol, Deriv&& f, Check&& check,
+                              Accept&& accepted) {
   // Butcher tableau (Dormand & Prince 1980); e = b5 - b4.
   static constexpr double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
   static constexpr double a21 = 1.0 / 5;
@@ -121,6 +135,14 @@ Dopri5Result dopri5_advance(Dopri5Workspace<N>& w, PhiVector<N>& phi, JointVecto
     }
   }
   return res;
+}
+
+// The fast path's interval: states of N chains.
+template <int N, class Deriv, class Check, class Accept>
+Dopri5Result dopri5_advance(Dopri5Workspace<N>& w, PhiVector<N>& phi, JointVector<N>& qd, double T, double tol,
+                            Deriv&& f, Check&& check, Accept&& accepted) {
+  return dopri5_integrate(static_cast<Dopri5States<PhiVector<N>, JointVector<N>>&>(w), phi, qd, T, tol,
+                          std::forward<Deriv>(f), std::forward<Check>(check), std::forward<Accept>(accepted));
 }
 
 }  // namespace loopsim

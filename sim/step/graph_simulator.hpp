@@ -3,9 +3,10 @@
 // the paper's simulation loop (section 4.3): the state is every tree
 // coordinate q and the independent rates qd_a (the others follow from
 // qd = G qd_a, so the rate constraint A qd = 0 holds by construction);
-// classical RK4 on y = (q, qd_a) under efforts held over the step, then a
-// Newton projection of the dependent coordinates onto Phi(q) = 0 (the
-// independent ones held), the counterpart of the fast path's projection.
+// classical RK4 on y = (q, qd_a), or rk45 (Dormand-Prince with error control,
+// dormand_prince.hpp) to an absolute tolerance, under efforts held over the
+// step, then a Newton projection of the dependent coordinates onto Phi(q) = 0
+// (the independent ones held), the counterpart of the fast path's projection.
 #pragma once
 
 #include <algorithm>
@@ -16,9 +17,11 @@
 
 #include <Eigen/LU>
 
+#include "sim/algorithm/graph_assembly.hpp"
 #include "sim/algorithm/graph_dynamics.hpp"
 #include "sim/algorithm/graph_partition.hpp"
 #include "sim/model/error.hpp"
+#include "sim/step/dormand_prince.hpp"
 
 namespace loopsim {
 
@@ -26,14 +29,20 @@ class GraphSimulator {
  public:
   // q0 need not close the loops: it is projected (the independent
   // coordinates held) and refused with SimulationError where that fails.
+  // home_targets (GraphFile's, from a chain-format file) first move every
+  // joint towards them (graph_reach_targets).
   GraphSimulator(GraphMechanism g, const Eigen::Vector3d& gravity, double dt, Eigen::VectorXd q0,
-                 GraphSettings settings = {})
+                 GraphSettings settings = {}, const std::vector<GraphCut>& home_targets = {})
       : g_(std::move(g)), gravity_(gravity), dt_(dt), d_(make_graph_data(g_, settings)), q_(std::move(q0)) {
     validate(g_);
     if (q_.size() != g_.coordinates()) throw InputError("graph mechanism '" + g_.name + "': q0 has the wrong size");
+    if (!home_targets.empty()) graph_reach_targets(g_, home_targets, q_);
     graph_positions(g_, d_, q_);
     graph_constraints(g_, d_, false);
     graph_constraint_rank(d_);
+    if (d_.dof <= 0)
+      throw InputError("graph mechanism '" + g_.name + "': field 'loops': the mechanism cannot move: " +
+                       std::to_string(d_.n) + " joints, " + std::to_string(d_.rank) + " independent closure rows");
     graph_partition(g_, d_);
     project(false);
     check_rank_at_home();
@@ -69,24 +78,45 @@ class GraphSimulator {
 
   double dt() const { return dt_; }
 
+  // Steps with rk45 to the absolute tolerance tol (m, rad, m/s, rad/s) over
+  // every dt instead of one rk4 step.
+  void use_rk45(double tol) {
+    rk45_tol_ = tol;
+    dopri_.resize(g_.coordinates(), d_.dof);
+  }
+  bool rk45() const { return rk45_tol_ > 0.0; }
+  long rk45_accepted() const { return rk45_accepted_; }
+  long rk45_rejected() const { return rk45_rejected_; }
+
+  // G at q() for the partition the next step uses (the adaptive partition
+  // applied first): what a law that maps efforts through the rate map needs.
+  const Eigen::MatrixXd& rate_map() {
+    repartition_if_ill_conditioned();
+    return d_.G;
+  }
+
   // One step of dt under the tree efforts tau (n: one per joint, 0 for a passive one).
   void step(const Eigen::VectorXd& tau) {
     tau_ = tau;
     repartition_if_ill_conditioned();
-    for (int s = 0; s < 4; ++s) {
-      static constexpr double kStage[4] = {0.0, 0.5, 0.5, 1.0};
-      q_stage_ = q_;
-      qd_stage_ = qd_a_;
-      if (s > 0) {
-        q_stage_.noalias() += (kStage[s] * dt_) * kq_[s - 1];
-        qd_stage_.noalias() += (kStage[s] * dt_) * kv_[s - 1];
+    if (rk45()) {
+      step_rk45();
+    } else {
+      for (int s = 0; s < 4; ++s) {
+        static constexpr double kStage[4] = {0.0, 0.5, 0.5, 1.0};
+        q_stage_ = q_;
+        qd_stage_ = qd_a_;
+        if (s > 0) {
+          q_stage_.noalias() += (kStage[s] * dt_) * kq_[s - 1];
+          qd_stage_.noalias() += (kStage[s] * dt_) * kv_[s - 1];
+        }
+        graph_forward_dynamics(g_, d_, gravity_, q_stage_, qd_stage_, tau_);
+        kq_[s].noalias() = d_.G * qd_stage_;
+        kv_[s] = d_.qdd_a;
       }
-      graph_forward_dynamics(g_, d_, gravity_, q_stage_, qd_stage_, tau_);
-      kq_[s] = d_.G * qd_stage_;
-      kv_[s] = d_.qdd_a;
+      q_.noalias() += (dt_ / 6.0) * (kq_[0] + 2.0 * kq_[1] + 2.0 * kq_[2] + kq_[3]);
+      qd_a_.noalias() += (dt_ / 6.0) * (kv_[0] + 2.0 * kv_[1] + 2.0 * kv_[2] + kv_[3]);
     }
-    q_.noalias() += (dt_ / 6.0) * (kq_[0] + 2.0 * kq_[1] + 2.0 * kq_[2] + kq_[3]);
-    qd_a_.noalias() += (dt_ / 6.0) * (kv_[0] + 2.0 * kv_[1] + 2.0 * kv_[2] + kv_[3]);
     project(true);
     ++steps_;
   }
@@ -173,6 +203,27 @@ class GraphSimulator {
     ++switches_;
   }
 
+  // dt by rk45 on (q, qd_a), the partition held over the interval.
+  void step_rk45() {
+    auto deriv = [&](const Eigen::VectorXd& q, const Eigen::VectorXd& qd_a, Eigen::VectorXd& qdot,
+                     Eigen::VectorXd& qdd_a) {
+      graph_forward_dynamics(g_, d_, gravity_, q, qd_a, tau_);
+      qdot.noalias() = d_.G * qd_a;
+      qdd_a = d_.qdd_a;
+    };
+    const Dopri5Result r = dopri5_integrate(
+        dopri_, q_, qd_a_, dt_, rk45_tol_, deriv, [](const auto&, const auto&, const auto&) { return 0.0; },
+        [] { return false; });
+    rk45_accepted_ += r.accepted;
+    rk45_rejected_ += r.rejected;
+    if (!r.ok) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "rk45's step fell to %.3g s at t = %.6f s (tol %.3g): stiff or singular here",
+                    r.h_last, time() + r.t_fail, rk45_tol_);
+      throw SimulationError("graph mechanism '" + g_.name + "': " + buf);
+    }
+  }
+
   static constexpr double kSwitchRcond = 0.1;  // of A_p: below it the partition is chosen again
 
   // Newton on the dependent joints; `after_step`: in step(), else the assembly.
@@ -196,6 +247,9 @@ class GraphSimulator {
   Eigen::VectorXd kq_[4], kv_[4];
   Eigen::MatrixXd A_all_;  // the independent rows of A, every column (the adaptive partition)
   long steps_ = 0, switches_ = 0;
+  double rk45_tol_ = 0.0;  // 0: rk4
+  Dopri5States<Eigen::VectorXd, Eigen::VectorXd> dopri_;
+  long rk45_accepted_ = 0, rk45_rejected_ = 0;
 };
 
 }  // namespace loopsim

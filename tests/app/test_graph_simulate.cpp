@@ -90,11 +90,14 @@ TEST(GraphSimulate, AHeldCrankEffortDoesTheWorkTheEnergyGains) {
   const auto rows = csv_rows(d.path() / "w.csv", header);
   ASSERT_EQ(rows.size(), 1001u);
   EXPECT_DOUBLE_EQ(rows[0][4], 0.0);
+  ASSERT_EQ(header[7], "crank.pin.effort");
+  ASSERT_EQ(header[8], "energy");
   const auto& last = rows.back();
+  EXPECT_EQ(last[7], 0.3) << "the held effort";
   const double work = 0.3 * (last[1] - rows[0][1]);
-  EXPECT_NEAR(last[8], work, 1e-12);
+  EXPECT_NEAR(last[9], work, 1e-12);
   EXPECT_GT(std::abs(work), 0.05);
-  EXPECT_NEAR(last[7] - rows[0][7], work, 1e-7) << "energy change against the work, J";
+  EXPECT_NEAR(last[8] - rows[0][8], work, 1e-7) << "energy change against the work, J";
   for (const auto& row : rows) expect_closed(row);
   d.remove();
 }
@@ -166,7 +169,23 @@ void expect_refused(const std::vector<std::string>& args, const std::string& wha
 
 TEST(GraphSimulate, WhatTheGeneralPathDoesNotTakeIsRefusedByName) {
   ScratchDir d("graph_simulate_fields");
-  expect_refused({"simulate", scene_copy(d, [](json& j) { j["actuator"]["law"] = "pd"; })}, "field 'actuator.law'");
+  expect_refused({"simulate", scene_copy(d, [](json& j) { j["actuator"]["law"] = "csv"; })}, "field 'actuator.law'");
+  expect_refused({"simulate", scene_copy(d, [](json& j) {
+                    j["actuator"] = {{"law", "pd"}, {"kp", 1.0}, {"kd", 0.1}, {"weights", {{"crank.pin", -1.0}}}};
+                  })},
+                 "field 'actuator.weights'");
+  expect_refused({"simulate", scene_copy(d, [](json& j) {
+                    j["actuator"] = {{"law", "pd"}, {"kp", 1.0}, {"kd", 0.1}, {"weights", {{"rocker.base", 1.0}}}};
+                  })},
+                 "joint 'rocker.base' is not actuated");
+  expect_refused({"simulate", scene_copy(d, [](json& j) {
+                    j["actuator"] = {{"law", "pd"}, {"kp", 1.0}, {"kd", 0.1}, {"limits", {{"crank.pin", {1.0, -1.0}}}}};
+                  })},
+                 "field 'actuator.limits.crank.pin'");
+  expect_refused({"simulate", scene_copy(d, [](json& j) {
+                    j["actuator"] = {{"law", "pd"}, {"kp", 1.0}, {"kd", 0.1}, {"limits", {{"crank.pin", {-1.0}}}}};
+                  })},
+                 "field 'actuator.limits.crank.pin'");
   expect_refused({"simulate", scene_copy(d, [](json& j) {
                     j["actuator"] = {{"law", "constant"}, {"efforts", {{"coupler.pin", 1.0}}}};
                   })},
@@ -177,8 +196,10 @@ TEST(GraphSimulate, WhatTheGeneralPathDoesNotTakeIsRefusedByName) {
                     j["initial"]["rates"] = {{"crank.pin", 1.0}, {"rocker.base", 1.0}};
                   })},
                  "do not fit its 1 degrees of freedom");
-  expect_refused({"simulate", scene_copy(d, [](json& j) { j["solver"]["integrator"] = "rk45"; })},
+  expect_refused({"simulate", scene_copy(d, [](json& j) { j["solver"]["integrator"] = "euler"; })},
                  "field 'solver.integrator'");
+  expect_refused({"simulate", scene_copy(d), "--tol", "1e-9"}, "--tol: only rk45");
+  expect_refused({"simulate", scene_copy(d), "--integrator", "rk45", "--tol", "0"}, "--tol");
   expect_refused({"simulate", scene_copy(d), "--method", "ictm"}, "--method");
   expect_refused({"simulate", scene_copy(d), "--compare-ode"}, "--compare-ode");
   expect_refused({"render", scene_copy(d), "--out", (d.path() / "frames").string()}, "graph format");

@@ -185,12 +185,17 @@ TEST(GraphMechanism, UnactuatedFourBarChoosesItsOwnIndependentCoordinate) {
   EXPECT_LT((d.A * d.qdd + d.b).cwiseAbs().maxCoeff(), 1e-12);
 }
 
-TEST(GraphMechanism, MoreActuatedJointsThanDegreesOfFreedomAreRejected) {
+// Two actuated joints on a 1-DOF four-bar (redundant actuation): one of them
+// is independent, the other dependent, and G still closes the rates.
+TEST(GraphMechanism, MoreActuatedJointsThanDegreesOfFreedomKeepOneIndependent) {
   GraphMechanism g = test::four_bar(FourBarCut::Point);
-  g.joints[1].actuated = true;
+  g.joints[2].actuated = true;
   GraphData d = make_graph_data(g);
-  EXPECT_THROW(graph_kinematics(g, d, test::four_bar_state(FourBarCut::Point, 0.8), Eigen::VectorXd::Zero(2)),
-               SimulationError);
+  graph_kinematics(g, d, test::four_bar_state(FourBarCut::Point, 0.8), Eigen::VectorXd::Constant(1, 1.0));
+  ASSERT_EQ(d.indep.size(), 1u);
+  EXPECT_TRUE(g.joints[d.indep[0]].actuated);
+  EXPECT_EQ(std::count(d.dep.begin(), d.dep.end(), d.indep[0] == 0 ? 2 : 0), 1) << "the other actuated joint";
+  EXPECT_LT((d.A * d.G).cwiseAbs().maxCoeff(), 1e-12);
 }
 
 // A second cut repeating the first's closure (a Point cut on the Planar3's
