@@ -113,7 +113,8 @@ pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 add_library(loopsim_ode STATIC
   sim/ode/ode_compare.cpp
   sim/ode/ode_world.cpp
-  sim/ode/ode_world_build.cpp)
+  sim/ode/ode_world_build.cpp
+  sim/ode/graph_ode_world.cpp)
 target_link_libraries(loopsim_ode PUBLIC loopsim_io PRIVATE PkgConfig::ODE)
 
 # --- draw: the drawing shared by every front end -------------------------------

@@ -34,9 +34,11 @@ inline constexpr Command kCommands[] = {
 int inspect_graph(const std::string& path);
 namespace cli {
 struct SolverFlags;
+struct OdeCliFlags;
 }
 // simulate for a scene whose mechanism is in the graph format (simulate_graph.cpp).
-int simulate_graph(const std::string& scene_path, std::string out, long every, const cli::SolverFlags& flags);
+int simulate_graph(const std::string& scene_path, std::string out, long every, const cli::SolverFlags& flags,
+                   const cli::OdeCliFlags& ode_flags);
 
 class Simulation;
 // One stderr line per check that warned (simulator.hpp: energy defect, joint ranges).

@@ -53,6 +53,7 @@ endif()
 
 # --- ode, render, app -------------------------------------------------------------
 loopsim_binary_test(ode/test_ode_world loopsim_app)
+loopsim_binary_test(ode/test_graph_ode_world loopsim_ode)
 loopsim_test(render/test_render_golden loopsim_render)
 target_compile_definitions(test_render_golden PRIVATE LOOPSIM_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden")
 loopsim_binary_test(render/test_render_pipeline loopsim_app)

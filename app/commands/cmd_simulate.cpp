@@ -45,9 +45,10 @@ const std::string kHelp =
     "With --compare-ode the CSV adds ode.* columns, dev_pos and dev_rot.\n"
     "\n"
     "A scene whose mechanism is in the graph format (any topology) runs on the general\n"
-    "path: rk4 with the closure projection, held efforts; --dt, --duration, --out and\n"
-    "--every apply. Its CSV holds every joint's coordinate and rate, the energy, the\n"
-    "work and the closure residual.\n"
+    "path: rk4 with the closure projection, held efforts; --dt, --duration, --out,\n"
+    "--every and the ODE flags apply. Its CSV holds every joint's coordinate and rate,\n"
+    "the energy, the work and the closure residual; with --compare-ode also ode.<joint>,\n"
+    "ode.closure and dev_q (the largest joint deviation, rad or m).\n"
     "\n"
     "Environment: LOOPSIM_SIMD=off|avx2|avx512 chooses the instruction set the chains run\n"
     "on side by side (default: the widest this CPU has; off: one chain at a time); the\n"
@@ -122,10 +123,7 @@ int cmd_simulate(int argc, char** argv) {
   const bool compare_ode = ode_flags.compare;
   const std::vector<std::string> pos = args.positional();
   if (pos.size() != 1) throw InputError("simulate: expected one SCENE file (see loopsim simulate --help)");
-  if (is_graph_scene(pos[0])) {
-    if (compare_ode) throw InputError("--compare-ode: the ODE world is built for chain mechanisms only for now");
-    return simulate_graph(pos[0], out, every, flags);
-  }
+  if (is_graph_scene(pos[0])) return simulate_graph(pos[0], out, every, flags, ode_flags);
   Scene scene = load_scene(pos[0]);
   cli::apply_solver_flags(flags, scene);
   cli::apply_ode_flags(ode_flags, scene);

@@ -3,10 +3,15 @@
 // stepped by GraphSimulator (rk4 and the loop-closure projection). The CSV
 // has a row per step written: t, every joint's coordinate and rate, the
 // energy, the work of the held efforts and the closure residual; the summary
-// line gives the energy balance as the chain path's does.
+// line gives the energy balance as the chain path's does. With --compare-ode
+// the graph's ODE world (sim/ode/graph_ode_world.hpp) steps alongside from the
+// same closed start under the same held efforts; the CSV adds its joint
+// coordinates, its closure and their largest deviation from the general
+// path's, and the summary line their largest values.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <unistd.h>
 
@@ -16,6 +21,7 @@
 #include "sim/io/graph_scene.hpp"
 #include "sim/io/output_file.hpp"
 #include "sim/model/error.hpp"
+#include "sim/ode/graph_ode_world.hpp"
 #include "sim/step/graph_simulator.hpp"
 
 namespace loopsim {
@@ -35,18 +41,27 @@ void refuse_chain_flags(const cli::SolverFlags& f) {
 
 class GraphCsv {
  public:
-  GraphCsv(const std::string& path, const GraphMechanism& g) : path_(path), fd_(open_in_place(path, true, "--out")) {
+  // ode: the columns of the ODE world too (ode.<joint>, ode.closure, dev_q).
+  GraphCsv(const std::string& path, const GraphMechanism& g, bool ode)
+      : path_(path), fd_(open_in_place(path, true, "--out")) {
     text_ = "t";
     for (const GraphJoint& j : g.joints) text_ += "," + j.name;
     for (const GraphJoint& j : g.joints) text_ += "," + j.name + ".rate";
-    text_ += ",energy,work,closure\n";
+    text_ += ",energy,work,closure";
+    if (ode) {
+      for (const GraphJoint& j : g.joints) text_ += ",ode." + j.name;
+      text_ += ",ode.closure,dev_q";
+    }
+    text_ += "\n";
   }
   ~GraphCsv() {
     if (fd_ >= 0) ::close(fd_);
   }
   // A whole row or nothing: a non-finite cell is SimulationError, and the
   // rows before it stay.
-  void row(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, double e, double w, double closure) {
+  // ode_q: the ODE world's coordinates at t (null without it).
+  void row(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, double e, double w, double closure,
+           const Eigen::VectorXd* ode_q = nullptr, double ode_closure = 0.0) {
     char buf[40];
     row_.clear();
     auto cell = [&](double v) {
@@ -61,6 +76,11 @@ class GraphCsv {
     cell(e);
     cell(w);
     cell(closure);
+    if (ode_q) {
+      for (double v : *ode_q) cell(v);
+      cell(ode_closure);
+      cell((q - *ode_q).cwiseAbs().maxCoeff());
+    }
     text_ += row_;
     text_ += "\n";
     if (text_.size() > (64u << 10)) flush();
@@ -80,15 +100,65 @@ class GraphCsv {
   int fd_;
 };
 
+// The ODE world beside the general path: its settings from the --ode-* flags
+// (a graph scene has no "ode" section), its step dividing the output rows.
+struct GraphOdeRun {
+  std::unique_ptr<GraphOdeWorld> world;
+  OdeSettings settings;
+  double seconds = 0.0;                     // wall time inside GraphOdeWorld::step
+  double dev_last = 0.0, dev_max = 0.0;     // largest |q - q_ode| over the joints, rad or m
+  double closure_max = 0.0;                 // the ODE world's largest closure residual
+
+  // Steps until it has caught up with t; true where both are at t.
+  bool follow(double t) {
+    const double slack = 1e-6 * world->dt();
+    while (world->time() < t - slack) {
+      const auto t0 = std::chrono::steady_clock::now();
+      world->step();
+      seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    return std::abs(world->time() - t) < slack;
+  }
+  // Records the deviation and the ODE closure at a shared instant.
+  double record(const Eigen::VectorXd& q) {
+    dev_last = (q - world->q()).cwiseAbs().maxCoeff();
+    dev_max = std::max(dev_max, dev_last);
+    const double c = world->closure();
+    closure_max = std::max(closure_max, c);
+    return c;
+  }
+};
+
+double graph_ode_step(const cli::OdeCliFlags& f, const GraphScene& scene, long every, OdeSettings& settings) {
+  const OdeFlags& v = f.values;
+  if (!(v.stepper + v.iterations + v.erp + v.cfm + v.dt + v.drive).empty() && !f.compare)
+    throw InputError("--ode-*: the ODE options need --compare-ode");
+  loopsim::apply_ode_flags(v, settings);
+  const double dt = settings.dt > 0.0 ? settings.dt : scene.dt;
+  const long n_steps = std::lround(scene.duration / scene.dt);
+  for (const double interval : {static_cast<double>(every) * scene.dt, static_cast<double>(n_steps) * scene.dt}) {
+    const double n = interval / dt;
+    if (std::abs(n - std::round(n)) > 1e-9 * n || std::round(n) < 1)
+      throw InputError("--ode-dt: the ODE time step " + std::to_string(dt) +
+                       " s must divide the output interval (--every x dt = " + std::to_string(every * scene.dt) +
+                       " s) and the duration");
+  }
+  if (!(scene.duration / dt <= 1e9)) throw InputError("--ode-dt: more than 1e9 ODE steps over the duration");
+  return dt;
+}
+
 }  // namespace
 
-int simulate_graph(const std::string& scene_path, std::string out, long every, const cli::SolverFlags& flags) {
+int simulate_graph(const std::string& scene_path, std::string out, long every, const cli::SolverFlags& flags,
+                   const cli::OdeCliFlags& ode_flags) {
   refuse_chain_flags(flags);
   GraphScene scene = load_graph_scene(scene_path);
   if (!flags.dt.empty()) scene.dt = cli::parse_double("--dt", flags.dt);
   if (!flags.duration.empty()) scene.duration = cli::parse_double("--duration", flags.duration);
   if (!(scene.dt > 0 && scene.dt <= 0.1)) throw InputError("--dt: must lie in (0, 0.1] s");
   if (!(scene.duration > 0 && scene.duration / scene.dt <= 1e9)) throw InputError("--duration: must be positive, at most 1e9 steps");
+  GraphOdeRun ode;
+  const double ode_dt = graph_ode_step(ode_flags, scene, every, ode.settings);
   const GraphMechanism& g = scene.mechanism.mechanism;
   GraphSimulator sim(g, scene.gravity, scene.dt, scene.mechanism.home);
   std::vector<std::pair<int, double>> given;
@@ -98,11 +168,20 @@ int simulate_graph(const std::string& scene_path, std::string out, long every, c
   sim.set_joint_rates(given);
   if (out.empty()) out = scene.name + ".csv";
   check_output_file("--out", out);
-  GraphCsv csv(out, g);
   const GraphSimulator::Observation start = sim.observe();
+  if (ode_flags.compare) {
+    ode.world = std::make_unique<GraphOdeWorld>(g, scene.gravity, sim.q(), start.qd, ode_dt, ode.settings);
+    ode.world->set_efforts(scene.efforts);
+  }
+  GraphCsv csv(out, g, ode.world != nullptr);
   const double e0 = start.energy;
   double work = 0.0, closure_max = start.closure, ke_peak = start.kinetic, e1 = e0;
-  csv.row(0.0, sim.q(), start.qd, e0, 0.0, closure_max);
+  if (ode.world) {
+    const double c = ode.record(sim.q());
+    csv.row(0.0, sim.q(), start.qd, e0, 0.0, closure_max, &ode.world->q(), c);
+  } else {
+    csv.row(0.0, sim.q(), start.qd, e0, 0.0, closure_max);
+  }
   const long n_steps = std::lround(scene.duration / scene.dt);
   double step_seconds = 0.0;
   InterruptGuard interrupt;
@@ -113,12 +192,16 @@ int simulate_graph(const std::string& scene_path, std::string out, long every, c
       sim.step(scene.efforts);
       step_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       work += scene.efforts.dot(sim.q() - q_before);  // held efforts: exact over the step
+      const bool aligned = ode.world && ode.follow(sim.time());
+      double ode_closure = 0.0;
+      if (aligned) ode_closure = ode.record(sim.q());
       if (i % every == 0 || i == n_steps) {
         const GraphSimulator::Observation o = sim.observe();
         closure_max = std::max(closure_max, o.closure);
         ke_peak = std::max(ke_peak, o.kinetic);
         e1 = o.energy;
-        csv.row(sim.time(), sim.q(), o.qd, o.energy, work, o.closure);
+        csv.row(sim.time(), sim.q(), o.qd, o.energy, work, o.closure, aligned ? &ode.world->q() : nullptr,
+                ode_closure);
       }
     }
   } catch (const SimulationError&) {
@@ -133,10 +216,22 @@ int simulate_graph(const std::string& scene_path, std::string out, long every, c
   const double balance = e1 - e0 - work;  // e1: the last step's row (every last step has one)
   std::printf("simulate %s: general path (graph: %d joints, %zu loop%s, %d DOF) rk4 dt=%g projection=on: %ld steps, "
               "%.0f ns/step, largest closure %.2e, energy change %.6g J (work %.6g J, balance error %.3g J, %.3g of "
-              "the largest kinetic energy), partition switches %ld -> %s\n",
+              "the largest kinetic energy), partition switches %ld",
               scene.name.c_str(), g.coordinates(), g.cuts.size(), g.cuts.size() == 1 ? "" : "s", sim.data().dof, scene.dt, sim.steps(),
               1e9 * step_seconds / std::max(1L, sim.steps()), closure_max, e1 - e0, work, balance,
-              ke_peak > 0 ? std::abs(balance) / ke_peak : 0.0, sim.partition_switches(), out.c_str());
+              ke_peak > 0 ? std::abs(balance) / ke_peak : 0.0, sim.partition_switches());
+  if (ode.world) {
+    const OdeSettings& o = ode.settings;
+    const std::string stepper = o.stepper == OdeStepper::World ? "world" : "quick:" + std::to_string(o.iterations);
+    std::printf("; ode %s dt=%g erp=%g cfm=%g: %.0f ns/step, joint deviation final %.2e largest %.2e (rad or m), "
+                "largest closure ode %.2e",
+                stepper.c_str(), ode.world->dt(), o.erp, o.cfm, 1e9 * ode.seconds / std::max(1L, ode.world->steps()),
+                ode.dev_last, ode.dev_max, ode.closure_max);
+    if (ode.world->stand_in_bodies() > 0)
+      std::printf(" (%d massless bod%s with a stand-in mass)", ode.world->stand_in_bodies(),
+                  ode.world->stand_in_bodies() == 1 ? "y" : "ies");
+  }
+  std::printf(" -> %s\n", out.c_str());
   return 0;
 }
 

@@ -25,19 +25,19 @@ double ode_step(const Scene& s, const std::string& what) {
   return dt;
 }
 
-namespace {
+namespace ode_detail {
 
 // dInitODE2 once per process, dCloseODE at exit.
 struct OdeLibrary {
   OdeLibrary() { dInitODE2(0); }
   ~OdeLibrary() { dCloseODE(); }
 };
-void init_ode() { static OdeLibrary library; }
+void init_ode_library() { static OdeLibrary library; }
 
-}  // namespace
+}  // namespace ode_detail
 
 OdeWorld::OdeWorld(const Scene& scene, const Snapshot& start) : m_(std::make_unique<Impl>()) {
-  init_ode();
+  init_ode_library();
   Impl& m = *m_;
   m.scene = scene;
   m.settings = scene.ode;

@@ -23,6 +23,9 @@ inline constexpr double kPerpTol = 1e-9;       // |cos| of the two universal axe
 
 inline Eigen::Vector3d vec(const dReal* p) { return {p[0], p[1], p[2]}; }
 
+// dInitODE2 once per process (dCloseODE at exit), for every ODE world.
+void init_ode_library();
+
 enum class Kind { Hinge, Slider, Universal, Ball };
 
 // Pose and velocity of a body (or of the world: identity, at rest).

@@ -180,7 +180,7 @@ TEST(GraphSimulate, WhatTheGeneralPathDoesNotTakeIsRefusedByName) {
   expect_refused({"simulate", scene_copy(d, [](json& j) { j["solver"]["integrator"] = "rk45"; })},
                  "field 'solver.integrator'");
   expect_refused({"simulate", scene_copy(d), "--method", "ictm"}, "--method");
-  expect_refused({"simulate", scene_copy(d), "--compare-ode"}, "--compare-ode");
+  expect_refused({"simulate", scene_copy(d), "--ode-erp", "0.5"}, "need --compare-ode");
   expect_refused({"render", scene_copy(d), "--out", (d.path() / "frames").string()}, "graph format");
   d.remove();
 }
