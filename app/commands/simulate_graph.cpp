@@ -135,6 +135,7 @@ double graph_ode_step(const cli::OdeCliFlags& f, const GraphScene& scene, long e
     throw InputError("--ode-*: the ODE options need --compare-ode");
   loopsim::apply_ode_flags(v, settings);
   const double dt = settings.dt > 0.0 ? settings.dt : scene.dt;
+  if (!f.compare) return dt;
   const long n_steps = std::lround(scene.duration / scene.dt);
   for (const double interval : {static_cast<double>(every) * scene.dt, static_cast<double>(n_steps) * scene.dt}) {
     const double n = interval / dt;

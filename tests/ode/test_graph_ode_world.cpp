@@ -107,13 +107,15 @@ Case tilted(const Case& c) {
 }
 
 // A slider-crank: crank 0.1 m about the ground's z, connecting rod 0.3 m,
-// slider on the ground's x axis (a prismatic tree joint), the rod pinned to
-// the slider by a revolute cut; a held crank torque and slider force.
-Case slider_crank_case() {
+// slider on the ground's x axis; a held crank torque and slider force. Either
+// the slider is carried by a prismatic tree joint and pinned to the rod by a
+// revolute cut, or it hangs from the rod by a revolute tree joint and a
+// prismatic cut holds it on the axis (z_a along the world x, no turn).
+Case slider_crank_case(bool prismatic_cut = false) {
   using test::at;
   Case c;
   GraphMechanism& g = c.g;
-  g.name = "slider-crank";
+  g.name = prismatic_cut ? "slider-crank (prismatic cut)" : "slider-crank";
   g.bodies.push_back(GraphBody{"ground", 0.0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Zero()});
   g.bodies.push_back(test::rod("crank", 0.6, 0.1, Eigen::Vector3d(0.05, 0.0, 0.0)));
   g.bodies.push_back(test::rod("rod", 0.9, 0.3, Eigen::Vector3d(0.15, 0.01, 0.0)));
@@ -122,21 +124,30 @@ Case slider_crank_case() {
   g.bodies.push_back(slider);
   g.joints.push_back(test::revolute("crank", 0, 1, at(0.0), true));
   g.joints.push_back(test::revolute("rod", 1, 2, at(0.1)));
-  GraphJoint s;
-  s.name = "slide";
-  s.type = JointType::Prismatic;
-  s.parent = 0;
-  s.child = 3;
-  s.axis = Eigen::Vector3d::UnitX();  // passive: one freedom, the crank's; its force is held all the same
-  g.joints.push_back(s);
-  g.cuts.push_back(GraphCut{"pin", CutKind::Revolute, 2, 3, at(0.3), Pose{}});
   const double t = 0.8, x = 0.1 * std::cos(t) + std::sqrt(0.09 - std::pow(0.1 * std::sin(t), 2));
+  const double rod = std::atan2(-0.1 * std::sin(t), x - 0.1 * std::cos(t));  // absolute
   Eigen::VectorXd guess(3);
-  guess << t, std::atan2(-0.1 * std::sin(t), x - 0.1 * std::cos(t)) - t, x;
+  if (prismatic_cut) {
+    g.joints.push_back(test::revolute("slide", 2, 3, at(0.3)));
+    Pose along_x;
+    along_x.R = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    g.cuts.push_back(GraphCut{"guide", CutKind::Prismatic, 0, 3, along_x, along_x});
+    guess << t, rod - t, -rod;
+  } else {
+    GraphJoint s;
+    s.name = "slide";
+    s.type = JointType::Prismatic;
+    s.parent = 0;
+    s.child = 3;
+    s.axis = Eigen::Vector3d::UnitX();  // passive: one freedom, the crank's; its force is held all the same
+    g.joints.push_back(s);
+    g.cuts.push_back(GraphCut{"pin", CutKind::Revolute, 2, 3, at(0.3), Pose{}});
+    guess << t, rod - t, x;
+  }
   GraphSimulator sim = simulator(c, kRefDt, guess, {{0, -2.0}});
   c.q0 = sim.q();
   c.qd0 = sim.observe().qd;
-  c.tau = Eigen::Vector3d(0.2, 0.0, -1.5);
+  c.tau = Eigen::Vector3d(0.2, 0.0, prismatic_cut ? 0.0 : -1.5);
   return c;
 }
 
@@ -223,6 +234,10 @@ TEST(GraphOdeWorld, HasOneBodyPerMovingBodyAndTheJointOfEachCut) {
   EXPECT_EQ(p.joint_counts().ball, 1);
   EXPECT_EQ(s.joint_counts().slider, 1);
   EXPECT_EQ(s.joint_counts().hinge, 3);
+  const Case guided = slider_crank_case(true);
+  const GraphOdeJointCounts n = GraphOdeWorld(guided.g, guided.gravity, guided.q0, guided.qd0, 1e-3).joint_counts();
+  EXPECT_EQ(n.hinge, 3);
+  EXPECT_EQ(n.slider, 1);
 }
 
 TEST(GraphOdeWorld, StartsInTheGeneralPathsClosedStateToRoundOff) {
@@ -232,6 +247,7 @@ TEST(GraphOdeWorld, StartsInTheGeneralPathsClosedStateToRoundOff) {
     expect_same_start(four_bar_case(cut));
   expect_same_start(slider_crank_case());
   expect_same_start(tilted(slider_crank_case()));
+  expect_same_start(tilted(slider_crank_case(true)));
   expect_same_start(tilted(scene_case("five-bar-swing.json")));
 }
 
@@ -270,6 +286,7 @@ TEST(GraphOdeWorld, EveryCutOfTheFourBarConvergesAtFirstOrder) {
 // order at 4 ms (E(4) / E(2) = 1.27 over 0.2 s): steps from 2 ms, over 0.1 s.
 TEST(GraphOdeWorld, SliderCrankWithHeldEffortsConvergesAtFirstOrder) {
   expect_first_order(tilted(slider_crank_case()), 0.1, kFinerSteps);
+  expect_first_order(tilted(slider_crank_case(true)), 0.1, kFinerSteps);
 }
 
 // The check above can fail: an ODE world whose body is not the general
