@@ -15,7 +15,7 @@
 // a relative kStandIn there. No collision geometry.
 //
 // Joints, each attached as (child, parent), the ground as 0 in second place
-// (ode-notes: a world-first attachment reverses efforts), and set at the
+// (attached world first, ODE reverses the joint's efforts), and set at the
 // closed start pose (anchors and axes are stored in the body frames then):
 //   tree revolute  -> hinge at the joint origin, about the joint axis
 //   tree prismatic -> slider along the joint axis
