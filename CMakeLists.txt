@@ -143,6 +143,7 @@ add_library(loopsim_draw STATIC
   render/gl/frame_draw.cpp
   render/output/frame_writer.cpp
   render/gl/gl_objects.cpp
+  render/gl/graph_view.cpp
   render/output/image.cpp
   render/gl/mechanism_items.cpp
   render/gl/mechanism_view.cpp

@@ -1,5 +1,6 @@
 // loopsim render SCENE --out DIR [options]: simulate a scene and write its
-// frames (PNG sequence and/or an MP4 through ffmpeg) and its trajectory CSV.
+// frames (PNG sequence and/or an MP4 through ffmpeg) and its trajectory CSV;
+// a scene whose mechanism is a graph runs on the general path (render_graph).
 #include <malloc.h>
 
 #include <algorithm>
@@ -24,7 +25,9 @@
 #include "render/output/video.hpp"
 #include "sim/model/error.hpp"
 #include "sim/ode/ode_compare.hpp"
+#include "sim/io/graph_scene.hpp"
 #include "sim/io/output_file.hpp"
+#include "sim/step/graph_simulator.hpp"
 #include "sim/step/simulation.hpp"
 #include "sim/io/scene_file.hpp"
 
@@ -63,6 +66,12 @@ const std::string kHelp =
     "added (bottom right) unless the scene has one, and trajectory.csv gets the\n"
     "ode.* columns of simulate --compare-ode. The ODE step must divide the time of\n"
     "every frame (an ODE step that divides --dt always does).\n"
+    "\n"
+    "A scene whose mechanism is in the graph format runs on the general path (rk4,\n"
+    "projection on), as simulate runs it: the same frames, video and overlay (status\n"
+    "line and joint key), trajectory.csv in simulate's graph columns (one row per\n"
+    "frame); --method, --integrator other than rk4, --tol, --projection,\n"
+    "--independent, --on-defect and the ODE flags are refused.\n"
     "\n"
     "A progress bar is shown on stderr when it is a terminal. Ctrl-C stops cleanly:\n"
     "every frame written so far is complete, in order, and the video is closed.\n"
@@ -179,6 +188,110 @@ render::Camera choose_camera(const Scene& scene, const render::MechanismView& pr
   return camera;
 }
 
+// The files in --out and the video, checked before any work (the folder
+// checked and locked before).
+void check_output_files(const RenderFlags& f) {
+  check_output_file("--out", f.out + "/trajectory.csv");
+  if (!f.video.empty()) {
+    check_output_file("--video", f.video, true);
+    check_replaceable("--out", f.out + "/ffmpeg.log");
+  }
+  if (!f.no_png) check_frame_files(f.out);
+}
+
+// The flags of a chain scene that a graph scene does not take, by name.
+void refuse_chain_flags(const RenderFlags& f) {
+  const cli::SolverFlags& s = f.solver;
+  const std::pair<const char*, const std::string*> only_chains[] = {
+      {"--method", &s.method}, {"--projection", &s.projection}, {"--independent", &s.independent},
+      {"--tol", &s.tol},       {"--on-defect", &s.on_defect}};
+  for (const auto& [flag, value] : only_chains)
+    if (!value->empty())
+      throw InputError(std::string(flag) + ": a graph mechanism runs the general path (rk4, projection on)");
+  if (!s.integrator.empty() && s.integrator != "rk4")
+    throw InputError("--integrator: '" + s.integrator + "': a graph mechanism steps with rk4 for now");
+  const OdeFlags& o = f.ode.values;
+  const std::pair<const char*, const std::string*> ode[] = {
+      {"--ode-stepper", &o.stepper}, {"--ode-iterations", &o.iterations}, {"--ode-erp", &o.erp},
+      {"--ode-cfm", &o.cfm},         {"--ode-dt", &o.dt},                 {"--ode-drive", &o.drive}};
+  if (f.ode.compare) throw InputError("--compare-ode: the ODE world is built for chain mechanisms only for now");
+  for (const auto& [flag, value] : ode)
+    if (!value->empty()) throw InputError(std::string(flag) + ": the ODE world is built for chain mechanisms only for now");
+}
+
+// A graph scene (sim/io/graph_scene.hpp) on the general path.
+int render_graph(RenderFlags& f) {
+  refuse_chain_flags(f);
+  GraphScene scene = load_graph_scene(f.scene);
+  if (!f.solver.dt.empty()) scene.dt = cli::parse_double("--dt", f.solver.dt);
+  if (!f.solver.duration.empty()) scene.duration = cli::parse_double("--duration", f.solver.duration);
+  if (!(scene.dt > 0 && scene.dt <= 0.1)) throw InputError("--dt: must lie in (0, 0.1] s");
+  if (!(scene.duration > 0 && scene.duration / scene.dt <= 1e9))
+    throw InputError("--duration: must be positive, at most 1e9 steps");
+  const GraphMechanism& g = scene.mechanism.mechanism;
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);  // as for a chain scene (cmd_render)
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  const std::string ffmpeg = find_video_encoder(f);
+  check_output_dir("--out", f.out);
+  const DirLock out_lock("--out", f.out);
+  check_output_files(f);
+
+  std::vector<std::pair<int, double>> given;
+  for (const auto& [name, v] : scene.initial_rates)
+    for (int j = 0; j < g.coordinates(); ++j)
+      if (g.joints[j].name == name) given.emplace_back(j, v);
+  auto start = [&] {
+    auto sim = std::make_unique<GraphSimulator>(g, scene.gravity, scene.dt, scene.mechanism.home);
+    sim->set_joint_rates(given);
+    return sim;
+  };
+  std::unique_ptr<GraphSimulator> sim = start();
+  const render::GraphView probe(g, sim->q());
+  CameraSettings cs;
+  if (f.camera_given) cli::apply_camera_flag(f.camera, cs);
+  const RenderSettings rs;  // a graph scene has no "render" section: status line and joint key, no plots
+  const long n_frames = static_cast<long>(std::floor(scene.duration * f.fps + 1e-9)) + 1;
+  render::Camera camera = render::make_camera(probe, cs);
+  double t_prepass = 0;
+  if (!cs.target || !cs.distance) {  // frame the whole motion
+    const auto t0 = std::chrono::steady_clock::now();
+    Eigen::AlignedBox3d box;
+    try {
+      std::unique_ptr<GraphSimulator> ahead = start();
+      box = render::motion_bounds(*ahead, scene.efforts, probe, f.fps, n_frames, render::view_basis(camera), 3.0,
+                                  &g_interrupted);
+    } catch (const SimulationError&) {  // the real run reports it
+    }
+    camera = render::frame_bounds(probe, cs, box, render::free_area(rs, f.opt.width, f.opt.height, f.opt.overlay),
+                                  f.opt.width, f.opt.height);
+    t_prepass = seconds_since(t0);
+  }
+  render::FrameRenderer renderer(g, sim->q(), rs, camera, f.opt);
+  GraphTrajectoryCsv csv(f.out + "/trajectory.csv", g);
+  render::FramePool pool;
+  std::unique_ptr<render::VideoPipe> vid;
+  if (!f.video.empty())
+    vid = std::make_unique<render::VideoPipe>(ffmpeg, f.video, f.opt.width, f.opt.height, f.fps, f.out + "/ffmpeg.log");
+  render::FrameWriter writer(f.no_png ? "" : f.out, vid.get(), f.threads, 2 * f.threads + 2, f.png);
+
+  Progress progress(n_frames);
+  InterruptGuard signals;
+  const auto wall0 = std::chrono::steady_clock::now();
+  const double cpu0 = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID), main0 = cpu_seconds(CLOCK_THREAD_CPUTIME_ID);
+  GraphFrameLoop loop(*sim, scene.efforts, renderer, csv, pool, writer, progress, f.opt, !f.no_png, vid.get());
+  loop.ov.title = scene.name + "  -  " + g.name;
+  if (!loop.run(n_frames, f.fps)) return 1;
+  const auto t_fin = std::chrono::steady_clock::now();
+  if (!loop.finish()) return 1;
+  const double t_finish = seconds_since(t_fin);
+  const double wall = seconds_since(wall0);
+  const double cpu_all = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID) - cpu0,
+               cpu_main = cpu_seconds(CLOCK_THREAD_CPUTIME_ID) - main0;
+  progress.clear();
+  print_summary(scene.name, f, loop, writer.times(), wall, cpu_all, cpu_main, t_finish, t_prepass, vid != nullptr);
+  return g_interrupted ? 130 : 0;
+}
+
 }  // namespace
 
 int cmd_render(int argc, char** argv) {
@@ -189,6 +302,7 @@ int cmd_render(int argc, char** argv) {
     return 0;
   }
   RenderFlags f = read_render_flags(args);
+  if (is_graph_scene(f.scene)) return render_graph(f);
   Scene scene = load_scene(f.scene);
   cli::apply_solver_flags(f.solver, scene);
   cli::apply_ode_flags(f.ode, scene);
@@ -202,12 +316,7 @@ int cmd_render(int argc, char** argv) {
   // every output checked (and the folder locked) before any work
   check_output_dir("--out", f.out);
   const DirLock out_lock("--out", f.out);
-  check_output_file("--out", f.out + "/trajectory.csv");
-  if (!f.video.empty()) {
-    check_output_file("--video", f.video, true);
-    check_replaceable("--out", f.out + "/ffmpeg.log");
-  }
-  if (!f.no_png) check_frame_files(f.out);
+  check_output_files(f);
 
   std::unique_ptr<Simulation> sim = make_simulation(scene, cli::simd_from_environment());
   const Scene& sc = sim->scene();  // actuator offsets filled at assembly

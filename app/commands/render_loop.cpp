@@ -11,6 +11,8 @@
 
 #include "app/commands.hpp"
 #include "app/interrupt.hpp"
+#include "sim/algorithm/graph_kinematics.hpp"
+#include "sim/io/output_file.hpp"
 #include "sim/model/error.hpp"
 
 namespace loopsim::render_command {
@@ -46,6 +48,19 @@ void Progress::clear() {
   if (on_) std::fprintf(stderr, "\r\033[K");
 }
 
+void FrameStages::close_writers() {
+  try {
+    writer.finish();
+    if (video) video->finish();
+  } catch (const std::runtime_error&) {
+  }
+}
+
+void FrameStages::report_stop(const std::string& what) {
+  progress.clear();
+  std::fprintf(stderr, "loopsim: render stopped: %s; the frames before it are complete on disk\n", what.c_str());
+}
+
 bool FrameLoop::run(long n_frames, double fps, double dt) {
   try {
     draw_frames(n_frames, fps, dt);
@@ -53,21 +68,16 @@ bool FrameLoop::run(long n_frames, double fps, double dt) {
     progress.clear();
     csv.flush();
     print_warnings(sim);  // the warnings of the steps before the stop
-    try {
-      writer.finish();
-      if (video) video->finish();
-    } catch (const std::runtime_error&) {
-    }
+    close_writers();
     throw;
   } catch (const std::runtime_error& e) {  // a frame or a CSV row could not be written (disk full, ffmpeg gone)
-    progress.clear();
     std::string what = e.what();
     try {
       csv.flush();
     } catch (const WriteError& w) {
       what += std::string("; ") + w.what();
     }
-    std::fprintf(stderr, "loopsim: render stopped: %s; the frames before it are complete on disk\n", what.c_str());
+    report_stop(what);
     return false;
   }
   return true;
@@ -141,9 +151,12 @@ void FrameLoop::draw(long k, long n_frames) {
       render::status_text(snap.t, sim.scene().solver, sim.steps() > 0 ? 1e9 * t_step / sim.steps() : 0.0) + more;
   renderer.draw(snap, opt.overlay ? &ov : nullptr, ode ? &ode_snap : nullptr);
   t_draw += seconds_since(t0);
+  hand_off(k);
+}
 
+void FrameStages::hand_off(long k) {
   if (read_back) {
-    t0 = std::chrono::steady_clock::now();
+    auto t0 = std::chrono::steady_clock::now();
     std::shared_ptr<render::Frame> f = pool.acquire(opt.width, opt.height);
     f->index = k;
     f->fxaa = renderer.post_fxaa();
@@ -156,11 +169,138 @@ void FrameLoop::draw(long k, long n_frames) {
   }
 }
 
-void print_summary(const Scene& sc, const RenderFlags& f, const FrameLoop& loop, const render::FrameWriter::Times& wt,
-                   double wall, double cpu_all, double cpu_main, double t_finish, double t_prepass, bool video) {
+GraphTrajectoryCsv::GraphTrajectoryCsv(const std::string& path, const GraphMechanism& g)
+    : path_(path), fd_(open_in_place(path, true, "--out")) {
+  text_ = "t";
+  for (const GraphJoint& j : g.joints) text_ += "," + j.name;
+  for (const GraphJoint& j : g.joints) text_ += "," + j.name + ".rate";
+  text_ += ",energy,work,closure\n";
+}
+
+GraphTrajectoryCsv::~GraphTrajectoryCsv() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void GraphTrajectoryCsv::row(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, double energy,
+                             double work, double closure) {
+  char buf[40];
+  row_.clear();
+  auto cell = [&](double v) {
+    if (!std::isfinite(v)) throw SimulationError("diverged: a non-finite value at t = " + std::to_string(t) + " s");
+    std::snprintf(buf, sizeof buf, ",%.17g", v);
+    row_ += buf;
+  };
+  std::snprintf(buf, sizeof buf, "%.17g", t);
+  row_ += buf;
+  for (double v : q) cell(v);
+  for (double v : qd) cell(v);
+  cell(energy);
+  cell(work);
+  cell(closure);
+  text_ += row_;
+  text_ += "\n";
+  if (text_.size() > (64u << 10)) flush();
+}
+
+void GraphTrajectoryCsv::flush() {
+  write_all(fd_, text_.data(), text_.size(), path_);
+  text_.clear();
+}
+
+void GraphTrajectoryCsv::close() {
+  flush();
+  close_checked(fd_, path_);
+  fd_ = -1;
+}
+
+GraphFrameLoop::GraphFrameLoop(GraphSimulator& sim, const Eigen::VectorXd& tau, render::FrameRenderer& renderer,
+                               GraphTrajectoryCsv& csv, render::FramePool& pool, render::FrameWriter& writer,
+                               Progress& progress, const render::FrameOptions& opt, bool pngs,
+                               render::VideoPipe* video)
+    : FrameStages(renderer, pool, writer, progress, opt, pngs, video), sim(sim), tau(tau), csv(csv),
+      efforts_(tau.size() > 0 && tau.cwiseAbs().maxCoeff() > 0), q_before_(sim.q()),
+      pose_(make_graph_data(sim.mechanism())) {}
+
+bool GraphFrameLoop::run(long n_frames, double fps) {
+  try {
+    draw_frames(n_frames, fps);
+  } catch (const SimulationError&) {
+    progress.clear();
+    csv.flush();
+    close_writers();
+    throw;
+  } catch (const std::runtime_error& e) {
+    std::string what = e.what();
+    try {
+      csv.flush();
+    } catch (const WriteError& w) {
+      what += std::string("; ") + w.what();
+    }
+    report_stop(what);
+    return false;
+  }
+  return true;
+}
+
+bool GraphFrameLoop::finish() {
+  try {
+    csv.close();
+    writer.finish();
+    if (video) video->finish();
+  } catch (const std::runtime_error& e) {
+    report_stop(e.what());
+    return false;
+  }
+  return true;
+}
+
+void GraphFrameLoop::draw_frames(long n_frames, double fps) {
+  const double dt = sim.dt();
+  for (long k = 0; k < n_frames && !g_interrupted; ++k) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const long target = frame_step(k, fps, dt);
+    const double cpu0 = thread_seconds();
+    while (sim.steps() < target && !g_interrupted) {
+      if (efforts_) q_before_ = sim.q();
+      sim.step(tau);
+      if (efforts_) work += tau.dot(sim.q() - q_before_);  // held efforts: exact over the step
+    }
+    t_step += thread_seconds() - cpu0;
+    if (g_interrupted) break;
+    const GraphSimulator::Observation o = sim.observe();
+    if (k == 0) e0 = o.energy;
+    energy = o.energy;
+    closure_max = std::max(closure_max, o.closure);
+    kinetic_max = std::max(kinetic_max, o.kinetic);
+    csv.row(sim.time(), sim.q(), o.qd, o.energy, work, o.closure);
+    t_sim += seconds_since(t0);
+    draw(k, n_frames);
+    ++frames;
+    progress.update(frames);
+  }
+}
+
+void GraphFrameLoop::draw(long k, long n_frames) {
+  const auto t0 = std::chrono::steady_clock::now();
+  char more[40];
+  std::snprintf(more, sizeof more, "   frame %ld/%ld", k, n_frames - 1);
+  ov.status = render::status_text(sim.time(), "general path / rk4", sim.dt(),
+                                  sim.steps() > 0 ? 1e9 * t_step / sim.steps() : 0.0) + more;
+  graph_positions(sim.mechanism(), pose_, sim.q());
+  renderer.graph_view().build(pose_, items_);
+  renderer.draw_items(items_, opt.overlay ? &ov : nullptr);
+  t_draw += seconds_since(t0);
+  hand_off(k);
+}
+
+namespace {
+
+// The summary line of either loop; `what` (after the stage times) is the
+// comparison's or the energy balance's part, starting with "; ".
+void print_summary_line(const std::string& name, const RenderFlags& f, const FrameStages& loop, long steps,
+                        const render::FrameWriter::Times& wt, double wall, double cpu_all, double cpu_main,
+                        double t_finish, double t_prepass, bool video, const std::string& what) {
   const long frames = loop.frames;
-  const OdeComparison* ode = loop.ode;
-  const ComparisonStats& stats = loop.stats;
   const std::string& out = f.out;
   const render::FrameOptions& opt = f.opt;
   const double per = 1e3 / std::max(1L, frames);
@@ -174,6 +314,27 @@ void print_summary(const Scene& sc, const RenderFlags& f, const FrameLoop& loop,
     std::snprintf(buf, sizeof buf, "; camera framed by a %.2f s pre-pass", t_prepass);
     prepass = buf;
   }
+  // main-thread stages are wall time (the critical path); writer stages CPU
+  // time; llvmpipe's rasteriser threads get what the process used besides
+  std::printf(
+      "render %s: %s%ld frames %dx%d (%s%s) in %.2f s = %.1f fps; per frame: main thread sim %.1f ms (%.0f ns/step), "
+      "draw %.1f ms, "
+      "read-back %.1f ms, writer wait %.1f ms; CPU %.1f ms in all: main %.1f, llvmpipe %.1f, FXAA %.1f, PNG %.1f, "
+      "files %.1f (%d writer threads)%s%s -> %s\n",
+      name.c_str(), g_interrupted ? "interrupted after " : "", frames, opt.width, opt.height,
+      render::antialias_name(opt.antialias), opt.overlay ? ", overlay" : "", wall, frames / std::max(wall, 1e-9),
+      loop.t_sim * per, 1e9 * loop.t_step / std::max(1L, steps), loop.t_draw * per, loop.t_read * per,
+      (loop.t_wait + t_finish) * per, cpu_all * per, cpu_main * per,
+      (cpu_all - cpu_main - wt.finish - wt.encode - wt.write) * per, wt.finish * per, wt.encode * per, wt.write * per,
+      f.threads, prepass.c_str(), what.c_str(), where.c_str());
+}
+
+}  // namespace
+
+void print_summary(const Scene& sc, const RenderFlags& f, const FrameLoop& loop, const render::FrameWriter::Times& wt,
+                   double wall, double cpu_all, double cpu_main, double t_finish, double t_prepass, bool video) {
+  const OdeComparison* ode = loop.ode;
+  const ComparisonStats& stats = loop.stats;
   std::string compare;
   if (ode) {
     char buf[320];
@@ -186,19 +347,24 @@ void print_summary(const Scene& sc, const RenderFlags& f, const FrameLoop& loop,
                   stats.ode_closure_max);
     compare = buf;
   }
-  // main-thread stages are wall time (the critical path); writer stages CPU
-  // time; llvmpipe's rasteriser threads get what the process used besides
-  std::printf(
-      "render %s: %s%ld frames %dx%d (%s%s) in %.2f s = %.1f fps; per frame: main thread sim %.1f ms (%.0f ns/step), "
-      "draw %.1f ms, "
-      "read-back %.1f ms, writer wait %.1f ms; CPU %.1f ms in all: main %.1f, llvmpipe %.1f, FXAA %.1f, PNG %.1f, "
-      "files %.1f (%d writer threads)%s%s -> %s\n",
-      sc.name.c_str(), g_interrupted ? "interrupted after " : "", frames, opt.width, opt.height,
-      render::antialias_name(opt.antialias), opt.overlay ? ", overlay" : "", wall, frames / std::max(wall, 1e-9),
-      loop.t_sim * per, 1e9 * loop.t_step / std::max(1L, loop.sim.steps()), loop.t_draw * per, loop.t_read * per, (loop.t_wait + t_finish) * per, cpu_all * per,
-      cpu_main * per,
-      (cpu_all - cpu_main - wt.finish - wt.encode - wt.write) * per, wt.finish * per, wt.encode * per, wt.write * per,
-      f.threads, prepass.c_str(), compare.c_str(), where.c_str());
+  print_summary_line(sc.name, f, loop, loop.sim.steps(), wt, wall, cpu_all, cpu_main, t_finish, t_prepass, video,
+                     compare);
+}
+
+void print_summary(const std::string& name, const RenderFlags& f, const GraphFrameLoop& loop,
+                   const render::FrameWriter::Times& wt, double wall, double cpu_all, double cpu_main, double t_finish,
+                   double t_prepass, bool video) {
+  const GraphMechanism& g = loop.sim.mechanism();
+  const double balance = loop.energy - loop.e0 - loop.work;
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "; general path (graph: %d joints, %zu loop%s, %d DOF) rk4 dt=%g projection=on, largest closure "
+                "%.2e, energy change %.6g J (work %.6g J, balance error %.3g J, %.3g of the largest kinetic energy), "
+                "partition switches %ld",
+                g.coordinates(), g.cuts.size(), g.cuts.size() == 1 ? "" : "s", loop.sim.data().dof, loop.sim.dt(),
+                loop.closure_max, loop.energy - loop.e0, loop.work, balance,
+                loop.kinetic_max > 0 ? std::abs(balance) / loop.kinetic_max : 0.0, loop.sim.partition_switches());
+  print_summary_line(name, f, loop, loop.sim.steps(), wt, wall, cpu_all, cpu_main, t_finish, t_prepass, video, buf);
 }
 
 }  // namespace loopsim::render_command

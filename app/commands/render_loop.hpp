@@ -1,7 +1,8 @@
-// `loopsim render`'s frame loop (cmd_render.cpp reads the command line and
-// sets the loop up): per frame instant the steps up to it, its CSV row and
-// plot samples, the frame drawn and handed to the writers; the progress bar;
-// and the summary line with the time per frame of each stage.
+// `loopsim render`'s frame loops (cmd_render.cpp reads the command line and
+// sets them up), one for a chain scene (Simulation) and one for a graph
+// scene (GraphSimulator): per frame instant the steps up to it, its CSV row
+// (and plot samples), the frame drawn and handed to the writers; the
+// progress bar; and the summary line with the time per frame of each stage.
 #pragma once
 
 #include <chrono>
@@ -15,6 +16,7 @@
 #include "render/output/frame_writer.hpp"
 #include "render/output/video.hpp"
 #include "sim/ode/ode_compare.hpp"
+#include "sim/step/graph_simulator.hpp"
 #include "sim/step/simulation.hpp"
 
 namespace loopsim::render_command {
@@ -51,32 +53,50 @@ class Progress {
   double last_ = -1.0;
 };
 
-// The frame loop: what it works with, and what it measured.
-class FrameLoop {
- public:
-  Simulation& sim;
-  OdeComparison* ode;  // null without --compare-ode
+// What both frame loops share: the renderer and the writers, and what each
+// stage took.
+struct FrameStages {
   render::FrameRenderer& renderer;
-  render::PlotHistory& history;
-  TrajectoryCsv& csv;
   render::FramePool& pool;
   render::FrameWriter& writer;
   Progress& progress;
   const render::FrameOptions& opt;
-  bool every_step;             // observe every step, not only the frame instants
   render::VideoPipe* video;    // null: none
   bool read_back;              // the frames go to PNG files or a video
-  Snapshot snap, ode_snap;
-  ComparisonStats stats;
   render::OverlayFrame ov;
   double t_sim = 0, t_step = 0, t_draw = 0, t_read = 0, t_wait = 0;
   long frames = 0;
 
+  FrameStages(render::FrameRenderer& renderer, render::FramePool& pool, render::FrameWriter& writer,
+              Progress& progress, const render::FrameOptions& opt, bool pngs, render::VideoPipe* video)
+      : renderer(renderer), pool(pool), writer(writer), progress(progress), opt(opt), video(video),
+        read_back(pngs || video) {}
+
+ protected:
+  // Frame k, drawn last, read back and handed to the writers.
+  void hand_off(long k);
+  // After a SimulationError: the frames before it finished on disk.
+  void close_writers();
+  // A frame or a CSV row could not be written (`what`): said on stderr.
+  void report_stop(const std::string& what);
+};
+
+// The frame loop of a chain scene: what it works with, and what it measured.
+class FrameLoop : public FrameStages {
+ public:
+  Simulation& sim;
+  OdeComparison* ode;  // null without --compare-ode
+  render::PlotHistory& history;
+  TrajectoryCsv& csv;
+  bool every_step;             // observe every step, not only the frame instants
+  Snapshot snap, ode_snap;
+  ComparisonStats stats;
+
   FrameLoop(Simulation& sim, OdeComparison* ode, render::FrameRenderer& renderer, render::PlotHistory& history,
             TrajectoryCsv& csv, render::FramePool& pool, render::FrameWriter& writer, Progress& progress,
             const render::FrameOptions& opt, bool every_step, bool pngs, render::VideoPipe* video)
-      : sim(sim), ode(ode), renderer(renderer), history(history), csv(csv), pool(pool), writer(writer),
-        progress(progress), opt(opt), every_step(every_step), video(video), read_back(pngs || video) {}
+      : FrameStages(renderer, pool, writer, progress, opt, pngs, video), sim(sim), ode(ode), history(history),
+        csv(csv), every_step(every_step) {}
 
   // Frames 0 .. n_frames - 1 at `fps` of simulated time (steps of dt), until
   // an interrupt. False when a frame or a CSV row could not be written (disk
@@ -95,8 +115,55 @@ class FrameLoop {
   void draw(long k, long n_frames);
 };
 
+// trajectory.csv of a graph scene: the columns of `loopsim simulate` for a
+// graph scene (t, every joint's coordinate and rate, energy, work, closure),
+// one row per frame, each whole or not at all.
+class GraphTrajectoryCsv {
+ public:
+  GraphTrajectoryCsv(const std::string& path, const GraphMechanism& g);
+  ~GraphTrajectoryCsv();
+  // SimulationError on a non-finite cell (the rows before it stay).
+  void row(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, double energy, double work, double closure);
+  void flush();
+  void close();
+
+ private:
+  std::string path_, text_, row_;
+  int fd_;
+};
+
+// The frame loop of a graph scene: GraphSimulator under the scene's held
+// efforts; the status line and joint key of the overlay, no plots.
+class GraphFrameLoop : public FrameStages {
+ public:
+  GraphSimulator& sim;
+  const Eigen::VectorXd& tau;  // held tree efforts
+  GraphTrajectoryCsv& csv;
+  double e0 = 0, energy = 0, work = 0, closure_max = 0, kinetic_max = 0;
+
+  GraphFrameLoop(GraphSimulator& sim, const Eigen::VectorXd& tau, render::FrameRenderer& renderer,
+                 GraphTrajectoryCsv& csv, render::FramePool& pool, render::FrameWriter& writer, Progress& progress,
+                 const render::FrameOptions& opt, bool pngs, render::VideoPipe* video);
+
+  // As FrameLoop::run and finish.
+  bool run(long n_frames, double fps);
+  bool finish();
+
+ private:
+  void draw_frames(long n_frames, double fps);
+  void draw(long k, long n_frames);
+  bool efforts_;               // any nonzero effort: its work is summed per step
+  Eigen::VectorXd q_before_;
+  GraphData pose_;             // the body poses drawn (graph_positions at the frame's q)
+  std::vector<render::DrawItem> items_;
+};
+
 // The summary line: frames, rate, the time per frame of each stage, the outputs.
 void print_summary(const Scene& sc, const RenderFlags& f, const FrameLoop& loop, const render::FrameWriter::Times& wt,
                    double wall, double cpu_all, double cpu_main, double t_finish, double t_prepass, bool video);
+// The same for a graph scene, with its energy balance and closure.
+void print_summary(const std::string& name, const RenderFlags& f, const GraphFrameLoop& loop,
+                   const render::FrameWriter::Times& wt, double wall, double cpu_all, double cpu_main, double t_finish,
+                   double t_prepass, bool video);
 
 }  // namespace loopsim::render_command

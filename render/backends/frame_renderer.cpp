@@ -28,6 +28,13 @@ FrameRenderer::FrameRenderer(const MechanismDesc& mechanism, const RenderSetting
                                       options.antialias == Antialias::Msaa4, options.overlay, options.font);
 }
 
+FrameRenderer::FrameRenderer(const GraphMechanism& mechanism, const Eigen::VectorXd& q, const RenderSettings& settings,
+                             const Camera& camera, const FrameOptions& options)
+    : options_(options), ctx_(options.width, options.height) {
+  draw_ = std::make_unique<FrameDraw>(mechanism, q, settings, camera, options.width, options.height,
+                                      options.antialias == Antialias::Msaa4, options.overlay, options.font);
+}
+
 FrameRenderer::~FrameRenderer() {
   ctx_.make_current();
   draw_.reset();
@@ -35,8 +42,12 @@ FrameRenderer::~FrameRenderer() {
 
 void FrameRenderer::draw(const Snapshot& s, const OverlayFrame* overlay, const Snapshot* ghost) {
   draw_->build(s, ghost, items_);
+  draw_items(items_, overlay);
+}
+
+void FrameRenderer::draw_items(const std::vector<DrawItem>& items, const OverlayFrame* overlay) {
   ctx_.make_current();
-  frame_fbo_ = draw_->draw(items_, overlay, 0, true);
+  frame_fbo_ = draw_->draw(items, overlay, 0, true);
   glFinish();
 }
 
@@ -52,9 +63,7 @@ const std::uint8_t* FrameRenderer::render(const Snapshot& s, const OverlayFrame*
 }
 
 const std::uint8_t* FrameRenderer::render_items(const std::vector<DrawItem>& items, const OverlayFrame* overlay) {
-  ctx_.make_current();
-  frame_fbo_ = draw_->draw(items, overlay, 0, true);
-  glFinish();
+  draw_items(items, overlay);
   pixels_.resize(static_cast<size_t>(options_.width) * options_.height * 4);
   read_pixels(pixels_.data());
   return pixels_.data();

@@ -44,6 +44,10 @@ class FrameRenderer {
  public:
   FrameRenderer(const MechanismDesc& mechanism, const RenderSettings& settings, const Camera& camera,
                 const FrameOptions& options);
+  // A graph mechanism, sized at the start pose q (graph_view.hpp); its items
+  // come from graph_view().build() and are drawn by draw_items() or render_items().
+  FrameRenderer(const GraphMechanism& mechanism, const Eigen::VectorXd& q, const RenderSettings& settings,
+                const Camera& camera, const FrameOptions& options);
   ~FrameRenderer();
   FrameRenderer(const FrameRenderer&) = delete;
   FrameRenderer& operator=(const FrameRenderer&) = delete;
@@ -56,6 +60,8 @@ class FrameRenderer {
   // over the mechanism as a translucent ghost (MechanismView::build_ghost).
   void draw(const Snapshot& s, const OverlayFrame* overlay = nullptr, const Snapshot* ghost = nullptr);
   void read_pixels(std::uint8_t* rgba) const;  // width() * height() * 4 bytes
+  // draw() for a list of items (and no ghost).
+  void draw_items(const std::vector<DrawItem>& items, const OverlayFrame* overlay = nullptr);
   // draw() and read_pixels() into pixels(), which stay valid until the next call.
   const std::uint8_t* render(const Snapshot& s, const OverlayFrame* overlay = nullptr, const Snapshot* ghost = nullptr);
   // The same for a list of items made by view().build() (and possibly edited).
@@ -68,7 +74,8 @@ class FrameRenderer {
   Image image() const;
   int width() const { return options_.width; }
   int height() const { return options_.height; }
-  const MechanismView& view() const { return draw_->view(); }
+  const MechanismView& view() const { return draw_->view(); }  // a chain mechanism's
+  const GraphView& graph_view() const { return draw_->graph_view(); }  // a graph mechanism's
   Camera& camera() { return draw_->camera(); }
 
  private:

@@ -46,7 +46,7 @@ Eigen::Matrix4f Camera::projection(double aspect) const {
   return P.cast<float>();
 }
 
-Camera make_camera(const MechanismView& v, const CameraSettings& c) {
+Camera make_camera(const MechanismLayout& v, const CameraSettings& c) {
   Camera cam;
   cam.planar = v.planar();
   if (v.planar()) {
@@ -77,7 +77,7 @@ Eigen::Matrix3d view_basis(const Camera& cam) {
   return B;
 }
 
-void extend_bounds(const MechanismView& v, const std::vector<DrawItem>& items, Eigen::AlignedBox3d& box,
+void extend_bounds(const MechanismLayout& v, const std::vector<DrawItem>& items, Eigen::AlignedBox3d& box,
                    const Eigen::Matrix3d& basis) {
   // each unit primitive's own box (meshes.hpp), its corners taken to the world
   auto outline_box = [](const std::vector<Eigen::Vector2d>& o, double grow) {
@@ -119,7 +119,7 @@ FreeArea free_area(const RenderSettings& rs, int width, int height, bool overlay
   return a;
 }
 
-Camera frame_bounds(const MechanismView& v, const CameraSettings& cs, const Eigen::AlignedBox3d& box,
+Camera frame_bounds(const MechanismLayout& v, const CameraSettings& cs, const Eigen::AlignedBox3d& box,
                     const FreeArea& area, int width, int height) {
   Camera cam = make_camera(v, cs);
   if (box.isEmpty() || (cs.target && cs.distance)) return cam;

@@ -37,12 +37,12 @@ struct Camera {
 };
 
 // The mechanism's default camera with the scene's settings on top.
-Camera make_camera(const MechanismView& view, const CameraSettings& settings);
+Camera make_camera(const MechanismLayout& view, const CameraSettings& settings);
 
 // The box that `items` fill (ghost items left out), added to `box`, in the
 // axes of `basis` (rows: the camera's side, up and backward directions, see
 // view_basis(); identity: the world box).
-void extend_bounds(const MechanismView& view, const std::vector<DrawItem>& items, Eigen::AlignedBox3d& box,
+void extend_bounds(const MechanismLayout& view, const std::vector<DrawItem>& items, Eigen::AlignedBox3d& box,
                    const Eigen::Matrix3d& basis = Eigen::Matrix3d::Identity());
 Eigen::Matrix3d view_basis(const Camera& camera);
 
@@ -59,7 +59,7 @@ FreeArea free_area(const RenderSettings& settings, int width, int height, bool o
 // camera: a box aligned with the screen frames tightly) framed in `area` (see
 // above); what `settings` gives (a target, a distance) is kept, and then the
 // target is not shifted off the centre.
-Camera frame_bounds(const MechanismView& view, const CameraSettings& settings, const Eigen::AlignedBox3d& box,
+Camera frame_bounds(const MechanismLayout& view, const CameraSettings& settings, const Eigen::AlignedBox3d& box,
                     const FreeArea& area, int width, int height);
 
 }  // namespace loopsim::render

@@ -7,9 +7,20 @@ namespace loopsim::render {
 FrameDraw::FrameDraw(const MechanismDesc& mechanism, const RenderSettings& settings, const Camera& camera, int width,
                      int height, bool msaa4, bool overlay, OverlayFont font)
     : width_(width), height_(height), msaa4_(msaa4), with_overlay_(overlay), font_(font), settings_(settings),
-      view_(mechanism), camera_(camera) {
-  scene_ = std::make_unique<SceneDraw>(view_);
-  if (with_overlay_) overlay_ = std::make_unique<Overlay>(width_, height_, view_, settings_, font_);
+      chain_view_(std::make_unique<MechanismView>(mechanism)), layout_(chain_view_.get()), camera_(camera) {
+  init();
+}
+
+FrameDraw::FrameDraw(const GraphMechanism& mechanism, const Eigen::VectorXd& q, const RenderSettings& settings,
+                     const Camera& camera, int width, int height, bool msaa4, bool overlay, OverlayFont font)
+    : width_(width), height_(height), msaa4_(msaa4), with_overlay_(overlay), font_(font), settings_(settings),
+      graph_view_(std::make_unique<GraphView>(mechanism, q)), layout_(graph_view_.get()), camera_(camera) {
+  init();
+}
+
+void FrameDraw::init() {
+  scene_ = std::make_unique<SceneDraw>(*layout_);
+  if (with_overlay_) overlay_ = std::make_unique<Overlay>(width_, height_, *layout_, settings_, font_);
   make_targets();
 }
 
@@ -27,7 +38,7 @@ void FrameDraw::resize(int width, int height) {
   make_targets();
   if (with_overlay_) {
     overlay_.reset();
-    overlay_ = std::make_unique<Overlay>(width_, height_, view_, settings_, font_);
+    overlay_ = std::make_unique<Overlay>(width_, height_, *layout_, settings_, font_);
   }
 }
 
@@ -57,8 +68,8 @@ void FrameDraw::make_targets() {
 }
 
 void FrameDraw::build(const Snapshot& s, const Snapshot* ghost, std::vector<DrawItem>& items) {
-  view_.build(s, items);
-  if (ghost) view_.build_ghost(*ghost, items, ghost_scratch_);
+  chain_view_->build(s, items);
+  if (ghost) chain_view_->build_ghost(*ghost, items, ghost_scratch_);
 }
 
 GLuint FrameDraw::draw(const std::vector<DrawItem>& items, const OverlayFrame* overlay, GLuint target,

@@ -62,8 +62,8 @@ Eigen::Matrix4f sphere_at(const Eigen::Vector3d& centre, double radius) {
   return affine(radius * Eigen::Matrix3d::Identity(), centre);
 }
 
-MechanismView::MechanismView(const MechanismDesc& m)
-    : desc_(m), planar_(m.task == TaskSpace::Planar), n_(task_dim(m.task)) {
+MechanismView::MechanismView(const MechanismDesc& m) : desc_(m), n_(task_dim(m.task)) {
+  planar_ = m.task == TaskSpace::Planar;
   up_ = planar_ ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
   ground_n_ = Eigen::Vector3d::UnitZ();
   platform_com_ = m.platform.com;
@@ -272,10 +272,6 @@ void MechanismView::place_ground(const MechanismDesc& m, double r0) {
                          Eigen::Vector3d(centre_.x(), centre_.y(), top - base_h_));
     home_height_ = m.home.p.z() - centre_.z();
   }
-}
-
-bool MechanismView::has_kind(JointKind k) const {
-  return std::any_of(symbols_.begin(), symbols_.end(), [k](const JointSymbol& s) { return s.kind == k; });
 }
 
 }  // namespace loopsim::render

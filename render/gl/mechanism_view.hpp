@@ -27,33 +27,13 @@
 
 #include <Eigen/Core>
 
+#include "render/gl/draw_items.hpp"
 #include "sim/model/mechanism.hpp"
 #include "sim/model/snapshot.hpp"
 
 namespace loopsim::render {
 
-enum class Shape { Cylinder, Sphere, Box, Cone, Platform, Base };
-enum class Material { Link, Rod, Joint, Actuated, Platform, Base, AxisX, AxisY, AxisZ, Ghost, Count };
-enum class JointKind { Revolute, Prismatic, Universal, Spherical };
-
-struct DrawItem {
-  Shape shape;
-  Material material;
-  Eigen::Matrix4f model;  // unit primitive -> world
-  bool fixed = false;     // never moves (base, ground blocks, world frame): drawn once into the background
-  bool ghost = false;     // translucent, no shadow: the comparison world (scene_draw.hpp)
-  Eigen::Vector3f colour = Eigen::Vector3f::Constant(-1.0f);  // sRGB from a "visual"; negative: the material's
-  bool has_colour() const { return colour.x() >= 0.0f; }
-};
-
-// A joint as drawn: `count` consecutive joints of one chain starting at `first`.
-struct JointSymbol {
-  JointKind kind;
-  int chain, first, count;
-  bool actuated;
-};
-
-class MechanismView {
+class MechanismView : public MechanismLayout {
  public:
   explicit MechanismView(const MechanismDesc& m);
 
@@ -66,26 +46,6 @@ class MechanismView {
   // still shows as a sheath around it. `scratch` is a work list.
   void build_ghost(const Snapshot& s, std::vector<DrawItem>& out, std::vector<DrawItem>& scratch) const;
   static constexpr double kGhostGrowth = 1.12;
-
-  bool planar() const { return planar_; }
-  const Eigen::Vector3d& up() const { return up_; }              // world up (planar: +y)
-  const Eigen::Vector3d& ground_normal() const { return ground_n_; }  // planar: +z (the backdrop)
-  double ground_offset() const { return ground_d_; }  // ground plane: ground_normal . x = offset
-  const Eigen::Vector3d& centre() const { return centre_; }  // of the base joints
-  double extent() const { return extent_; }  // base radius about centre(), m
-  double home_height() const { return home_height_; }  // platform above the base along up(), m
-  double size() const { return size_; }  // the mechanism's span: base diameter or a chain's reach, m
-  double min_link_radius() const { return 0.004 * size_; }  // ~2 px at the default camera, 720 lines
-  const std::vector<JointSymbol>& joints() const { return symbols_; }
-  bool has_kind(JointKind k) const;
-
-  // Outlines (plate frame xy) of the platform plate and the base plate, and
-  // their half-thicknesses: the meshes Shape::Platform and Shape::Base.
-  const std::vector<Eigen::Vector2d>& platform_outline() const { return platform_outline_; }
-  const std::vector<Eigen::Vector2d>& base_outline() const { return base_outline_; }
-  double platform_half_thickness() const { return plate_h_; }
-  double base_half_thickness() const { return base_h_; }
-  double corner_round() const { return round_; }
 
  private:
   // A body as drawn, in its link frame: a rod a -> b of some radius, or a
@@ -136,29 +96,15 @@ class MechanismView {
   void add_triads(const Eigen::Matrix3d& R_P, const Eigen::Vector3d& o_P, std::vector<DrawItem>& out) const;
 
   const MechanismDesc& desc_;
-  bool planar_;
   int n_;
-  Eigen::Vector3d up_, ground_n_, centre_;
-  double ground_d_ = 0, extent_ = 1, home_height_ = 0, size_ = 1;
   Eigen::Vector3d platform_com_;
   std::vector<Body> bodies_;     // snapshot order without the platform
   std::vector<double> chain_radius_;  // reference radius of the base mounts of each chain
-  std::vector<JointSymbol> symbols_;
   std::vector<Symbol> symbol_size_;   // per symbols_ entry
   std::vector<Rail> rails_;
-  std::vector<Eigen::Vector2d> platform_outline_, base_outline_;
-  double plate_h_ = 0, base_h_ = 0, round_ = 0;
   Eigen::Matrix4f base_model_;
   std::vector<Eigen::Vector3d> base_points_;   // each chain's first joint
   std::vector<Eigen::Vector3d> mount_points_;  // where each chain meets the base (a rail's lower end)
 };
-
-// Model matrices of the unit primitives (meshes.hpp).
-Eigen::Matrix4f cylinder_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius);
-// A box centred at `centre` with its x along `x`, y along the part of `y_hint`
-// perpendicular to x, and half extents (hx, hy, hz).
-Eigen::Matrix4f box_frame(const Eigen::Vector3d& centre, const Eigen::Vector3d& x, const Eigen::Vector3d& y_hint,
-                          double hx, double hy, double hz);
-Eigen::Matrix4f sphere_at(const Eigen::Vector3d& centre, double radius);
 
 }  // namespace loopsim::render

@@ -7,7 +7,9 @@
 
 #include <Eigen/Geometry>
 
+#include "render/gl/graph_view.hpp"
 #include "render/gl/mechanism_view.hpp"
+#include "sim/step/graph_simulator.hpp"
 #include "sim/step/simulation.hpp"
 
 namespace loopsim::render {
@@ -22,6 +24,10 @@ long frame_step(long k, double fps, double dt);
 // *stop turns non-zero.
 Eigen::AlignedBox3d motion_bounds(Simulation& sim, const MechanismView& view, double fps, long n_frames,
                                   const Eigen::Matrix3d& basis, double wall_limit_s,
+                                  const volatile std::sig_atomic_t* stop = nullptr);
+// The same for a graph mechanism, `sim` stepped under the held tree efforts `tau`.
+Eigen::AlignedBox3d motion_bounds(GraphSimulator& sim, const Eigen::VectorXd& tau, const GraphView& view, double fps,
+                                  long n_frames, const Eigen::Matrix3d& basis, double wall_limit_s,
                                   const volatile std::sig_atomic_t* stop = nullptr);
 
 }  // namespace loopsim::render

@@ -82,16 +82,20 @@ void panel_fill(ImDrawList* dl, ImVec2 a, ImVec2 b, float rounding, std::vector<
   }
 }
 
-std::string status_text(double t, const SolverSettings& solver, double ns_per_step) {
-  char dt[32], buf[160];
-  if (solver.dt >= 1e-3) std::snprintf(dt, sizeof dt, "%g ms", solver.dt * 1e3);
-  else std::snprintf(dt, sizeof dt, "%g us", solver.dt * 1e6);
-  std::snprintf(buf, sizeof buf, "t = %.3f s   %s / %s   dt = %s   %.0f ns/step", t, method_name(solver.method),
-                integrator_name(solver.integrator), dt, ns_per_step);
+std::string status_text(double t, const std::string& solver, double step, double ns_per_step) {
+  char dt[32], buf[200];
+  if (step >= 1e-3) std::snprintf(dt, sizeof dt, "%g ms", step * 1e3);
+  else std::snprintf(dt, sizeof dt, "%g us", step * 1e6);
+  std::snprintf(buf, sizeof buf, "t = %.3f s   %s   dt = %s   %.0f ns/step", t, solver.c_str(), dt, ns_per_step);
   return buf;
 }
 
-Overlay::Overlay(int width, int height, const MechanismView& view, const RenderSettings& settings, OverlayFont font)
+std::string status_text(double t, const SolverSettings& solver, double ns_per_step) {
+  return status_text(t, std::string(method_name(solver.method)) + " / " + integrator_name(solver.integrator), solver.dt,
+                     ns_per_step);
+}
+
+Overlay::Overlay(int width, int height, const MechanismLayout& view, const RenderSettings& settings, OverlayFont font)
     : width_(width), height_(height), scale_(height / 720.0f), view_(view), settings_(settings) {
   ctx_ = ImGui::CreateContext();
   ImGui::SetCurrentContext(ctx_);

@@ -21,6 +21,8 @@ namespace loopsim::render {
 
 // The status line's common part: "t = 1.500 s   ictm / rk4   dt = 1 ms   20836 ns/step".
 std::string status_text(double t, const SolverSettings& solver, double ns_per_step);
+// The same for the solver named `solver` ("general path / rk4") at step `dt`.
+std::string status_text(double t, const std::string& solver, double dt, double ns_per_step);
 
 struct OverlayFrame {
   std::string title;                 // first line of the status box (scene name)
@@ -65,7 +67,7 @@ LegendRows legend_rows(int n, float row, float plot_top, float plot_bottom, floa
 
 class Overlay {
  public:
-  Overlay(int width, int height, const MechanismView& view, const RenderSettings& settings,
+  Overlay(int width, int height, const MechanismLayout& view, const RenderSettings& settings,
           OverlayFont font = OverlayFont::Auto);
   ~Overlay();
   Overlay(const Overlay&) = delete;
@@ -90,7 +92,7 @@ class Overlay {
  private:
   int width_, height_;
   float scale_;
-  const MechanismView& view_;
+  const MechanismLayout& view_;
   RenderSettings settings_;
   ImGuiContext* ctx_ = nullptr;
   OverlayFonts fonts_;

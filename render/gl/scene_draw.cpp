@@ -47,7 +47,7 @@ Eigen::Matrix4f planar_shadow(const Eigen::Vector3d& L, const Eigen::Vector3d& n
   return S.cast<float>();
 }
 
-MeshData ground_quad(const MechanismView& v, double half) {
+MeshData ground_quad(const MechanismLayout& v, double half) {
   const Eigen::Vector3d n = v.ground_normal();
   const Eigen::Vector3d c = v.centre() + n * (v.ground_offset() - n.dot(v.centre()));
   const Eigen::Vector3d u = Eigen::Vector3d::UnitX() * half, w = Eigen::Vector3d::UnitY() * half;
@@ -61,7 +61,7 @@ MeshData ground_quad(const MechanismView& v, double half) {
 
 }  // namespace
 
-SceneDraw::SceneDraw(const MechanismView& v) : view_(v) {
+SceneDraw::SceneDraw(const MechanismLayout& v) : view_(v) {
   solid_ = std::make_unique<Program>("solid", shaders::kSolidVs, shaders::kSolidFs);
   shadow_ = std::make_unique<Program>("shadow", shaders::kSolidVs, shaders::kShadowFs);
   grid_ = std::make_unique<Program>("grid", shaders::kSolidVs, shaders::kGridFs);

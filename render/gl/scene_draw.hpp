@@ -28,7 +28,7 @@ namespace loopsim::render {
 
 class SceneDraw {
  public:
-  explicit SceneDraw(const MechanismView& view);
+  explicit SceneDraw(const MechanismLayout& view);
   ~SceneDraw();
   // Draws into the bound framebuffer. With `leave_in_work`, the frame may
   // instead be left in the working framebuffer (no colour blit: the caller
@@ -65,7 +65,7 @@ class SceneDraw {
   // true outline; shadows coarser), the other shapes as they are.
   const GpuMesh& mesh(const DrawItem& it, bool shadow) const;
 
-  const MechanismView& view_;
+  const MechanismLayout& view_;
   std::unique_ptr<Program> solid_, shadow_, grid_, sky_;
   std::array<std::unique_ptr<GpuMesh>, 6> meshes_;
   static constexpr int kLods = 5;  // facets around: 8, 12, 16, 24, 32
