@@ -54,6 +54,7 @@ endif()
 # --- ode, render, app -------------------------------------------------------------
 loopsim_binary_test(ode/test_ode_world loopsim_app)
 loopsim_test(render/test_render_golden loopsim_render)
+loopsim_test(render/test_graph_view loopsim_render)
 target_compile_definitions(test_render_golden PRIVATE LOOPSIM_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden")
 loopsim_binary_test(render/test_render_pipeline loopsim_app)
 loopsim_binary_test(render/test_plots loopsim_app)

@@ -38,6 +38,9 @@
 #include "fixtures.hpp"
 #include "render/backends/frame_renderer.hpp"
 #include "render/output/image.hpp"
+#include "sim/algorithm/graph_kinematics.hpp"
+#include "sim/io/graph_scene.hpp"
+#include "sim/step/graph_simulator.hpp"
 #include "sim/step/simulation.hpp"
 
 namespace loopsim::render {
@@ -247,6 +250,76 @@ TEST(RenderGolden, Hexapod6PusMatchesGolden) {
   EXPECT_TRUE(matches_golden("hexapod", example_frame(*st, kWidth, kHeight)));
 }
 
+// The graph examples (assets/mechanisms/four_bar.json, five_bar.json) at a
+// fixed instant of their swing scenes, `steps` steps in, framed as
+// example_frame frames a chain mechanism; `turn` (rad) is added to the first
+// actuated joint and the loops closed again (the must-fail tests).
+struct GraphFrame {
+  GraphScene scene;
+  Eigen::VectorXd q;
+};
+GraphFrame graph_state(const std::string& name, long steps, double turn = 0.0) {
+  GraphFrame st{load_graph_scene(test::scene_path(name)), {}};
+  const GraphMechanism& g = st.scene.mechanism.mechanism;
+  GraphSimulator sim(g, st.scene.gravity, st.scene.dt, st.scene.mechanism.home);
+  std::vector<std::pair<int, double>> given;
+  for (const auto& [joint, rate] : st.scene.initial_rates)
+    for (int j = 0; j < g.coordinates(); ++j)
+      if (g.joints[j].name == joint) given.emplace_back(j, rate);
+  sim.set_joint_rates(given);
+  for (long k = 0; k < steps; ++k) sim.step(st.scene.efforts);
+  st.q = sim.q();
+  if (turn != 0.0) {
+    for (int j = 0; j < g.coordinates(); ++j)
+      if (g.joints[j].actuated) {
+        st.q[j] += turn;
+        break;
+      }
+    st.q = GraphSimulator(g, st.scene.gravity, st.scene.dt, st.q).q();  // closed again, the actuated joint held
+  }
+  return st;
+}
+
+Image graph_frame(const GraphFrame& st, int w, int h, const OverlayFrame* overlay = nullptr) {
+  const GraphMechanism& g = st.scene.mechanism.mechanism;
+  FrameOptions o;
+  o.width = w;
+  o.height = h;
+  o.overlay = overlay != nullptr;
+  o.font = OverlayFont::Embedded;
+  const GraphView probe(g, st.q);
+  GraphData d = make_graph_data(g);
+  graph_positions(g, d, st.q);
+  std::vector<DrawItem> items;
+  probe.build(d, items);
+  Eigen::AlignedBox3d box;
+  extend_bounds(probe, items, box, view_basis(make_camera(probe, CameraSettings{})));
+  const Camera cam = frame_bounds(probe, CameraSettings{}, box, free_area(RenderSettings{}, w, h, o.overlay), w, h);
+  FrameRenderer r(g, st.q, RenderSettings{}, cam, o);
+  r.render_items(items, overlay);
+  return r.image();
+}
+
+constexpr long kFourBarSteps = 300, kFiveBarSteps = 400;  // 0.3 s and 0.4 s into the swings
+
+TEST(RenderGolden, FourBarMatchesGolden) {
+  EXPECT_TRUE(matches_golden("four_bar", graph_frame(graph_state("four-bar-swing", kFourBarSteps), kWidth, kHeight)));
+}
+
+TEST(RenderGolden, FiveBarMatchesGolden) {
+  EXPECT_TRUE(matches_golden("five_bar", graph_frame(graph_state("five-bar-swing", kFiveBarSteps), kWidth, kHeight)));
+}
+
+// The overlay of a graph scene: the status line and the joint key (revolute,
+// the crank's orange), a fixed status line.
+TEST(RenderGolden, FourBarOverlayMatchesGolden) {
+  OverlayFrame ov;
+  ov.title = "four-bar-swing  -  crank-rocker";
+  ov.status = "t = 0.300 s   general path / rk4   dt = 1 ms   12345 ns/step";
+  EXPECT_TRUE(matches_golden("four_bar_overlay",
+                             graph_frame(graph_state("four-bar-swing", kFourBarSteps), 640, 360, &ov)));
+}
+
 // render --compare-ode: a second state of the mechanism (standing in for the
 // ODE world, so that the golden does not depend on ODE) as the ghost.
 const std::vector<double> kGhostPose = {0.10, 0.02, -0.06, 0.08, 0.00, -0.05};  // m
@@ -358,7 +431,8 @@ void expect_shift_rejected(const std::string& name, const Image& golden, const s
 
 TEST(RenderGolden, ComparisonFailsOnColourShiftOfTheWholePicture) {
   if (regenerating()) GTEST_SKIP() << "regenerating goldens";
-  for (const char* name : {"stewart", "shoulder", "stewart_overlay", "rpr", "hexapod"}) {
+  for (const char* name : {"stewart", "shoulder", "stewart_overlay", "rpr", "hexapod", "four_bar", "five_bar",
+                           "four_bar_overlay"}) {
     const Image golden = read_png(golden_path(name));
     expect_shift_rejected(name, golden, std::vector<bool>(golden.rgb.size() / 3, true));
   }
@@ -395,6 +469,12 @@ TEST(RenderGolden, ComparisonFailsOnActuatedJointTurnedTwoDegrees) {
   auto st = state(test::shoulder, moved);
   auto r = renderer(*st, kWidth, kHeight, false);
   expect_rejected("shoulder", frame(*r, st->snap));
+}
+
+TEST(RenderGolden, ComparisonFailsOnCrankTurnedTwoDegrees) {
+  if (regenerating()) GTEST_SKIP() << "regenerating goldens";
+  expect_rejected("four_bar", graph_frame(graph_state("four-bar-swing", kFourBarSteps, 2.0 * kDeg), kWidth, kHeight));
+  expect_rejected("five_bar", graph_frame(graph_state("five-bar-swing", kFiveBarSteps, 2.0 * kDeg), kWidth, kHeight));
 }
 
 TEST(RenderGolden, ComparisonFailsOnMissingJoint) {

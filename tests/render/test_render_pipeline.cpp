@@ -486,5 +486,55 @@ TEST_F(RenderCli, CompareOdeFlagsAreChecked) {
   EXPECT_FALSE(fs::exists(dir / "f" / FrameWriter::file_name(0))) << "bad input is caught before any frame";
 }
 
+// A graph scene renders on the general path: the frames at 1/fps of simulated
+// time, trajectory.csv in simulate's graph columns, one row per frame.
+TEST_F(RenderCli, GraphSceneRendersItsFramesAndCsv) {
+  const fs::path out = dir / "f";
+  const Result r = run({"render", test::scene_path("four-bar-swing"), "--out", out.string(), "--size", "160x120",
+                        "--fps", "10", "--duration", "0.5"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_NE(r.out.find("render four-bar-swing: 6 frames 160x120"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("general path (graph: 3 joints, 1 loop, 1 DOF)"), std::string::npos) << r.out;
+  EXPECT_EQ(frames_in(out), 6);
+  std::ifstream in(out / "trajectory.csv");
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header, "t,crank.pin,coupler.pin,rocker.base,crank.pin.rate,coupler.pin.rate,rocker.base.rate,energy,work,"
+                    "closure");
+  const std::vector<double> t = csv_times(out / "trajectory.csv");
+  ASSERT_EQ(t.size(), 6u);
+  for (size_t k = 0; k < t.size(); ++k) EXPECT_NEAR(t[k], 0.1 * k, 1e-9);
+  const Image im = read_png((out / FrameWriter::file_name(5)).string());
+  EXPECT_EQ(im.width, 160);
+  // the general path and the frame loop agree: the last row is simulate's row at t = 0.5 s
+  const Result sim = run({"simulate", test::scene_path("four-bar-swing"), "--out", (dir / "s.csv").string(),
+                          "--duration", "0.5"});
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  std::ifstream a(out / "trajectory.csv"), b(dir / "s.csv");
+  std::string last_a, last_b, line;
+  while (std::getline(a, line)) last_a = line;
+  while (std::getline(b, line)) last_b = line;
+  EXPECT_EQ(last_a, last_b);
+}
+
+// The flags of a chain scene that a graph scene does not take: one line
+// naming the flag, exit 2, before any frame.
+TEST_F(RenderCli, GraphSceneRefusesChainFlagsByName) {
+  const std::string scene = test::scene_path("five-bar-swing"), out = (dir / "f").string();
+  for (const std::vector<std::string>& extra :
+       {std::vector<std::string>{"--method", "hocm"}, {"--integrator", "heun"}, {"--tol", "1e-9"},
+        {"--projection", "off"}, {"--independent", "actuated"}, {"--on-defect", "warn"}, {"--compare-ode"},
+        {"--ode-erp", "0.3"}, {"--dt", "0"}, {"--duration", "-1"}}) {
+    std::vector<std::string> args{"render", scene, "--out", out};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const Result r = run(args);
+    EXPECT_EQ(r.code, 2) << extra[0] << ": " << r.err;
+    EXPECT_NE(r.err.find(extra[0]), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "f" / FrameWriter::file_name(0))) << extra[0];
+  }
+}
+
 }  // namespace
 }  // namespace loopsim::render
