@@ -18,7 +18,8 @@ namespace {
 constexpr double kTiny = 1e-9;       // m: a point at a body's origin
 constexpr double kAxisTol = 1e-9;    // |cos| from 0 or 1: along or across the world z axis
 constexpr double kRodShare = 0.1;    // a body with several rods: radius at most this share of the longest
-constexpr double kOverRod = 1.15;    // a symbol's main radius at least this times the rods it joins
+constexpr double kOverRod = 1.3;     // a symbol's main radius at least this times the rods it joins
+constexpr double kSpanShare = 0.04;  // ... and at most this share of the mechanism's span, unless they need more
 constexpr double kBlockHalf = 3.4;   // planar ground blocks, in units of the symbol's reference radius
 constexpr double kFrameHalf = 1.4;   // the planar ground frame's bars, half width
 
@@ -211,7 +212,8 @@ void GraphView::make_symbols(const GraphData& home) {
 }
 
 // From the bodies either side: the thicker one's radius, at most a share of
-// the shorter one's length, and the main part wider than both.
+// the shorter one's length and of the span (a pin of a chunky link would hide
+// it), and the main part wider than both.
 void GraphView::size_symbols(double r_min) {
   for (Symbol& s : drawn_) {
     int side[2];
@@ -223,9 +225,9 @@ void GraphView::size_symbols(double r_min) {
       side[1] = g_.joints[s.last].child;
     }
     double r_nb = 0, shortest = std::numeric_limits<double>::infinity();
-    for (int b : side) {
-      if (b == 0 || bodies_[b].rods.empty()) continue;
-      r_nb = std::max(r_nb, bodies_[b].r_max);
+    for (int b : side) {  // a ball body (a point mass) counts as thick as the ball
+      if (b == 0 || (bodies_[b].rods.empty() && bodies_[b].ball == 0)) continue;
+      r_nb = std::max({r_nb, bodies_[b].r_max, bodies_[b].ball});
       shortest = std::min(shortest, bodies_[b].length);
     }
     if (r_nb == 0) r_nb = r_min;
@@ -236,6 +238,7 @@ void GraphView::size_symbols(double r_min) {
                         : s.look == Look::Ball ? kBallRadius
                         : s.look == Look::Cross || s.look == Look::Block ? kHubHalf
                                                                          : kCollarHalfWidth;
+    r = std::min(r, kSpanShare * size_ / main);
     s.r = std::max(r, kOverRod * r_nb / main);
     s.half = (s.look == Look::Collar || s.look == Look::Carriage ? kCollarHalfLength : kPinHalfLength) * s.r;
   }
@@ -351,10 +354,11 @@ void GraphView::make_ground(const GraphData& home) {
   base_h_ = 0.0125 * extent_;
   const double top = low - 3.0 * r0;
   ground_d_ = top - 2 * base_h_;
-  for (const RailBar& rail : rails) {
+  for (const RailBar& rail : rails) {  // on a pedestal at its middle
     const Eigen::Vector3d d = rail.b - rail.a;
     fixed(Shape::Box, box_frame(0.5 * (rail.a + rail.b), d, any_perpendicular(d), 0.5 * d.norm(), rail.half_width,
                                 rail.half_width));
+    mounts.push_back({0.5 * (rail.a + rail.b), rail.half_width / kRailHalfWidth, 0});
   }
   Eigen::Vector2d c = Eigen::Vector2d::Zero();
   for (const Mount& m : mounts) c += m.at.head<2>() / static_cast<double>(mounts.size());
@@ -364,6 +368,8 @@ void GraphView::make_ground(const GraphData& home) {
       const double w = 2.0 * kMountHalfWidth * m.r;
       corners.emplace_back(m.at.x() - c.x() + (k % 2 ? w : -w), m.at.y() - c.y() + (k / 2 ? w : -w));
     }
+  for (const RailBar& rail : rails)  // the plate runs under the whole rail
+    for (const Eigen::Vector3d& e : {rail.a, rail.b}) corners.emplace_back(e.x() - c.x(), e.y() - c.y());
   base_outline_ = convex_hull(corners);
   fixed(Shape::Base, affine(Eigen::Vector3d(1, 1, base_h_).asDiagonal(), Eigen::Vector3d(c.x(), c.y(), top - base_h_)));
   for (const Mount& m : mounts) {

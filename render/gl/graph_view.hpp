@@ -27,8 +27,10 @@
 //   collar on body b sliding along z_a (a guide from frame a to it), planar a
 //   pin along z_a (the plane's normal), weld a small block.
 // - Symbols are sized as mechanism_view.hpp's: from the thicker of the
-//   bodies they join, at most a share of the shorter one's length, and wider
-//   than the rods they join, so that a pin shows on a thick short link.
+//   bodies they join, at most a share of the shorter one's length; here also
+//   at most 4% of the span across (the pins of chunky links would hide
+//   them), and always wider than the rods they join, so that a pin shows on
+//   a thick short link.
 // - The mechanism is planar when every revolute axis (tree joints and
 //   revolute or planar cuts) is along the world z axis at the start and
 //   every prismatic one lies in the xy plane: then it is drawn as the chain

@@ -300,7 +300,7 @@ Image graph_frame(const GraphFrame& st, int w, int h, const OverlayFrame* overla
   return r.image();
 }
 
-constexpr long kFourBarSteps = 300, kFiveBarSteps = 400;  // 0.3 s and 0.4 s into the swings
+constexpr long kFourBarSteps = 300, kFiveBarSteps = 100;  // 0.3 s and 0.1 s into the swings
 
 TEST(RenderGolden, FourBarMatchesGolden) {
   EXPECT_TRUE(matches_golden("four_bar", graph_frame(graph_state("four-bar-swing", kFourBarSteps), kWidth, kHeight)));
