@@ -43,9 +43,12 @@ class MechanismLayout {
   const Eigen::Vector3d& up() const { return up_; }                   // world up (planar: +y)
   const Eigen::Vector3d& ground_normal() const { return ground_n_; }  // planar: +z (the backdrop)
   double ground_offset() const { return ground_d_; }  // ground plane: ground_normal . x = offset
-  const Eigen::Vector3d& centre() const { return centre_; }  // of the base joints
-  double extent() const { return extent_; }  // base radius about centre(), m
-  double home_height() const { return home_height_; }  // platform above the base along up(), m
+  // A chain mechanism's: the centre of its base joints, the base's radius about
+  // it, the platform's height above it at home. A graph mechanism's: the
+  // centre of the box of its start pose, half that box's diagonal, 0.
+  const Eigen::Vector3d& centre() const { return centre_; }
+  double extent() const { return extent_; }  // m
+  double home_height() const { return home_height_; }  // along up(), m
   double size() const { return size_; }  // the mechanism's span, m
   double min_link_radius() const { return 0.004 * size_; }  // ~2 px at the default camera, 720 lines
   const std::vector<JointSymbol>& joints() const { return symbols_; }
