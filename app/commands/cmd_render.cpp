@@ -167,18 +167,19 @@ std::string find_video_encoder(RenderFlags& f) {
   return ffmpeg;
 }
 
-// The camera: the scene's, with --camera over it; framing the whole motion
-// (a pre-pass, its wall time in t_prepass) where it gives no target or distance.
-render::Camera choose_camera(const Scene& scene, const render::MechanismView& probe, const CameraSettings& cs,
-                             const RenderSettings& rs, const RenderFlags& f, long n_frames, double& t_prepass) {
+// The camera: `cs` (the scene's, with --camera over it); where it gives no
+// target or distance, framing the whole motion, whose box a pre-pass
+// `motion(basis)` finds (its wall time in t_prepass).
+template <class Motion>
+render::Camera choose_camera(const render::MechanismLayout& probe, const CameraSettings& cs, const RenderSettings& rs,
+                             const RenderFlags& f, Motion motion, double& t_prepass) {
   render::Camera camera = render::make_camera(probe, cs);
   t_prepass = 0;
   if (!cs.target || !cs.distance) {  // frame the whole motion
     const auto t0 = std::chrono::steady_clock::now();
     Eigen::AlignedBox3d box;
     try {
-      std::unique_ptr<Simulation> ahead = make_simulation(scene, cli::simd_from_environment());
-      box = render::motion_bounds(*ahead, probe, f.fps, n_frames, render::view_basis(camera), 3.0, &g_interrupted);
+      box = motion(render::view_basis(camera));
     } catch (const SimulationError&) {  // the real run reports it
     }
     camera = render::frame_bounds(probe, cs, box, render::free_area(rs, f.opt.width, f.opt.height, f.opt.overlay),
@@ -251,21 +252,11 @@ int render_graph(RenderFlags& f) {
   if (f.camera_given) cli::apply_camera_flag(f.camera, cs);
   const RenderSettings rs;  // a graph scene has no "render" section: status line and joint key, no plots
   const long n_frames = static_cast<long>(std::floor(scene.duration * f.fps + 1e-9)) + 1;
-  render::Camera camera = render::make_camera(probe, cs);
   double t_prepass = 0;
-  if (!cs.target || !cs.distance) {  // frame the whole motion
-    const auto t0 = std::chrono::steady_clock::now();
-    Eigen::AlignedBox3d box;
-    try {
-      std::unique_ptr<GraphSimulator> ahead = start();
-      box = render::motion_bounds(*ahead, scene.efforts, probe, f.fps, n_frames, render::view_basis(camera), 3.0,
-                                  &g_interrupted);
-    } catch (const SimulationError&) {  // the real run reports it
-    }
-    camera = render::frame_bounds(probe, cs, box, render::free_area(rs, f.opt.width, f.opt.height, f.opt.overlay),
-                                  f.opt.width, f.opt.height);
-    t_prepass = seconds_since(t0);
-  }
+  const render::Camera camera = choose_camera(probe, cs, rs, f, [&](const Eigen::Matrix3d& basis) {
+    std::unique_ptr<GraphSimulator> ahead = start();
+    return render::motion_bounds(*ahead, scene.efforts, probe, f.fps, n_frames, basis, 3.0, &g_interrupted);
+  }, t_prepass);
   render::FrameRenderer renderer(g, sim->q(), rs, camera, f.opt);
   GraphTrajectoryCsv csv(f.out + "/trajectory.csv", g);
   render::FramePool pool;
@@ -328,7 +319,10 @@ int cmd_render(int argc, char** argv) {
   const RenderSettings rs = render::with_deviation_plot(sc.render, ode != nullptr);
   const long n_frames = static_cast<long>(std::floor(sc.duration * f.fps + 1e-9)) + 1;
   double t_prepass = 0;
-  const render::Camera camera = choose_camera(scene, probe, cs, rs, f, n_frames, t_prepass);
+  const render::Camera camera = choose_camera(probe, cs, rs, f, [&](const Eigen::Matrix3d& basis) {
+    std::unique_ptr<Simulation> ahead = make_simulation(scene, cli::simd_from_environment());
+    return render::motion_bounds(*ahead, probe, f.fps, n_frames, basis, 3.0, &g_interrupted);
+  }, t_prepass);
   render::FrameRenderer renderer(sc.mechanism, rs, camera, f.opt);
   render::PlotHistory history(sc, rs.plots, ode != nullptr);
   TrajectoryCsv csv(f.out + "/trajectory.csv", sim->dof(), sim->body_names(), ode != nullptr, "--out");
