@@ -173,6 +173,7 @@ target_link_libraries(loopsim_render PUBLIC loopsim_draw PkgConfig::OSMESA)
 # --- app: the loopsim executable ----------------------------------------------
 add_library(loopsim_cli STATIC
   app/cli.cpp
+  app/graph_csv.cpp
   app/trajectory_csv.cpp)
 target_link_libraries(loopsim_cli PUBLIC loopsim_io loopsim_ode)
 add_library(loopsim_app STATIC

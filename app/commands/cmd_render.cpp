@@ -67,11 +67,11 @@ const std::string kHelp =
     "ode.* columns of simulate --compare-ode. The ODE step must divide the time of\n"
     "every frame (an ODE step that divides --dt always does).\n"
     "\n"
-    "A scene whose mechanism is in the graph format runs on the general path (rk4,\n"
-    "projection on), as simulate runs it: the same frames, video and overlay (status\n"
-    "line and joint key), trajectory.csv in simulate's graph columns (one row per\n"
-    "frame); --method, --integrator other than rk4, --tol, --projection,\n"
-    "--independent, --on-defect and the ODE flags are refused.\n"
+    "A scene whose mechanism is in the graph format runs on the general path (rk4\n"
+    "or rk45, projection on, the scene's law), as simulate runs it: the same frames,\n"
+    "video and overlay (status line and joint key), trajectory.csv in simulate's\n"
+    "graph columns (one row per frame); --method, --projection, --independent,\n"
+    "--on-defect and the ODE flags are refused.\n"
     "\n"
     "A progress bar is shown on stderr when it is a terminal. Ctrl-C stops cleanly:\n"
     "every frame written so far is complete, in order, and the video is closed.\n"
@@ -205,19 +205,21 @@ void refuse_chain_flags(const RenderFlags& f) {
   const cli::SolverFlags& s = f.solver;
   const std::pair<const char*, const std::string*> only_chains[] = {
       {"--method", &s.method}, {"--projection", &s.projection}, {"--independent", &s.independent},
-      {"--tol", &s.tol},       {"--on-defect", &s.on_defect}};
+      {"--on-defect", &s.on_defect}};
   for (const auto& [flag, value] : only_chains)
     if (!value->empty())
-      throw InputError(std::string(flag) + ": a graph mechanism runs the general path (rk4, projection on)");
-  if (!s.integrator.empty() && s.integrator != "rk4")
-    throw InputError("--integrator: '" + s.integrator + "': a graph mechanism steps with rk4 for now");
+      throw InputError(std::string(flag) + ": a graph mechanism runs the general path (projection on, adaptive partition)");
+  if (!s.integrator.empty() && s.integrator != "rk4" && s.integrator != "rk45")
+    throw InputError("--integrator: '" + s.integrator + "': a graph mechanism steps with rk4 or rk45");
   const OdeFlags& o = f.ode.values;
   const std::pair<const char*, const std::string*> ode[] = {
       {"--ode-stepper", &o.stepper}, {"--ode-iterations", &o.iterations}, {"--ode-erp", &o.erp},
       {"--ode-cfm", &o.cfm},         {"--ode-dt", &o.dt},                 {"--ode-drive", &o.drive}};
-  if (f.ode.compare) throw InputError("--compare-ode: the ODE world is built for chain mechanisms only for now");
+  if (f.ode.compare)
+    throw InputError("--compare-ode: render draws no ODE ghost for a graph scene (simulate --compare-ode compares it)");
   for (const auto& [flag, value] : ode)
-    if (!value->empty()) throw InputError(std::string(flag) + ": the ODE world is built for chain mechanisms only for now");
+    if (!value->empty())
+      throw InputError(std::string(flag) + ": render draws no ODE ghost for a graph scene (simulate --compare-ode compares it)");
 }
 
 // A graph scene (sim/io/graph_scene.hpp) on the general path.
@@ -229,6 +231,12 @@ int render_graph(RenderFlags& f) {
   if (!(scene.dt > 0 && scene.dt <= 0.1)) throw InputError("--dt: must lie in (0, 0.1] s");
   if (!(scene.duration > 0 && scene.duration / scene.dt <= 1e9))
     throw InputError("--duration: must be positive, at most 1e9 steps");
+  const std::string integrator = f.solver.integrator.empty() ? scene.integrator : f.solver.integrator;
+  if (!f.solver.tol.empty()) {
+    scene.tol = cli::parse_double("--tol", f.solver.tol);
+    if (!(scene.tol >= 1e-15 && scene.tol <= 1.0)) throw InputError("--tol: must lie in [1e-15, 1]");
+    if (integrator != "rk45") throw InputError("--tol: only rk45 takes a tolerance (--integrator rk45)");
+  }
   const GraphMechanism& g = scene.mechanism.mechanism;
   mallopt(M_MMAP_THRESHOLD, 256 << 20);  // as for a chain scene (cmd_render)
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
@@ -242,11 +250,14 @@ int render_graph(RenderFlags& f) {
     for (int j = 0; j < g.coordinates(); ++j)
       if (g.joints[j].name == name) given.emplace_back(j, v);
   auto start = [&] {
-    auto sim = std::make_unique<GraphSimulator>(g, scene.gravity, scene.dt, scene.mechanism.home);
+    auto sim = std::make_unique<GraphSimulator>(g, scene.gravity, scene.dt, scene.mechanism.home, GraphSettings{},
+                                                scene.mechanism.home_targets);
+    if (integrator == "rk45") sim->use_rk45(scene.tol);
     sim->set_joint_rates(given);
     return sim;
   };
   std::unique_ptr<GraphSimulator> sim = start();
+  GraphEfforts law(g, scene.law, sim->q(), sim->data().dof);
   const render::GraphView probe(g, sim->q());
   CameraSettings cs;
   if (f.camera_given) cli::apply_camera_flag(f.camera, cs);
@@ -255,10 +266,12 @@ int render_graph(RenderFlags& f) {
   double t_prepass = 0;
   const render::Camera camera = choose_camera(probe, cs, rs, f, [&](const Eigen::Matrix3d& basis) {
     std::unique_ptr<GraphSimulator> ahead = start();
-    return render::motion_bounds(*ahead, scene.efforts, probe, f.fps, n_frames, basis, 3.0, &g_interrupted);
+    GraphEfforts ahead_law = law;
+    return render::motion_bounds(*ahead, ahead_law, probe, f.fps, n_frames, basis, 3.0, &g_interrupted);
   }, t_prepass);
   render::FrameRenderer renderer(g, sim->q(), rs, camera, f.opt);
-  GraphTrajectoryCsv csv(f.out + "/trajectory.csv", g);
+  GraphCsv csv(f.out + "/trajectory.csv", g,
+               scene.law.kind != GraphLaw::Kind::None ? law.actuated() : std::vector<int>{}, false);
   render::FramePool pool;
   std::unique_ptr<render::VideoPipe> vid;
   if (!f.video.empty())
@@ -269,7 +282,7 @@ int render_graph(RenderFlags& f) {
   InterruptGuard signals;
   const auto wall0 = std::chrono::steady_clock::now();
   const double cpu0 = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID), main0 = cpu_seconds(CLOCK_THREAD_CPUTIME_ID);
-  GraphFrameLoop loop(*sim, scene.efforts, renderer, csv, pool, writer, progress, f.opt, !f.no_png, vid.get());
+  GraphFrameLoop loop(*sim, law, renderer, csv, pool, writer, progress, f.opt, !f.no_png, vid.get());
   loop.ov.title = scene.name + "  -  " + g.name;
   if (!loop.run(n_frames, f.fps)) return 1;
   const auto t_fin = std::chrono::steady_clock::now();

@@ -169,56 +169,12 @@ void FrameStages::hand_off(long k) {
   }
 }
 
-GraphTrajectoryCsv::GraphTrajectoryCsv(const std::string& path, const GraphMechanism& g)
-    : path_(path), fd_(open_in_place(path, true, "--out")) {
-  text_ = "t";
-  for (const GraphJoint& j : g.joints) text_ += "," + j.name;
-  for (const GraphJoint& j : g.joints) text_ += "," + j.name + ".rate";
-  text_ += ",energy,work,closure\n";
-}
-
-GraphTrajectoryCsv::~GraphTrajectoryCsv() {
-  if (fd_ >= 0) ::close(fd_);
-}
-
-void GraphTrajectoryCsv::row(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, double energy,
-                             double work, double closure) {
-  char buf[40];
-  row_.clear();
-  auto cell = [&](double v) {
-    if (!std::isfinite(v)) throw SimulationError("diverged: a non-finite value at t = " + std::to_string(t) + " s");
-    std::snprintf(buf, sizeof buf, ",%.17g", v);
-    row_ += buf;
-  };
-  std::snprintf(buf, sizeof buf, "%.17g", t);
-  row_ += buf;
-  for (double v : q) cell(v);
-  for (double v : qd) cell(v);
-  cell(energy);
-  cell(work);
-  cell(closure);
-  text_ += row_;
-  text_ += "\n";
-  if (text_.size() > (64u << 10)) flush();
-}
-
-void GraphTrajectoryCsv::flush() {
-  write_all(fd_, text_.data(), text_.size(), path_);
-  text_.clear();
-}
-
-void GraphTrajectoryCsv::close() {
-  flush();
-  close_checked(fd_, path_);
-  fd_ = -1;
-}
-
-GraphFrameLoop::GraphFrameLoop(GraphSimulator& sim, const Eigen::VectorXd& tau, render::FrameRenderer& renderer,
-                               GraphTrajectoryCsv& csv, render::FramePool& pool, render::FrameWriter& writer,
+GraphFrameLoop::GraphFrameLoop(GraphSimulator& sim, GraphEfforts& law, render::FrameRenderer& renderer,
+                               GraphCsv& csv, render::FramePool& pool, render::FrameWriter& writer,
                                Progress& progress, const render::FrameOptions& opt, bool pngs,
                                render::VideoPipe* video)
-    : FrameStages(renderer, pool, writer, progress, opt, pngs, video), sim(sim), tau(tau), csv(csv),
-      efforts_(tau.size() > 0 && tau.cwiseAbs().maxCoeff() > 0), q_before_(sim.q()),
+    : FrameStages(renderer, pool, writer, progress, opt, pngs, video), sim(sim), law(law), csv(csv),
+      efforts_(law.kind() != GraphLaw::Kind::None), tau_(law.evaluate(sim)), q_before_(sim.q()),
       pose_(make_graph_data(sim.mechanism())) {}
 
 bool GraphFrameLoop::run(long n_frames, double fps) {
@@ -262,8 +218,11 @@ void GraphFrameLoop::draw_frames(long n_frames, double fps) {
     const double cpu0 = thread_seconds();
     while (sim.steps() < target && !g_interrupted) {
       if (efforts_) q_before_ = sim.q();
-      sim.step(tau);
-      if (efforts_) work += tau.dot(sim.q() - q_before_);  // held efforts: exact over the step
+      sim.step(tau_);
+      if (efforts_) {
+        work += tau_.dot(sim.q() - q_before_);  // held efforts: exact over the step
+        tau_ = law.evaluate(sim);
+      }
     }
     t_step += thread_seconds() - cpu0;
     if (g_interrupted) break;
@@ -272,7 +231,7 @@ void GraphFrameLoop::draw_frames(long n_frames, double fps) {
     energy = o.energy;
     closure_max = std::max(closure_max, o.closure);
     kinetic_max = std::max(kinetic_max, o.kinetic);
-    csv.row(sim.time(), sim.q(), o.qd, o.energy, work, o.closure);
+    csv.row(sim.time(), sim.q(), o.qd, tau_, o.energy, work, o.closure);
     t_sim += seconds_since(t0);
     draw(k, n_frames);
     ++frames;
@@ -284,7 +243,7 @@ void GraphFrameLoop::draw(long k, long n_frames) {
   const auto t0 = std::chrono::steady_clock::now();
   char more[40];
   std::snprintf(more, sizeof more, "   frame %ld/%ld", k, n_frames - 1);
-  ov.status = render::status_text(sim.time(), "general path / rk4", sim.dt(),
+  ov.status = render::status_text(sim.time(), sim.rk45() ? "general path / rk45" : "general path / rk4", sim.dt(),
                                   sim.steps() > 0 ? 1e9 * t_step / sim.steps() : 0.0) + more;
   graph_positions(sim.mechanism(), pose_, sim.q());
   renderer.graph_view().build(pose_, items_);
@@ -358,10 +317,11 @@ void print_summary(const std::string& name, const RenderFlags& f, const GraphFra
   const double balance = loop.energy - loop.e0 - loop.work;
   char buf[400];
   std::snprintf(buf, sizeof buf,
-                "; general path (graph: %d joints, %zu loop%s, %d DOF) rk4 dt=%g projection=on, largest closure "
+                "; general path (graph: %d joints, %zu loop%s, %d DOF) %s dt=%g projection=on, largest closure "
                 "%.2e, energy change %.6g J (work %.6g J, balance error %.3g J, %.3g of the largest kinetic energy), "
                 "partition switches %ld",
-                g.coordinates(), g.cuts.size(), g.cuts.size() == 1 ? "" : "s", loop.sim.data().dof, loop.sim.dt(),
+                g.coordinates(), g.cuts.size(), g.cuts.size() == 1 ? "" : "s", loop.sim.data().dof,
+                loop.sim.rk45() ? "rk45" : "rk4", loop.sim.dt(),
                 loop.closure_max, loop.energy - loop.e0, loop.work, balance,
                 loop.kinetic_max > 0 ? std::abs(balance) / loop.kinetic_max : 0.0, loop.sim.partition_switches());
   print_summary_line(name, f, loop, loop.sim.steps(), wt, wall, cpu_all, cpu_main, t_finish, t_prepass, video, buf);

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "app/cli.hpp"
+#include "app/graph_csv.hpp"
 #include "app/trajectory_csv.hpp"
 #include "render/backends/frame_renderer.hpp"
 #include "render/gl/motion_bounds.hpp"
@@ -16,6 +17,7 @@
 #include "render/output/frame_writer.hpp"
 #include "render/output/video.hpp"
 #include "sim/ode/ode_compare.hpp"
+#include "sim/step/graph_actuator_law.hpp"
 #include "sim/step/graph_simulator.hpp"
 #include "sim/step/simulation.hpp"
 
@@ -115,34 +117,18 @@ class FrameLoop : public FrameStages {
   void draw(long k, long n_frames);
 };
 
-// trajectory.csv of a graph scene: the columns of `loopsim simulate` for a
-// graph scene (t, every joint's coordinate and rate, energy, work, closure),
-// one row per frame, each whole or not at all.
-class GraphTrajectoryCsv {
- public:
-  GraphTrajectoryCsv(const std::string& path, const GraphMechanism& g);
-  ~GraphTrajectoryCsv();
-  // SimulationError on a non-finite cell (the rows before it stay).
-  void row(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, double energy, double work, double closure);
-  void flush();
-  void close();
-
- private:
-  std::string path_, text_, row_;
-  int fd_;
-};
-
-// The frame loop of a graph scene: GraphSimulator under the scene's held
-// efforts; the status line and joint key of the overlay, no plots.
+// The frame loop of a graph scene: GraphSimulator under the scene's law
+// (evaluated after every step for the next, as simulate does); the status
+// line and joint key of the overlay, no plots.
 class GraphFrameLoop : public FrameStages {
  public:
   GraphSimulator& sim;
-  const Eigen::VectorXd& tau;  // held tree efforts
-  GraphTrajectoryCsv& csv;
+  GraphEfforts& law;
+  GraphCsv& csv;  // trajectory.csv: simulate's columns, one row per frame
   double e0 = 0, energy = 0, work = 0, closure_max = 0, kinetic_max = 0;
 
-  GraphFrameLoop(GraphSimulator& sim, const Eigen::VectorXd& tau, render::FrameRenderer& renderer,
-                 GraphTrajectoryCsv& csv, render::FramePool& pool, render::FrameWriter& writer, Progress& progress,
+  GraphFrameLoop(GraphSimulator& sim, GraphEfforts& law, render::FrameRenderer& renderer, GraphCsv& csv,
+                 render::FramePool& pool, render::FrameWriter& writer, Progress& progress,
                  const render::FrameOptions& opt, bool pngs, render::VideoPipe* video);
 
   // As FrameLoop::run and finish.
@@ -152,8 +138,8 @@ class GraphFrameLoop : public FrameStages {
  private:
   void draw_frames(long n_frames, double fps);
   void draw(long k, long n_frames);
-  bool efforts_;               // any nonzero effort: its work is summed per step
-  Eigen::VectorXd q_before_;
+  bool efforts_;               // a law other than none: its work is summed per step
+  Eigen::VectorXd tau_, q_before_;
   GraphData pose_;             // the body poses drawn (graph_positions at the frame's q)
   std::vector<render::DrawItem> items_;
 };

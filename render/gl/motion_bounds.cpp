@@ -36,7 +36,7 @@ Eigen::AlignedBox3d motion_bounds(Simulation& sim, const MechanismView& view, do
   return box;
 }
 
-Eigen::AlignedBox3d motion_bounds(GraphSimulator& sim, const Eigen::VectorXd& tau, const GraphView& view, double fps,
+Eigen::AlignedBox3d motion_bounds(GraphSimulator& sim, GraphEfforts& law, const GraphView& view, double fps,
                                   long n_frames, const Eigen::Matrix3d& basis, double wall_limit_s,
                                   const volatile std::sig_atomic_t* stop) {
   Eigen::AlignedBox3d box;
@@ -47,7 +47,7 @@ Eigen::AlignedBox3d motion_bounds(GraphSimulator& sim, const Eigen::VectorXd& ta
     const long stride = std::max(1L, n_frames / 400);
     for (long k = 0; k < n_frames && !(stop && *stop); k += stride) {
       const long target = frame_step(k, fps, sim.dt());
-      while (sim.steps() < target) sim.step(tau);
+      while (sim.steps() < target) sim.step(law.evaluate(sim));
       graph_positions(sim.mechanism(), pose, sim.q());
       view.build(pose, items);
       extend_bounds(view, items, box, basis);

@@ -9,6 +9,7 @@
 
 #include "render/gl/graph_view.hpp"
 #include "render/gl/mechanism_view.hpp"
+#include "sim/step/graph_actuator_law.hpp"
 #include "sim/step/graph_simulator.hpp"
 #include "sim/step/simulation.hpp"
 
@@ -25,8 +26,8 @@ long frame_step(long k, double fps, double dt);
 Eigen::AlignedBox3d motion_bounds(Simulation& sim, const MechanismView& view, double fps, long n_frames,
                                   const Eigen::Matrix3d& basis, double wall_limit_s,
                                   const volatile std::sig_atomic_t* stop = nullptr);
-// The same for a graph mechanism, `sim` stepped under the held tree efforts `tau`.
-Eigen::AlignedBox3d motion_bounds(GraphSimulator& sim, const Eigen::VectorXd& tau, const GraphView& view, double fps,
+// The same for a graph mechanism, `sim` stepped under the scene's law.
+Eigen::AlignedBox3d motion_bounds(GraphSimulator& sim, GraphEfforts& law, const GraphView& view, double fps,
                                   long n_frames, const Eigen::Matrix3d& basis, double wall_limit_s,
                                   const volatile std::sig_atomic_t* stop = nullptr);
 

@@ -46,6 +46,7 @@ class GraphEfforts {
   // Whether the efforts are distributed (more actuated joints than DOF) under this law.
   bool distributes() const { return redundant_ && law_.kind == GraphLaw::Kind::Pd; }
   const std::vector<int>& actuated() const { return act_.joints; }
+  GraphLaw::Kind kind() const { return law_.kind; }
 
   // tau (one per tree joint) at the simulator's state and time. Throws
   // SimulationError where distributed efforts cannot produce T_a there.

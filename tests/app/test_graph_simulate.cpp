@@ -202,7 +202,7 @@ TEST(GraphSimulate, WhatTheGeneralPathDoesNotTakeIsRefusedByName) {
   expect_refused({"simulate", scene_copy(d), "--integrator", "rk45", "--tol", "0"}, "--tol");
   expect_refused({"simulate", scene_copy(d), "--method", "ictm"}, "--method");
   expect_refused({"simulate", scene_copy(d), "--ode-erp", "0.5"}, "need --compare-ode");
-  expect_refused({"render", scene_copy(d), "--out", (d.path() / "frames").string()}, "graph format");
+  expect_refused({"render", scene_copy(d), "--out", (d.path() / "frames").string(), "--compare-ode"}, "no ODE ghost");
   d.remove();
 }
 
