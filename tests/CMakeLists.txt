@@ -29,7 +29,7 @@ option(LOOPSIM_CORE_TESTS "Build the core's tests (always on with LOOPSIM_CORE_O
 if(LOOPSIM_CORE_TESTS OR LOOPSIM_CORE_ONLY)
 foreach(t actuator_law allocation assets chain_inverse chain_kinematics chain_pack closed_chain_dynamics
           assembly dormand_prince integrators lagrange loop_constraints platform_wrench scale scene_writer simulation sincos
-          solver_names graph_dynamics graph_io graph_mechanism graph_simulator
+          solver_names graph_dynamics graph_examples graph_io graph_mechanism graph_simulator
           torque_distribution)
   loopsim_test(sim/test_${t} loopsim_io)
 endforeach()
@@ -58,8 +58,8 @@ target_compile_definitions(test_render_golden PRIVATE LOOPSIM_GOLDEN_DIR="${PROJ
 loopsim_binary_test(render/test_render_pipeline loopsim_app)
 loopsim_binary_test(render/test_plots loopsim_app)
 loopsim_binary_test(render/test_mechanism_visual loopsim_app)
-foreach(t bad_input bench cli csv_physics energy_balance graph_simulate inspect_graph invariance op_count output_paths simd_environment stepping
-          write_failures)
+foreach(t bad_input bench cli csv_physics energy_balance graph_example_scenes graph_simulate inspect_graph invariance
+          op_count output_paths simd_environment stepping write_failures)
   loopsim_binary_test(app/test_${t} loopsim_app)
 endforeach()
 loopsim_binary_test(app/test_view loopsim_app)  # starts its own Xvfb (scripts/deps.sh installs xvfb)

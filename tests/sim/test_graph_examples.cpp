@@ -1,0 +1,276 @@
+// The shipped graph examples (assets/mechanisms/, docs/mechanisms.md, "Graph
+// examples"), each loaded from its file: it assembles from its homes with the
+// degrees of freedom its structure has, and the redundant closure rows its
+// planar loops have; it coasts without gravity keeping its energy and its
+// loops; its forward dynamics agree with Lagrange multipliers in every tree
+// coordinate; inverse and forward dynamics invert each other; and the efforts
+// that hold it at rest are the gradient of its potential through the loop
+// closure.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "graph_lagrange.hpp"
+#include "sim/io/graph_io.hpp"
+#include "sim/step/graph_simulator.hpp"
+
+namespace loopsim {
+namespace {
+
+constexpr double kClosure = 1e-12;    // m or rad, every row of Phi
+constexpr double kAgreement = 1e-9;   // relative, against the Lagrange-multiplier solve
+constexpr double kRoundTrip = 1e-9;   // relative, inverse then forward dynamics
+constexpr double kGradient = 1e-6;    // relative, holding efforts against dV/dq_a
+constexpr double kCoastDt = 1e-3;     // s, rk4
+constexpr int kCoastSteps = 1000;     // 1 s
+
+struct Example {
+  const char* name;  // the test's suffix
+  const char* file;  // in assets/mechanisms/
+  int joints, loops, actuated, dof;
+  std::vector<std::string> redundant;  // rows named "loop.row", as `loopsim inspect` names them
+  Eigen::Vector3d gravity;             // for the dynamics and the holding efforts (in the plane of a planar one)
+  double coast_rate;   // rad/s or m/s, the scale of the coasting start's independent rates
+  // The coasting energy drift's bound, relative to the kinetic energy: RK4's
+  // error at dt = 1 ms, about 1e-14 (1e-9 for the hexapod, whose light rods
+  // spin fast), with a margin.
+  double drift_bound;
+  const char* platform;                // a body that only translates (Delta, 3-RUU), or nullptr
+  // An actuated joint the partition does not take as actuated yet (more
+  // actuators than freedoms, the paper's section 4.2): loaded as passive.
+  const char* pending_actuator;
+};
+
+const Eigen::Vector3d kDown(0.0, 0.0, -9.81);
+
+std::vector<std::string> planar_pin(const std::string& loop) {
+  return {loop + ".z", loop + ".x_a.z_b", loop + ".y_a.z_b"};  // the pin's rows out of the plane
+}
+
+const std::vector<Example>& examples() {
+  static const std::vector<Example> all = [] {
+    std::vector<std::string> rrr = planar_pin("leg1.wrist"), rrr2 = planar_pin("leg2.wrist");
+    rrr.insert(rrr.end(), rrr2.begin(), rrr2.end());
+    return std::vector<Example>{
+        {"Delta", "delta.json", 18, 5, 3, 3, {}, kDown, 0.5, 1e-12, "platform", nullptr},
+        {"Translational3Ruu", "translational_3ruu.json", 11, 2, 3, 3, {}, kDown, 0.5, 1e-12, "platform", nullptr},
+        {"Hexapod6Rss", "hexapod_6rss.json", 27, 5, 6, 12, {}, kDown, 0.5, 1e-8, nullptr, nullptr},
+        {"T3Arm", "t3_arm.json", 8, 1, 6, 6, planar_pin("elbow.pin"), kDown, 0.5, 1e-12, nullptr, nullptr},
+        {"KneeLeg", "knee_leg.json", 4, 1, 2, 2, planar_pin("knee.rod.pin"), kDown, 0.5, 1e-12, nullptr, nullptr},
+        {"Planar3RrrRedundant", "planar_3rrr_redundant.json", 7, 2, 4, 3, rrr, Eigen::Vector3d(0.0, -9.81, 0.0), 0.5,
+         1e-12, nullptr, "leg0.elbow"},
+    };
+  }();
+  return all;
+}
+
+std::string path_of(const Example& e) { return std::string(LOOPSIM_ASSETS) + "/mechanisms/" + e.file; }
+
+std::string row_name(const GraphMechanism& g, int r) {
+  for (const GraphCut& c : g.cuts) {
+    if (r < cut_rows(c.kind)) return c.name + "." + cut_row_name(c.kind, r);
+    r -= cut_rows(c.kind);
+  }
+  return "?";
+}
+
+int body_index(const GraphMechanism& g, const std::string& name) {
+  for (size_t b = 0; b < g.bodies.size(); ++b)
+    if (g.bodies[b].name == name) return static_cast<int>(b);
+  ADD_FAILURE() << "no body " << name;
+  return 0;
+}
+
+double max_abs(const Eigen::VectorXd& x) { return x.size() ? x.cwiseAbs().maxCoeff() : 0.0; }
+
+// The example's mechanism, its home, and its workspace assembled there:
+// rank, partition and the loops closed from the homes, the independent
+// joints held.
+struct Loaded {
+  GraphMechanism g;
+  Eigen::VectorXd home, q;
+  GraphData d;
+  GraphClosureResult assembly;
+  explicit Loaded(const Example& e) {
+    GraphFile f = load_graph_file(path_of(e));
+    g = f.mechanism;
+    home = f.home;
+    if (e.pending_actuator)
+      for (GraphJoint& j : g.joints)
+        if (j.name == e.pending_actuator) j.actuated = false;
+    d = make_graph_data(g);
+    q = home;
+    graph_positions(g, d, q);
+    graph_constraints(g, d, false);
+    graph_constraint_rank(d);
+    graph_partition(g, d);
+    assembly = graph_close_loops(g, d, q);
+    graph_constraint_rank(d);
+  }
+  // A closed pose near home: the independent joints moved by up to `spread`
+  // (rad or m), the dependent ones closed by Newton.
+  Eigen::VectorXd closed_near_home(std::mt19937& rng, double spread) {
+    std::uniform_real_distribution<double> u(-spread, spread);
+    Eigen::VectorXd x = q;
+    for (int j : d.indep) x[j] += u(rng);
+    const GraphClosureResult r = graph_close_loops(g, d, x);
+    EXPECT_TRUE(r.converged) << "residual " << r.residual;
+    return x;
+  }
+  // Efforts on the actuated joints, uniform in [-scale, scale]; the passive joints are free.
+  Eigen::VectorXd actuator_efforts(std::mt19937& rng, double scale) {
+    std::uniform_real_distribution<double> u(-scale, scale);
+    Eigen::VectorXd tau = Eigen::VectorXd::Zero(d.n);
+    for (int j = 0; j < d.n; ++j)
+      if (g.joints[j].actuated) tau[j] = u(rng);
+    return tau;
+  }
+};
+
+Eigen::VectorXd random_vector(std::mt19937& rng, int n, double scale) {
+  std::uniform_real_distribution<double> u(-scale, scale);
+  return Eigen::VectorXd::NullaryExpr(n, [&] { return u(rng); });
+}
+
+class GraphExample : public ::testing::TestWithParam<Example> {};
+
+TEST_P(GraphExample, AssemblesFromItsHomesWithItsDegreesOfFreedom) {
+  const Example& e = GetParam();
+  GraphFile f = load_graph_file(path_of(e));
+  EXPECT_EQ(f.mechanism.coordinates(), e.joints);
+  EXPECT_EQ(static_cast<int>(f.mechanism.cuts.size()), e.loops);
+  EXPECT_EQ(std::count_if(f.mechanism.joints.begin(), f.mechanism.joints.end(),
+                          [](const GraphJoint& j) { return j.actuated; }),
+            e.actuated);
+  Loaded m(e);
+  ASSERT_TRUE(m.assembly.converged);
+  EXPECT_LT(m.assembly.residual, kClosure);
+  EXPECT_EQ(m.d.dof, e.dof) << "rank " << m.d.rank << " of " << m.d.m;
+  EXPECT_EQ(m.d.rank, m.d.m - static_cast<int>(e.redundant.size()));
+  std::vector<std::string> redundant;
+  for (int r : m.d.redundant_rows) redundant.push_back(row_name(m.g, r));
+  EXPECT_EQ(redundant, e.redundant);
+  // The freedoms are those of the structure, not of the home pose: the same
+  // at closed poses around it.
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 5; ++trial) {
+    m.closed_near_home(rng, 0.2);
+    graph_constraint_rank(m.d);
+    EXPECT_EQ(m.d.dof, e.dof) << "trial " << trial;
+  }
+  std::printf("%s: %d joints, %d loops, %d closure rows, rank %d, %d DOF, assembled to %.2g\n", e.name, m.d.n,
+              e.loops, m.d.m, m.d.rank, e.dof, m.assembly.residual);
+}
+
+// Gravity off, started from nonzero independent rates: RK4 with the
+// projection keeps the kinetic energy and every loop.
+TEST_P(GraphExample, CoastsKeepingItsEnergyAndItsLoops) {
+  const Example& e = GetParam();
+  Loaded m(e);
+  GraphSimulator sim(m.g, Eigen::Vector3d::Zero(), kCoastDt, m.home);
+  std::mt19937 rng(5);
+  sim.set_independent_rates(random_vector(rng, sim.data().dof, e.coast_rate));
+  const Eigen::VectorXd tau = Eigen::VectorXd::Zero(m.d.n);
+  const GraphSimulator::Observation start = sim.observe();
+  ASSERT_GT(start.kinetic, 1e-4) << "J: it must move";
+  const int platform = e.platform ? body_index(m.g, e.platform) : -1;
+  double drift = 0.0, closure = start.closure, turn = 0.0, travel = 0.0;
+  const Eigen::VectorXd q0 = sim.q();
+  for (int step = 0; step < kCoastSteps; ++step) {
+    sim.step(tau);
+    const GraphSimulator::Observation o = sim.observe();
+    drift = std::max(drift, std::abs(o.energy - start.energy));
+    closure = std::max(closure, o.closure);
+    if (platform > 0) turn = std::max(turn, (sim.data().R[platform] - Eigen::Matrix3d::Identity()).norm());
+    travel = std::max(travel, max_abs(sim.q() - q0));
+  }
+  std::printf("%s: coasting 1 s, kinetic energy %.4g J, drift %.3g J (relative %.3g), largest closure %.2g, "
+              "joints travel up to %.3g, platform turned %.2g, partition switches %ld\n",
+              e.name, start.kinetic, drift, drift / start.kinetic, closure, travel, turn, sim.partition_switches());
+  EXPECT_LT(drift / start.kinetic, e.drift_bound);
+  EXPECT_LT(closure, kClosure);
+  EXPECT_GT(travel, 0.1) << "rad or m: it must move visibly";
+  if (platform > 0) EXPECT_LT(turn, 1e-10) << "the platform only translates";
+}
+
+TEST_P(GraphExample, ForwardDynamicsAgreeWithLagrangeMultipliers) {
+  const Example& e = GetParam();
+  Loaded m(e);
+  std::mt19937 rng(7);
+  double worst = 0.0;
+  for (int trial = 0; trial < 8; ++trial) {
+    const Eigen::VectorXd q = m.closed_near_home(rng, 0.2);
+    const Eigen::VectorXd qd_a = random_vector(rng, m.d.dof, 1.0);
+    const Eigen::VectorXd tau = m.actuator_efforts(rng, 2.0);
+    graph_forward_dynamics(m.g, m.d, e.gravity, q, qd_a, tau);
+    const Eigen::VectorXd reference = test::lagrange_accelerations(m.d, tau);
+    const double err = max_abs(m.d.qdd - reference) / std::max(1.0, max_abs(reference));
+    worst = std::max(worst, err);
+    EXPECT_LT(err, kAgreement) << "trial " << trial << "\n" << m.d.qdd.transpose() << "\n" << reference.transpose();
+  }
+  std::printf("%s: qdd against Lagrange multipliers, largest relative difference %.3g\n", e.name, worst);
+}
+
+TEST_P(GraphExample, InverseThenForwardDynamicsRoundTrip) {
+  const Example& e = GetParam();
+  Loaded m(e);
+  std::mt19937 rng(9);
+  double worst = 0.0;
+  for (int trial = 0; trial < 5; ++trial) {
+    const Eigen::VectorXd q = m.closed_near_home(rng, 0.2);
+    const Eigen::VectorXd qd_a = random_vector(rng, m.d.dof, 1.0), qdd_a = random_vector(rng, m.d.dof, 3.0);
+    const Eigen::VectorXd T_a = graph_inverse_dynamics(m.g, m.d, e.gravity, q, qd_a, qdd_a);
+    Eigen::VectorXd tau = Eigen::VectorXd::Zero(m.d.n);
+    for (int i = 0; i < m.d.dof; ++i) tau[m.d.indep[i]] = T_a[i];  // G's rows at the independent joints are 1
+    graph_forward_dynamics(m.g, m.d, e.gravity, q, qd_a, tau);
+    const double err = max_abs(m.d.qdd_a - qdd_a) / max_abs(qdd_a);
+    worst = std::max(worst, err);
+    EXPECT_LT(err, kRoundTrip) << "trial " << trial;
+  }
+  std::printf("%s: inverse then forward dynamics, largest relative difference %.3g\n", e.name, worst);
+}
+
+// At rest, T_a = C_a = dV/dq_a: the potential V by central differences of
+// each independent joint, the dependent ones closed by graph_close_loops.
+TEST_P(GraphExample, HoldingEffortsAreTheGradientOfThePotential) {
+  const Example& e = GetParam();
+  Loaded m(e);
+  std::mt19937 rng(13);
+  const Eigen::VectorXd rest = Eigen::VectorXd::Zero(m.d.dof);
+  for (int trial = 0; trial < 3; ++trial) {
+    const Eigen::VectorXd q = trial == 0 ? m.q : m.closed_near_home(rng, 0.2);
+    const Eigen::VectorXd hold = graph_inverse_dynamics(m.g, m.d, e.gravity, q, rest, rest);
+    Eigen::VectorXd grad(m.d.dof);
+    const double h = 1e-5;
+    for (int i = 0; i < m.d.dof; ++i) {
+      double V[2];
+      for (int s = 0; s < 2; ++s) {
+        Eigen::VectorXd x = q;
+        x[m.d.indep[i]] += s ? -h : h;
+        const GraphClosureResult r = graph_close_loops(m.g, m.d, x);
+        ASSERT_TRUE(r.converged) << "joint " << m.g.joints[m.d.indep[i]].name;
+        V[s] = graph_energy(m.g, m.d, e.gravity, x, Eigen::VectorXd::Zero(m.d.n));
+      }
+      grad[i] = (V[0] - V[1]) / (2 * h);
+    }
+    const double scale = max_abs(hold);
+    ASSERT_GT(scale, 1e-2) << "N m or N: gravity must load it";
+    EXPECT_LT(max_abs(hold - grad), kGradient * scale) << "trial " << trial << "\n"
+                                                        << hold.transpose() << "\n" << grad.transpose();
+    if (trial == 0) {
+      std::printf("%s: holding efforts at home (N m or N):", e.name);
+      for (int i = 0; i < m.d.dof; ++i) std::printf(" %s=%.6g", m.g.joints[m.d.indep[i]].name.c_str(), hold[i]);
+      std::printf("; largest difference to dV/dq_a %.3g\n", max_abs(hold - grad));
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Shipped, GraphExample, ::testing::ValuesIn(examples()),
+                         [](const ::testing::TestParamInfo<Example>& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace loopsim
