@@ -36,8 +36,7 @@ struct Example {
   Eigen::Vector3d gravity;             // for the dynamics and the holding efforts (in the plane of a planar one)
   double coast_rate;   // rad/s or m/s, the scale of the coasting start's independent rates
   // The coasting energy drift's bound, relative to the kinetic energy: RK4's
-  // error at dt = 1 ms, about 1e-14 (1e-9 for the hexapod, whose light rods
-  // spin fast), with a margin.
+  // error at dt = 1 ms over 1 s, about 1e-14 (2e-9 for the hexapod), with a margin.
   double drift_bound;
   const char* platform;                // a body that only translates (Delta, 3-RUU), or nullptr
   // An actuated joint the partition does not take as actuated yet (more
@@ -195,6 +194,78 @@ TEST_P(GraphExample, CoastsKeepingItsEnergyAndItsLoops) {
   EXPECT_LT(closure, kClosure);
   EXPECT_GT(travel, 0.1) << "rad or m: it must move visibly";
   if (platform > 0) EXPECT_LT(turn, 1e-10) << "the platform only translates";
+}
+
+// The tree terms that the Lagrange-multiplier reference below takes from the
+// workspace, against the bodies' own motion, at closed poses and arbitrary
+// tree rates qd:
+//   0.5 qd^T M qd = sum_k 0.5 m_k |v_k|^2 + 0.5 w_k^T R_k I_k R_k^T w_k, with
+//     v_k, w_k by central differences of body k's pose along qd;
+//   C without gravity = Mdot qd - 0.5 d(qd^T M qd)/dq (Lagrange's equations),
+//     M differenced along qd and along each coordinate;
+//   C at rest with gravity = dV/dq, V differenced along each coordinate.
+TEST_P(GraphExample, TreeTermsAgreeWithTheBodiesMotionAndEnergy) {
+  const Example& e = GetParam();
+  Loaded m(e);
+  GraphData& d = m.d;
+  const GraphMechanism& g = m.g;
+  std::mt19937 rng(3);
+  const double h = 1e-5;
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(d.n);
+  double worst_ke = 0.0, worst_c = 0.0, worst_v = 0.0;
+  for (int trial = 0; trial < 3; ++trial) {
+    const Eigen::VectorXd q = m.closed_near_home(rng, 0.2), qd = random_vector(rng, d.n, 1.0);
+    auto mass_matrix = [&](const Eigen::VectorXd& x) {
+      graph_positions(g, d, x);
+      graph_mass_matrix(g, d);
+      return Eigen::MatrixXd(d.M);
+    };
+    // Kinetic energy from the bodies' velocities.
+    graph_positions(g, d, q + h * qd);
+    const std::vector<Eigen::Matrix3d> R_plus = d.R;
+    const std::vector<Eigen::Vector3d> p_plus = d.p;
+    graph_positions(g, d, q - h * qd);
+    const std::vector<Eigen::Matrix3d> R_minus = d.R;
+    const std::vector<Eigen::Vector3d> p_minus = d.p;
+    graph_positions(g, d, q);
+    double ke = 0.0;
+    for (int k = 1; k < d.nb; ++k) {
+      const GraphBody& b = g.bodies[k];
+      const Eigen::Matrix3d W = (R_plus[k] - R_minus[k]) / (2 * h) * d.R[k].transpose();
+      const Eigen::Vector3d w(W(2, 1), W(0, 2), W(1, 0));
+      const Eigen::Vector3d v = (p_plus[k] + R_plus[k] * b.com - p_minus[k] - R_minus[k] * b.com) / (2 * h);
+      ke += 0.5 * b.mass * v.squaredNorm() + 0.5 * w.dot(d.R[k] * b.inertia * d.R[k].transpose() * w);
+    }
+    const Eigen::MatrixXd M = mass_matrix(q);
+    const double ke_tree = 0.5 * qd.dot(M * qd);
+    worst_ke = std::max(worst_ke, std::abs(ke_tree - ke) / ke);
+    EXPECT_LT(std::abs(ke_tree - ke), 1e-7 * ke) << "trial " << trial << ": " << ke_tree << " J against " << ke;
+    // Velocity-product forces from the mass matrix.
+    const Eigen::MatrixXd Mdot = (mass_matrix(q + h * qd) - mass_matrix(q - h * qd)) / (2 * h);
+    Eigen::VectorXd coriolis = Mdot * qd, gravity_force(d.n);
+    for (int i = 0; i < d.n; ++i) {
+      Eigen::VectorXd qp = q, qm = q;
+      qp[i] += h;
+      qm[i] -= h;
+      coriolis[i] -= 0.5 * qd.dot((mass_matrix(qp) - mass_matrix(qm)) * qd) / (2 * h);
+      gravity_force[i] =
+          (graph_energy(g, d, e.gravity, qp, zero) - graph_energy(g, d, e.gravity, qm, zero)) / (2 * h);
+    }
+    graph_positions(g, d, q);
+    graph_velocities(g, d, qd);
+    graph_bias_forces(g, d, Eigen::Vector3d::Zero());
+    const double c_err = max_abs(d.C - coriolis) / std::max(1e-3, max_abs(coriolis));
+    worst_c = std::max(worst_c, c_err);
+    EXPECT_LT(c_err, 1e-6) << "trial " << trial << "\n" << d.C.transpose() << "\n" << coriolis.transpose();
+    graph_positions(g, d, q);
+    graph_velocities(g, d, zero);
+    graph_bias_forces(g, d, e.gravity);
+    const double v_err = max_abs(d.C - gravity_force) / max_abs(gravity_force);
+    worst_v = std::max(worst_v, v_err);
+    EXPECT_LT(v_err, 1e-6) << "trial " << trial << "\n" << d.C.transpose() << "\n" << gravity_force.transpose();
+  }
+  std::printf("%s: tree terms against the bodies' motion, largest relative differences: kinetic energy %.3g, "
+              "velocity-product forces %.3g, gravity forces %.3g\n", e.name, worst_ke, worst_c, worst_v);
 }
 
 TEST_P(GraphExample, ForwardDynamicsAgreeWithLagrangeMultipliers) {
