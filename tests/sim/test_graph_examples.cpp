@@ -193,7 +193,9 @@ TEST_P(GraphExample, CoastsKeepingItsEnergyAndItsLoops) {
   EXPECT_LT(drift / start.kinetic, e.drift_bound);
   EXPECT_LT(closure, kClosure);
   EXPECT_GT(travel, 0.1) << "rad or m: it must move visibly";
-  if (platform > 0) EXPECT_LT(turn, 1e-10) << "the platform only translates";
+  if (platform > 0) {
+    EXPECT_LT(turn, 1e-10) << "the platform only translates";
+  }
 }
 
 // The tree terms that the Lagrange-multiplier reference below takes from the
@@ -337,6 +339,48 @@ TEST_P(GraphExample, HoldingEffortsAreTheGradientOfThePotential) {
       for (int i = 0; i < m.d.dof; ++i) std::printf(" %s=%.6g", m.g.joints[m.d.indep[i]].name.c_str(), hold[i]);
       std::printf("; largest difference to dV/dq_a %.3g\n", max_abs(hold - grad));
     }
+  }
+}
+
+int joint_index(const GraphMechanism& g, const std::string& name) {
+  for (int j = 0; j < g.coordinates(); ++j)
+    if (g.joints[j].name == name) return j;
+  ADD_FAILURE() << "no joint " << name;
+  return 0;
+}
+
+// A rod of the hexapod spinning alone is a motion of the closed mechanism:
+// given only its spin rate, the least-norm closed rates move nothing else,
+// and the kinetic energy is the rod's axial one, 0.5 (m r^2 / 2) w^2 with
+// m = 0.08 kg, r = 0.005 m.
+TEST(GraphExamples, AHexapodRodSpinsAloneWithItsAxialInertia) {
+  GraphFile f = load_graph_file(std::string(LOOPSIM_ASSETS) + "/mechanisms/hexapod_6rss.json");
+  GraphSimulator sim(f.mechanism, Eigen::Vector3d::Zero(), kCoastDt, f.home);
+  const double w = 5.0;
+  for (int k = 1; k < 6; ++k) {
+    const int spin = joint_index(f.mechanism, "rod" + std::to_string(k) + ".spin");
+    sim.set_joint_rates({{spin, w}});
+    const GraphSimulator::Observation o = sim.observe();
+    Eigen::VectorXd others = o.qd;
+    others[spin] = 0.0;
+    EXPECT_LT(max_abs(others), 1e-12) << "rod " << k;
+    EXPECT_NEAR(o.kinetic, 0.5 * (0.5 * 0.08 * 0.005 * 0.005) * w * w, 1e-15) << "rod " << k;
+  }
+}
+
+// The T3 arm's elbow parallelogram keeps the forearm parallel to the crank:
+// at every closed pose the forearm's angle from home (shoulder + elbow) is
+// the elbow motor's (on the parallelogram branch: poses within 0.2 rad of home).
+TEST(GraphExamples, TheT3ForearmKeepsTheElbowMotorsDirection) {
+  Loaded m(examples()[3]);
+  ASSERT_EQ(m.g.name, "t3-arm");
+  const int shoulder = joint_index(m.g, "shoulder"), elbow = joint_index(m.g, "elbow"),
+            motor = joint_index(m.g, "elbow.motor");
+  std::mt19937 rng(17);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::VectorXd q = m.closed_near_home(rng, 0.2);
+    EXPECT_NEAR(q[shoulder] + q[elbow], q[motor], 1e-12) << "trial " << trial;
+    EXPECT_GT(std::abs(q[elbow]), 1e-3) << "trial " << trial << ": the elbow turned";
   }
 }
 
