@@ -9,6 +9,7 @@
 
 #include "fixtures.hpp"
 #include "graph_four_bar.hpp"
+#include "graph_lagrange.hpp"
 #include "sim/model/graph_from_chains.hpp"
 
 namespace loopsim {
@@ -107,21 +108,6 @@ TEST(GraphDynamics, FourBarBiasMatchesDifferencesOfTheJacobianAlongTheRates) {
   std::printf("four-bar b vs differences of A along qd: largest relative difference %.3g\n", worst);
 }
 
-// [M A^T; A 0] [qdd; lambda] = [tau - C; -b] on the independent rows.
-Eigen::VectorXd lagrange_accelerations(const GraphData& d, const Eigen::VectorXd& tau) {
-  const int n = d.n, r = static_cast<int>(d.rows.size());
-  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + r, n + r);
-  Eigen::VectorXd rhs(n + r);
-  K.topLeftCorner(n, n) = d.M;
-  rhs.head(n) = tau - d.C;
-  for (int i = 0; i < r; ++i) {
-    K.block(n + i, 0, 1, n) = d.A.row(d.rows[i]);
-    K.block(0, n + i, n, 1) = d.A.row(d.rows[i]).transpose();
-    rhs[n + i] = -d.b[d.rows[i]];
-  }
-  return K.fullPivLu().solve(rhs).head(n);
-}
-
 // The crank accelerations of the four-bar cut `cut` at random closed states
 // (the same states and efforts for every cut), checked against the
 // Lagrange-multiplier solve.
@@ -138,7 +124,7 @@ std::vector<double> crank_accelerations(FourBarCut cut) {
     tau[0] = 2.0 * u(rng);  // the crank's motor; the other joints are free
     const Eigen::VectorXd q = fb.closed(t);
     graph_forward_dynamics(fb.g, fb.d, kGravity, q, qd_a, tau);
-    const Eigen::VectorXd qdd = lagrange_accelerations(fb.d, tau);
+    const Eigen::VectorXd qdd = test::lagrange_accelerations(fb.d, tau);
     EXPECT_LT(max_abs(fb.d.qdd - qdd), kAgreement * std::max(1.0, max_abs(qdd)))
         << "trial " << trial << "\n" << fb.d.qdd.transpose() << "\n" << qdd.transpose();
     EXPECT_LT(max_abs(fb.d.A * fb.d.qdd + fb.d.b), 1e-10) << "the accelerations close the loop";
