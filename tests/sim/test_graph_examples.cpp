@@ -1,11 +1,14 @@
-// The shipped graph examples (assets/mechanisms/, docs/mechanisms.md, "Graph
-// examples"), each loaded from its file: it assembles from its homes with the
-// degrees of freedom its structure has, and the redundant closure rows its
-// planar loops have; it coasts without gravity keeping its energy and its
-// loops; its forward dynamics agree with Lagrange multipliers in every tree
-// coordinate; inverse and forward dynamics invert each other; and the efforts
-// that hold it at rest are the gradient of its potential through the loop
-// closure.
+// The shipped graph examples (assets/mechanisms/; docs/mechanisms.md, "Six
+// spatial and planar graph examples"), each loaded from its file: it
+// assembles from its homes with the degrees of freedom of its structure and
+// the redundant closure rows of its planar loops; it coasts without gravity
+// keeping its energy and its loops (a Delta's and a 3-RUU's platform only
+// translating); its tree terms agree with its bodies' motion and energy; its
+// forward dynamics agree with Lagrange multipliers in every tree coordinate;
+// inverse and forward dynamics invert each other; the efforts that hold it
+// at rest are the gradient of its potential through the loop closure. And
+// two of them: a hexapod rod spins alone, the T3 parallelogram holds the
+// forearm's direction.
 #include <gtest/gtest.h>
 
 #include <algorithm>
