@@ -113,7 +113,8 @@ pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 add_library(loopsim_ode STATIC
   sim/ode/ode_compare.cpp
   sim/ode/ode_world.cpp
-  sim/ode/ode_world_build.cpp)
+  sim/ode/ode_world_build.cpp
+  sim/ode/graph_ode_world.cpp)
 target_link_libraries(loopsim_ode PUBLIC loopsim_io PRIVATE PkgConfig::ODE)
 
 # --- draw: the drawing shared by every front end -------------------------------
@@ -143,6 +144,7 @@ add_library(loopsim_draw STATIC
   render/gl/frame_draw.cpp
   render/output/frame_writer.cpp
   render/gl/gl_objects.cpp
+  render/gl/graph_view.cpp
   render/output/image.cpp
   render/gl/mechanism_items.cpp
   render/gl/mechanism_view.cpp
