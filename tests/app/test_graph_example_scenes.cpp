@@ -25,18 +25,15 @@ struct ExampleScene {
   const char* scene;      // assets/scenes/<scene>.json
   const char* mechanism;  // assets/mechanisms/<mechanism>.json
   int joints, loops, dof, redundant;
-  // An actuated joint the partition does not take as actuated yet (more
-  // actuators than freedoms): run on a copy where it is passive, its effort dropped.
-  const char* pending_actuator;
 };
 
 const ExampleScene kExamples[] = {
-    {"delta-sway", "delta", 18, 5, 3, 0, nullptr},
-    {"ruu-sway", "translational_3ruu", 11, 2, 3, 0, nullptr},
-    {"hexapod-rss-sway", "hexapod_6rss", 27, 5, 12, 0, nullptr},
-    {"t3-arm-turn", "t3_arm", 8, 1, 6, 3, nullptr},
-    {"knee-leg-swing", "knee_leg", 4, 1, 2, 3, nullptr},
-    {"rrr-redundant-push", "planar_3rrr_redundant", 7, 2, 3, 6, "leg0.elbow"},
+    {"delta-sway", "delta", 18, 5, 3, 0},
+    {"ruu-sway", "translational_3ruu", 11, 2, 3, 0},
+    {"hexapod-rss-sway", "hexapod_6rss", 27, 5, 12, 0},
+    {"t3-arm-turn", "t3_arm", 8, 1, 6, 3},
+    {"knee-leg-swing", "knee_leg", 4, 1, 2, 3},
+    {"rrr-redundant-push", "planar_3rrr_redundant", 7, 2, 3, 6},
 };
 
 json read_json(const fs::path& p) {
@@ -44,19 +41,8 @@ json read_json(const fs::path& p) {
   return json::parse(in);
 }
 
-// The scene to run: the shipped one, or a copy whose mechanism has the pending actuator passive.
-std::string scene_to_run(const ExampleScene& e, const ScratchDir& d) {
-  const fs::path scene = fs::path(LOOPSIM_ASSETS) / "scenes" / (std::string(e.scene) + ".json");
-  if (!e.pending_actuator) return scene.string();
-  json m = read_json(fs::path(LOOPSIM_ASSETS) / "mechanisms" / (std::string(e.mechanism) + ".json"));
-  for (json& b : m["bodies"])
-    if (b["joint"]["name"] == e.pending_actuator) b["joint"].erase("actuated");
-  std::ofstream(d.path() / "mechanism.json") << m.dump(2);
-  json s = read_json(scene);
-  s["mechanism"] = (d.path() / "mechanism.json").string();
-  s["actuator"]["efforts"].erase(e.pending_actuator);
-  std::ofstream(d.path() / "scene.json") << s.dump(2);
-  return (d.path() / "scene.json").string();
+std::string scene_path(const ExampleScene& e) {
+  return (fs::path(LOOPSIM_ASSETS) / "scenes" / (std::string(e.scene) + ".json")).string();
 }
 
 // The number after `key` (after `from`) in the summary line.
@@ -73,13 +59,8 @@ TEST_P(GraphExampleScene, InspectPrintsItsDegreesOfFreedom) {
   ScratchDir d(std::string("graph_example_inspect_") + e.mechanism);
   const std::string mechanism = (fs::path(LOOPSIM_ASSETS) / "mechanisms" / (std::string(e.mechanism) + ".json")).string();
   const RunResult r = run_loopsim({"inspect", mechanism}, d.path());
-  if (e.pending_actuator) {
-    // The rank and the freedoms come before the partition that refuses it.
-    EXPECT_NE(r.out.find(std::to_string(e.joints) + " joints - "), std::string::npos) << r.out;
-  } else {
-    ASSERT_EQ(r.code, 0) << r.out << r.err;
-    EXPECT_NE(r.out.find("assembled  closure residual"), std::string::npos) << r.out;
-  }
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("assembled  closure residual"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("= " + std::to_string(e.dof) + " degrees of freedom"), std::string::npos) << r.out;
   if (e.redundant)
     EXPECT_NE(r.out.find("redundant  " + std::to_string(e.redundant) + " rows"), std::string::npos) << r.out;
@@ -92,7 +73,7 @@ TEST_P(GraphExampleScene, SimulateRunsItsSceneClosedAndBalanced) {
   const ExampleScene& e = GetParam();
   ScratchDir d(std::string("graph_example_simulate_") + e.scene);
   const fs::path out = d.path() / "run.csv";
-  const RunResult r = run_loopsim({"simulate", scene_to_run(e, d), "--out", out.string()}, d.path());
+  const RunResult r = run_loopsim({"simulate", scene_path(e), "--out", out.string()}, d.path());
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   char shape[96];
   std::snprintf(shape, sizeof shape, "(graph: %d joints, %d loop%s, %d DOF)", e.joints, e.loops, e.loops == 1 ? "" : "s",

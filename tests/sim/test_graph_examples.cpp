@@ -42,9 +42,6 @@ struct Example {
   // error at dt = 1 ms over 1 s, about 1e-14 (2e-9 for the hexapod), with a margin.
   double drift_bound;
   const char* platform;                // a body that only translates (Delta, 3-RUU), or nullptr
-  // An actuated joint the partition does not take as actuated yet (more
-  // actuators than freedoms, the paper's section 4.2): loaded as passive.
-  const char* pending_actuator;
 };
 
 const Eigen::Vector3d kDown(0.0, 0.0, -9.81);
@@ -58,13 +55,13 @@ const std::vector<Example>& examples() {
     std::vector<std::string> rrr = planar_pin("leg1.wrist"), rrr2 = planar_pin("leg2.wrist");
     rrr.insert(rrr.end(), rrr2.begin(), rrr2.end());
     return std::vector<Example>{
-        {"Delta", "delta.json", 18, 5, 3, 3, {}, kDown, 0.5, 1e-12, "platform", nullptr},
-        {"Translational3Ruu", "translational_3ruu.json", 11, 2, 3, 3, {}, kDown, 0.5, 1e-12, "platform", nullptr},
-        {"Hexapod6Rss", "hexapod_6rss.json", 27, 5, 6, 12, {}, kDown, 0.5, 1e-8, nullptr, nullptr},
-        {"T3Arm", "t3_arm.json", 8, 1, 6, 6, planar_pin("elbow.pin"), kDown, 0.5, 1e-12, nullptr, nullptr},
-        {"KneeLeg", "knee_leg.json", 4, 1, 2, 2, planar_pin("knee.rod.pin"), kDown, 0.5, 1e-12, nullptr, nullptr},
+        {"Delta", "delta.json", 18, 5, 3, 3, {}, kDown, 0.5, 1e-12, "platform"},
+        {"Translational3Ruu", "translational_3ruu.json", 11, 2, 3, 3, {}, kDown, 0.5, 1e-12, "platform"},
+        {"Hexapod6Rss", "hexapod_6rss.json", 27, 5, 6, 12, {}, kDown, 0.5, 1e-8, nullptr},
+        {"T3Arm", "t3_arm.json", 8, 1, 6, 6, planar_pin("elbow.pin"), kDown, 0.5, 1e-12, nullptr},
+        {"KneeLeg", "knee_leg.json", 4, 1, 2, 2, planar_pin("knee.rod.pin"), kDown, 0.5, 1e-12, nullptr},
         {"Planar3RrrRedundant", "planar_3rrr_redundant.json", 7, 2, 4, 3, rrr, Eigen::Vector3d(0.0, -9.81, 0.0), 0.5,
-         1e-12, nullptr, "leg0.elbow"},
+         1e-12, nullptr},
     };
   }();
   return all;
@@ -101,9 +98,6 @@ struct Loaded {
     GraphFile f = load_graph_file(path_of(e));
     g = f.mechanism;
     home = f.home;
-    if (e.pending_actuator)
-      for (GraphJoint& j : g.joints)
-        if (j.name == e.pending_actuator) j.actuated = false;
     d = make_graph_data(g);
     q = home;
     graph_positions(g, d, q);
