@@ -1,6 +1,6 @@
 // The shipped graph examples through the binary: `loopsim inspect` on each
-// mechanism prints its degrees of freedom and the redundant rows of its
-// planar loops, and `loopsim simulate` runs each scene (exit 0) with every
+// mechanism prints its degrees of freedom, its actuation (the 3-RRR's
+// redundant) and the redundant rows of its planar loops, and `loopsim simulate` runs each scene (exit 0) with every
 // row of its CSV closed, the energy balanced against the held efforts' work,
 // and the mechanism moving.
 #include <gtest/gtest.h>
@@ -24,16 +24,16 @@ namespace fs = std::filesystem;
 struct ExampleScene {
   const char* scene;      // assets/scenes/<scene>.json
   const char* mechanism;  // assets/mechanisms/<mechanism>.json
-  int joints, loops, dof, redundant;
+  int joints, loops, actuated, dof, redundant;
 };
 
 const ExampleScene kExamples[] = {
-    {"delta-sway", "delta", 18, 5, 3, 0},
-    {"ruu-sway", "translational_3ruu", 11, 2, 3, 0},
-    {"hexapod-rss-sway", "hexapod_6rss", 27, 5, 12, 0},
-    {"t3-arm-turn", "t3_arm", 8, 1, 6, 3},
-    {"knee-leg-swing", "knee_leg", 4, 1, 2, 3},
-    {"rrr-redundant-push", "planar_3rrr_redundant", 7, 2, 3, 6},
+    {"delta-sway", "delta", 18, 5, 3, 3, 0},
+    {"ruu-sway", "translational_3ruu", 11, 2, 3, 3, 0},
+    {"hexapod-rss-sway", "hexapod_6rss", 27, 5, 6, 12, 0},
+    {"t3-arm-turn", "t3_arm", 8, 1, 6, 6, 3},
+    {"knee-leg-swing", "knee_leg", 4, 1, 2, 2, 3},
+    {"rrr-redundant-push", "planar_3rrr_redundant", 7, 2, 4, 3, 6},
 };
 
 json read_json(const fs::path& p) {
@@ -62,6 +62,9 @@ TEST_P(GraphExampleScene, InspectPrintsItsDegreesOfFreedom) {
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("assembled  closure residual"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("= " + std::to_string(e.dof) + " degrees of freedom"), std::string::npos) << r.out;
+  const std::string actuation = "actuation  " + std::to_string(e.actuated) + " actuated joints" +
+                               (e.actuated > e.dof ? " over " : ", ") + std::to_string(e.dof) + " DOF";
+  EXPECT_NE(r.out.find(actuation), std::string::npos) << r.out;
   if (e.redundant)
     EXPECT_NE(r.out.find("redundant  " + std::to_string(e.redundant) + " rows"), std::string::npos) << r.out;
   else
