@@ -179,13 +179,16 @@ class GraphSimulator {
   // The adaptive partition: where A_p of the current independent joints is
   // ill-conditioned (a singularity of those joints ahead: G grows without
   // bound), the joints a pivoted QR of A picks first become the dependent
-  // ones, the best-conditioned A_p at this pose; the independent rates are
-  // read off the closed rates, so the state does not change.
+  // ones where their A_p is at least twice as well conditioned; the
+  // independent rates are read off the closed rates, so the state does not
+  // change.
   // Between steps d_ holds A at q_ (the projection, observe() and
   // set_joint_rates leave it so): one LU of A_p gives its condition and G.
   void repartition_if_ill_conditioned() {
     graph_rate_map(d_);
-    if (d_.rcond_p >= kSwitchRcond) return;
+    recheck_rcond_ = std::min(kSwitchRcond, std::max(recheck_rcond_, 0.25 * d_.rcond_p));  // back up as it recovers
+    if (d_.rcond_p >= recheck_rcond_) return;
+    const double current = d_.rcond_p;
     const Eigen::VectorXd qd = d_.G * qd_a_;
     std::vector<int> all(g_.coordinates());
     for (int j = 0; j < g_.coordinates(); ++j) all[j] = j;
@@ -196,10 +199,25 @@ class GraphSimulator {
     std::sort(dep.begin(), dep.end());
     for (int j = 0; j < g_.coordinates(); ++j)
       if (!std::binary_search(dep.begin(), dep.end(), j)) indep.push_back(j);
-    if (dep == d_.dep) return;  // already the best there is
+    // Switch only to a set at least twice as well conditioned; otherwise look
+    // again when this one has lost half of its condition (no switching back
+    // and forth between sets alike, as where A's columns differ in scale and
+    // the best set's rcond is below kSwitchRcond too).
+    double candidate = 0.0;
+    if (dep != d_.dep) {
+      graph_rows_cols(d_, dep, A_candidate_);
+      lu_candidate_.compute(A_candidate_);
+      candidate = lu_candidate_.rcond();
+    }
+    if (!(candidate > 2.0 * current)) {
+      recheck_rcond_ = 0.5 * current;  // d_'s G and lu_p stay those of the partition kept
+      return;
+    }
     d_.dep = dep;
     d_.indep = indep;
     for (size_t i = 0; i < indep.size(); ++i) qd_a_[static_cast<Eigen::Index>(i)] = qd[indep[i]];
+    recheck_rcond_ = std::min(kSwitchRcond, 0.5 * candidate);
+    graph_rate_map(d_);  // G of the new partition, for a law that reads it before the step
     ++switches_;
   }
 
@@ -246,6 +264,9 @@ class GraphSimulator {
   Eigen::VectorXd q_, qd_a_, tau_, q_stage_, qd_stage_;
   Eigen::VectorXd kq_[4], kv_[4];
   Eigen::MatrixXd A_all_;  // the independent rows of A, every column (the adaptive partition)
+  Eigen::MatrixXd A_candidate_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_candidate_;
+  double recheck_rcond_ = kSwitchRcond;  // A_p's rcond below which another partition is sought
   long steps_ = 0, switches_ = 0;
   double rk45_tol_ = 0.0;  // 0: rk4
   Dopri5States<Eigen::VectorXd, Eigen::VectorXd> dopri_;
