@@ -4,6 +4,7 @@
 // fields and flags the general path does not take are refused by name.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -155,6 +156,40 @@ TEST(GraphSimulate, AHomeWhereTheClosureLosesRankIsRefused) {
   const RunResult r = run_loopsim({"simulate", s, "--out", (d.path() / "flat.csv").string()}, d.path());
   EXPECT_EQ(r.code, 3) << r.out << r.err;
   EXPECT_NE(r.err.find("rank drops at the home pose (1 of 5 rows there, 2 nearby)"), std::string::npos) << r.err;
+  d.remove();
+}
+
+// The redundantly actuated 3-RRR tracking sines with a PD law: its four
+// efforts are distributed (the summary says so) and, weighted by their
+// ranges, the weak elbow (+-0.5 N m against +-2) carries less of its range
+// than with equal weights.
+double peak_elbow_effort(const ScratchDir& d, bool equal_weights) {
+  std::ifstream in(fs::path(LOOPSIM_ASSETS) / "scenes/rrr-redundant-track.json");
+  json j = json::parse(in);
+  j["mechanism"] = (fs::path(LOOPSIM_ASSETS) / "mechanisms/planar_3rrr_redundant.json").string();
+  if (equal_weights)
+    j["actuator"]["weights"] = {{"leg0.base", 1.0}, {"leg1.base", 1.0}, {"leg2.base", 1.0}, {"leg0.elbow", 1.0}};
+  const std::string scene = (d.path() / "rrr.json").string(), out = (d.path() / "rrr.csv").string();
+  std::ofstream(scene) << j.dump(2);
+  const RunResult r = run_loopsim({"simulate", scene, "--out", out}, d.path());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("efforts of 4 actuated joints over 3 DOF distributed by minimum weighted norm"),
+            std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(0 evaluations beyond a limit)"), std::string::npos) << r.out;
+  std::vector<std::string> header;
+  const auto rows = csv_rows(out, header);
+  const size_t col = std::find(header.begin(), header.end(), "leg0.elbow.effort") - header.begin();
+  EXPECT_LT(col, header.size());
+  double peak = 0.0;
+  for (const auto& row : rows) peak = std::max(peak, std::abs(row[col]));
+  return peak;
+}
+
+TEST(GraphSimulate, RedundantActuatorsShareTheEffortByTheirRanges) {
+  ScratchDir d("graph_simulate_redundant");
+  const double weighted = peak_elbow_effort(d, false), equal = peak_elbow_effort(d, true);
+  EXPECT_GT(weighted, 0.0);
+  EXPECT_LT(weighted, 0.5 * equal) << "N m: the elbow's share with range weights against equal weights";
   d.remove();
 }
 
