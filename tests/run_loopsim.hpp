@@ -91,4 +91,21 @@ class ScratchDir {
   std::filesystem::path path_;
 };
 
+// A numeric CSV: its header's names into `header`, the rows as numbers.
+inline std::vector<std::vector<double>> csv_rows(const std::filesystem::path& p, std::vector<std::string>& header) {
+  std::ifstream in(p);
+  std::string line;
+  std::getline(in, line);
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) header.push_back(c);
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::vector<double> r;
+    for (std::string c; std::getline(ls, c, ',');) r.push_back(std::stod(c));
+    rows.push_back(r);
+  }
+  return rows;
+}
+
 }  // namespace loopsim::test

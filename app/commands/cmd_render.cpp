@@ -202,15 +202,7 @@ void check_output_files(const RenderFlags& f) {
 
 // The flags of a chain scene that a graph scene does not take, by name.
 void refuse_chain_flags(const RenderFlags& f) {
-  const cli::SolverFlags& s = f.solver;
-  const std::pair<const char*, const std::string*> only_chains[] = {
-      {"--method", &s.method}, {"--projection", &s.projection}, {"--independent", &s.independent},
-      {"--on-defect", &s.on_defect}};
-  for (const auto& [flag, value] : only_chains)
-    if (!value->empty())
-      throw InputError(std::string(flag) + ": a graph mechanism runs the general path (projection on, adaptive partition)");
-  if (!s.integrator.empty() && s.integrator != "rk4" && s.integrator != "rk45")
-    throw InputError("--integrator: '" + s.integrator + "': a graph mechanism steps with rk4 or rk45");
+  refuse_chain_solver_flags(f.solver);
   const OdeFlags& o = f.ode.values;
   const std::pair<const char*, const std::string*> ode[] = {
       {"--ode-stepper", &o.stepper}, {"--ode-iterations", &o.iterations}, {"--ode-erp", &o.erp},

@@ -31,10 +31,8 @@
 #include "sim/step/graph_simulator.hpp"
 
 namespace loopsim {
-namespace {
 
-// The flags of a chain scene that the general path does not take.
-void refuse_chain_flags(const cli::SolverFlags& f) {
+void refuse_chain_solver_flags(const cli::SolverFlags& f) {
   const std::pair<const char*, const std::string*> only_chains[] = {
       {"--method", &f.method}, {"--projection", &f.projection}, {"--independent", &f.independent},
       {"--on-defect", &f.on_defect}};
@@ -45,6 +43,7 @@ void refuse_chain_flags(const cli::SolverFlags& f) {
     throw InputError("--integrator: '" + f.integrator + "': a graph mechanism steps with rk4 or rk45");
 }
 
+namespace {
 
 // The ODE world beside the general path: its settings from the --ode-* flags
 // (a graph scene has no "ode" section), its step dividing the output rows.
@@ -98,7 +97,7 @@ double graph_ode_step(const cli::OdeCliFlags& f, const GraphScene& scene, long e
 
 int simulate_graph(const std::string& scene_path, std::string out, long every, const cli::SolverFlags& flags,
                    const cli::OdeCliFlags& ode_flags) {
-  refuse_chain_flags(flags);
+  refuse_chain_solver_flags(flags);
   GraphScene scene = load_graph_scene(scene_path);
   if (!flags.dt.empty()) scene.dt = cli::parse_double("--dt", flags.dt);
   if (!flags.duration.empty()) scene.duration = cli::parse_double("--duration", flags.duration);

@@ -77,22 +77,6 @@ TEST(ChainGeneral, AFourthActuatorMakesTheShoulderRedundantAndItsHomeIsTheFilesP
   d.remove();
 }
 
-std::vector<std::vector<double>> csv_rows(const fs::path& p, std::vector<std::string>& header) {
-  std::ifstream in(p);
-  std::string line;
-  std::getline(in, line);
-  std::stringstream hs(line);
-  for (std::string c; std::getline(hs, c, ',');) header.push_back(c);
-  std::vector<std::vector<double>> rows;
-  while (std::getline(in, line)) {
-    std::stringstream ls(line);
-    std::vector<double> r;
-    for (std::string c; std::getline(ls, c, ',');) r.push_back(std::stod(c));
-    rows.push_back(r);
-  }
-  return rows;
-}
-
 // The two-leg shoulder coasting without gravity from a leg0/base rate: its
 // loop stays closed, its energy kept to rk4's level; a chain scene's
 // array-valued fields are refused naming the field.

@@ -31,22 +31,6 @@ std::string scene_copy(const ScratchDir& d, const std::function<void(json&)>& ed
   return p;
 }
 
-std::vector<std::vector<double>> csv_rows(const fs::path& p, std::vector<std::string>& header) {
-  std::ifstream in(p);
-  std::string line;
-  std::getline(in, line);
-  std::stringstream hs(line);
-  for (std::string c; std::getline(hs, c, ',');) header.push_back(c);
-  std::vector<std::vector<double>> rows;
-  while (std::getline(in, line)) {
-    std::stringstream ls(line);
-    std::vector<double> r;
-    for (std::string c; std::getline(ls, c, ',');) r.push_back(std::stod(c));
-    rows.push_back(r);
-  }
-  return rows;
-}
-
 // Columns: t, crank, coupler (relative), rocker, their rates, energy, work, closure.
 // The coupler's end and the rocker's end, and their velocities, from plane geometry.
 void expect_closed(const std::vector<double>& r) {
