@@ -177,8 +177,8 @@ JointDesc read_joint(JsonObject o) {
 MechanismDesc load_mechanism(const std::string& path) {
   const nlohmann::json j = JsonObject::parse_file(path);
   if (is_graph_mechanism(j))
-    throw InputError(path + ": a mechanism in the graph format: `loopsim simulate` and `loopsim inspect` run it; "
-                     "render, view and bench take the chain format for now");
+    throw InputError(path + ": a mechanism in the graph format: `loopsim simulate`, `inspect` and `render` run it; "
+                     "view and bench take the chain format");
   MechanismDesc m = read_chain_mechanism(j, path);
   validate(m);
   return m;
