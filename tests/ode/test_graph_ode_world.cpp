@@ -277,6 +277,26 @@ TEST(GraphOdeWorld, FiveBarConvergesAtFirstOrder) {
   expect_first_order(tilted(scene_case("five-bar-swing.json")), kHorizon);
 }
 
+// The shipped examples (graph format) from their scenes' starts, under their
+// held efforts and gravity: every halving of ODE's step takes at least
+// kRatioLow off the error down to 0.5 ms (first order or better, no floor).
+// Near-static scenes converge faster than first order (ratios near 4): the
+// first-order term of ODE's error scales with the accelerations.
+// Not here: delta-sway and ruu-sway level off near 1.5e-6 rad at 0.5 ms,
+// the stand-in masses (GraphOdeWorld::kStandIn) of their massless joint
+// crosses (a stand-in of 1e-9 removes the floor, but ODE's integration of
+// such a body then fails on the four-bar's massless stub); t3-arm-turn levels
+// off at 1.3-1.9e-6 rad from 1 ms down, a mismatch that does not depend on
+// the step (not the reference's: a 5x finer one leaves it as it is).
+TEST(GraphOdeWorld, TheShippedExamplesConvergeWithoutAFloor) {
+  for (const char* scene : {"hexapod-rss-sway.json", "knee-leg-swing.json", "rrr-redundant-push.json"}) {
+    SCOPED_TRACE(scene);
+    const Case c = scene_case(scene);
+    const std::vector<double> e = ode_errors(c, c.g, kHorizon);
+    for (size_t i = 0; i + 1 < e.size(); ++i) EXPECT_GT(e[i] / e[i + 1], kRatioLow) << describe(e);
+  }
+}
+
 TEST(GraphOdeWorld, EveryCutOfTheFourBarConvergesAtFirstOrder) {
   for (test::FourBarCut cut : {test::FourBarCut::Planar3, test::FourBarCut::Weld, test::FourBarCut::Point})
     expect_first_order(tilted(four_bar_case(cut)), kHorizon);
