@@ -40,6 +40,7 @@
 #include "render/output/image.hpp"
 #include "sim/algorithm/graph_kinematics.hpp"
 #include "sim/io/graph_scene.hpp"
+#include "sim/step/graph_actuator_law.hpp"
 #include "sim/step/graph_simulator.hpp"
 #include "sim/step/simulation.hpp"
 
@@ -261,13 +262,14 @@ struct GraphFrame {
 GraphFrame graph_state(const std::string& name, long steps, double turn = 0.0) {
   GraphFrame st{load_graph_scene(test::scene_path(name)), {}};
   const GraphMechanism& g = st.scene.mechanism.mechanism;
-  GraphSimulator sim(g, st.scene.gravity, st.scene.dt, st.scene.mechanism.home);
+  GraphSimulator sim(g, st.scene.gravity, st.scene.dt, st.scene.mechanism.home, {}, st.scene.mechanism.home_targets);
   std::vector<std::pair<int, double>> given;
   for (const auto& [joint, rate] : st.scene.initial_rates)
     for (int j = 0; j < g.coordinates(); ++j)
       if (g.joints[j].name == joint) given.emplace_back(j, rate);
   sim.set_joint_rates(given);
-  for (long k = 0; k < steps; ++k) sim.step(st.scene.efforts);
+  GraphEfforts law(g, st.scene.law, sim.q(), sim.data().dof);
+  for (long k = 0; k < steps; ++k) sim.step(law.evaluate(sim));
   st.q = sim.q();
   if (turn != 0.0) {
     for (int j = 0; j < g.coordinates(); ++j)
@@ -308,6 +310,20 @@ TEST(RenderGolden, FourBarMatchesGolden) {
 
 TEST(RenderGolden, FiveBarMatchesGolden) {
   EXPECT_TRUE(matches_golden("five_bar", graph_frame(graph_state("five-bar-swing", kFiveBarSteps), kWidth, kHeight)));
+}
+
+// Five of the spatial and planar examples, 0.2 s into their scenes (the
+// knee leg's frame is not a golden: its knee pin is drawn far thicker than
+// its links).
+TEST(RenderGolden, TheGraphExamplesMatchTheirGoldens) {
+  for (const auto& [golden, scene] : {std::pair<const char*, const char*>{"delta", "delta-sway"},
+                                      {"ruu", "ruu-sway"},
+                                      {"hexapod_rss", "hexapod-rss-sway"},
+                                      {"t3_arm", "t3-arm-turn"},
+                                      {"rrr_redundant", "rrr-redundant-track"}}) {
+    SCOPED_TRACE(scene);
+    EXPECT_TRUE(matches_golden(golden, graph_frame(graph_state(scene, 200), kWidth, kHeight)));
+  }
 }
 
 // The overlay of a graph scene: the status line and the joint key (revolute,
