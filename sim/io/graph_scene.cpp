@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "sim/io/json_reader.hpp"
 #include "sim/model/error.hpp"
@@ -96,9 +97,8 @@ void read_actuator(JsonObject o, GraphScene& s) {
         if (ref.raw("offset").is_string()) {
           if (ref.string("offset") != "home") ref.fail("offset", "expected \"home\" or {\"joint\": value, ...}");
         } else {
-          law.offset = s.mechanism.home;  // joints not named keep their home
+          law.offset.setConstant(n, std::numeric_limits<double>::quiet_NaN());  // not named: the assembled home
           actuated_values(ref, "offset", g, law.offset);
-          s.offset_given = true;
         }
       }
       ref.finish();

@@ -30,7 +30,6 @@ struct GraphScene {
   double duration = 1.0, dt = 1e-3;
   std::map<std::string, double> initial_rates;  // joint name -> rad/s or m/s
   GraphLaw law;
-  bool offset_given = false;                     // pd: the reference offset is the file's, not the home
   Eigen::VectorXd efforts;                       // the constant law's, per tree joint (0 otherwise)
   std::string integrator = "rk4";
   double tol = 1e-9;                             // rk45's absolute tolerance

@@ -27,7 +27,7 @@ struct GraphLaw {
   // Per tree joint (entries of passive joints unused).
   Eigen::VectorXd effort;                  // constant
   Eigen::VectorXd amplitude, phase;        // pd reference, rad or m, rad
-  Eigen::VectorXd offset;                  // pd reference offset; empty: the assembled home
+  Eigen::VectorXd offset;                  // pd reference offset; empty or NaN: the assembled home
   double kp = 0.0, kd = 0.0, frequency = 0.0;
   Eigen::VectorXd limit_min, limit_max;    // empty: no limits
   Eigen::VectorXd weight;                  // W's diagonal per tree joint; 1 where not given

@@ -36,6 +36,8 @@ class GraphEfforts {
       if (law_.weight.size() == n && law_.weight[j] > 0.0) act_.weight[i] = law_.weight[j];
     }
     if (law_.offset.size() != n) law_.offset = home;
+    for (int j = 0; j < n; ++j)
+      if (std::isnan(law_.offset[j])) law_.offset[j] = home[j];  // a joint the scene's offset does not name
     redundant_ = ns > dof;
     tau_.setZero(n);
     pd_.setZero(ns);
