@@ -1,11 +1,13 @@
 // What the two halves of MechanismView share (mechanism_view.hpp): the joint
-// symbols' sizes and a few small geometric helpers. mechanism_view.cpp sizes
+// symbols' sizes and a few small geometric helpers (GraphView uses them too). mechanism_view.cpp sizes
 // the parts from the description; mechanism_items.cpp lays them out at an
 // instant.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -40,6 +42,30 @@ inline Eigen::Matrix4f affine(const Eigen::Matrix3d& L, const Eigen::Vector3d& t
   M.topLeftCorner<3, 3>() = L;
   M.topRightCorner<3, 1>() = t;
   return M.cast<float>();
+}
+
+// The convex hull of points in a plane, counter-clockwise (Andrew's monotone
+// chain); points closer than 1e-9 m count once, and fewer than three come
+// back as they are.
+inline std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> p) {
+  std::sort(p.begin(), p.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  p.erase(std::unique(p.begin(), p.end(), [](const auto& a, const auto& b) { return (a - b).norm() < 1e-9; }), p.end());
+  if (p.size() < 3) return p;
+  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+  };
+  std::vector<Eigen::Vector2d> h(2 * p.size());
+  size_t k = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  h.resize(k - 1);
+  return h;
 }
 
 }  // namespace loopsim::render::mechanism_detail

@@ -91,14 +91,16 @@ class GraphSimulator {
   // G at q() for the partition the next step uses (the adaptive partition
   // applied first): what a law that maps efforts through the rate map needs.
   const Eigen::MatrixXd& rate_map() {
-    repartition_if_ill_conditioned();
+    if (!partition_checked_) repartition_if_ill_conditioned();
+    partition_checked_ = true;  // the next step() takes it as it is
     return d_.G;
   }
 
   // One step of dt under the tree efforts tau (n: one per joint, 0 for a passive one).
   void step(const Eigen::VectorXd& tau) {
     tau_ = tau;
-    repartition_if_ill_conditioned();
+    if (!partition_checked_) repartition_if_ill_conditioned();
+    partition_checked_ = false;
     if (rk45()) {
       step_rk45();
     } else {
@@ -269,6 +271,7 @@ class GraphSimulator {
   double recheck_rcond_ = kSwitchRcond;  // A_p's rcond below which another partition is sought
   long steps_ = 0, switches_ = 0;
   double rk45_tol_ = 0.0;  // 0: rk4
+  bool partition_checked_ = false;  // rate_map() has run the adaptive partition at q_ since the last step
   Dopri5States<Eigen::VectorXd, Eigen::VectorXd> dopri_;
   long rk45_accepted_ = 0, rk45_rejected_ = 0;
 };
