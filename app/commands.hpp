@@ -42,6 +42,11 @@ void refuse_chain_solver_flags(const cli::SolverFlags& f);
 // simulate for a scene whose mechanism is in the graph format (simulate_graph.cpp).
 int simulate_graph(const std::string& scene_path, std::string out, long every, const cli::SolverFlags& flags,
                    const cli::OdeCliFlags& ode_flags);
+// The same for a scene already read: a graph scene, or a chain scene made
+// one by graph_scene_from_chain_scene (`simulate SCENE --path general`).
+struct GraphScene;
+int simulate_graph_scene(GraphScene scene, std::string out, long every, const cli::SolverFlags& flags,
+                         const cli::OdeCliFlags& ode_flags);
 
 class Simulation;
 // One stderr line per check that warned (simulator.hpp: energy defect, joint ranges).

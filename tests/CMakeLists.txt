@@ -60,8 +60,8 @@ target_compile_definitions(test_render_golden PRIVATE LOOPSIM_GOLDEN_DIR="${PROJ
 loopsim_binary_test(render/test_render_pipeline loopsim_app)
 loopsim_binary_test(render/test_plots loopsim_app)
 loopsim_binary_test(render/test_mechanism_visual loopsim_app)
-foreach(t bad_input bench chain_general cli csv_physics energy_balance graph_example_scenes graph_simulate inspect_graph
-          invariance op_count output_paths simd_environment stepping write_failures)
+foreach(t bad_input bench chain_general cli csv_physics energy_balance graph_checks graph_example_scenes graph_simulate
+          inspect_graph invariance op_count output_paths simd_environment stepping write_failures)
   loopsim_binary_test(app/test_${t} loopsim_app)
 endforeach()
 loopsim_binary_test(app/test_view loopsim_app)  # starts its own Xvfb (scripts/deps.sh installs xvfb)

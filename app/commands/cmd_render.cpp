@@ -276,6 +276,7 @@ int render_graph(RenderFlags& f) {
   const double cpu0 = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID), main0 = cpu_seconds(CLOCK_THREAD_CPUTIME_ID);
   GraphFrameLoop loop(*sim, law, renderer, csv, pool, writer, progress, f.opt, !f.no_png, vid.get());
   loop.ov.title = scene.name + "  -  " + g.name;
+  loop.ranges = GraphRangeCheck(scene.limits);
   if (!loop.run(n_frames, f.fps)) return 1;
   const auto t_fin = std::chrono::steady_clock::now();
   if (!loop.finish()) return 1;
@@ -285,6 +286,7 @@ int render_graph(RenderFlags& f) {
                cpu_main = cpu_seconds(CLOCK_THREAD_CPUTIME_ID) - main0;
   progress.clear();
   print_summary(scene.name, f, loop, writer.times(), wall, cpu_all, cpu_main, t_finish, t_prepass, vid != nullptr);
+  if (const std::string w = loop.ranges.warning(); !w.empty()) std::fprintf(stderr, "loopsim: %s\n", w.c_str());
   return g_interrupted ? 130 : 0;
 }
 

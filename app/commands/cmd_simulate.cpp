@@ -41,6 +41,8 @@ const std::string kHelp =
     "                                   their singularities (default), or keep them (the paper)\n"
     "  --out FILE.csv                   trajectory output (default: <scene name>.csv)\n"
     "  --every N                        write every N-th step (default 1; t = 0 always)\n"
+    "  --path fast|general              a fully parallel scene: the fixed-size path (default)\n"
+    "                                   or the general path (its CSV as a graph scene's)\n"
     "\n"
     "With --compare-ode the CSV adds ode.* columns, dev_pos and dev_rot.\n"
     "\n"
@@ -111,9 +113,12 @@ int cmd_simulate(int argc, char** argv) {
     std::fputs(cli::kOdeHelp, stdout);
     return 0;
   }
-  std::string out, v;
+  std::string out, v, path;
   long every = 1;
   args.value("--out", out);
+  args.value("--path", path);
+  if (!path.empty() && path != "fast" && path != "general")
+    throw InputError("--path: '" + path + "': expected fast or general");
   if (args.value("--every", v)) {
     every = cli::parse_long("--every", v);
     if (every < 1) throw InputError("--every: must be at least 1, got '" + v + "'");
@@ -123,8 +128,13 @@ int cmd_simulate(int argc, char** argv) {
   const bool compare_ode = ode_flags.compare;
   const std::vector<std::string> pos = args.positional();
   if (pos.size() != 1) throw InputError("simulate: expected one SCENE file (see loopsim simulate --help)");
-  if (is_graph_scene(pos[0])) return simulate_graph(pos[0], out, every, flags, ode_flags);
+  if (is_graph_scene(pos[0])) {
+    if (path == "fast")
+      throw InputError("--path fast: the scene's mechanism is not fully parallel; it runs on the general path only");
+    return simulate_graph(pos[0], out, every, flags, ode_flags);
+  }
   Scene scene = load_scene(pos[0]);
+  if (path == "general") return simulate_graph_scene(graph_scene_from_chain_scene(scene), out, every, flags, ode_flags);
   cli::apply_solver_flags(flags, scene);
   cli::apply_ode_flags(ode_flags, scene);
   if (compare_ode) check_ode_rows(scene, every, ode_flags.values.dt.empty() ? scene.file + ": field 'ode.dt'" : "--ode-dt");

@@ -219,6 +219,7 @@ void GraphFrameLoop::draw_frames(long n_frames, double fps) {
     while (sim.steps() < target && !g_interrupted) {
       if (efforts_) q_before_ = sim.q();
       sim.step(tau_);
+      ranges.after_step(sim);
       if (efforts_) {
         work += tau_.dot(sim.q() - q_before_);  // held efforts: exact over the step
         tau_ = law.evaluate(sim);

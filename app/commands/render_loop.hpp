@@ -18,6 +18,7 @@
 #include "render/output/video.hpp"
 #include "sim/ode/ode_compare.hpp"
 #include "sim/step/graph_actuator_law.hpp"
+#include "sim/step/graph_range_check.hpp"
 #include "sim/step/graph_simulator.hpp"
 #include "sim/step/simulation.hpp"
 
@@ -125,6 +126,7 @@ class GraphFrameLoop : public FrameStages {
   GraphSimulator& sim;
   GraphEfforts& law;
   GraphCsv& csv;  // trajectory.csv: simulate's columns, one row per frame
+  GraphRangeCheck ranges{Policy::Ignore};  // the scene's "limits", after every step
   double e0 = 0, energy = 0, work = 0, closure_max = 0, kinetic_max = 0;
 
   GraphFrameLoop(GraphSimulator& sim, GraphEfforts& law, render::FrameRenderer& renderer, GraphCsv& csv,

@@ -28,6 +28,7 @@
 #include "sim/model/error.hpp"
 #include "sim/ode/graph_ode_world.hpp"
 #include "sim/step/graph_actuator_law.hpp"
+#include "sim/step/graph_range_check.hpp"
 #include "sim/step/graph_simulator.hpp"
 
 namespace loopsim {
@@ -98,7 +99,12 @@ double graph_ode_step(const cli::OdeCliFlags& f, const GraphScene& scene, long e
 int simulate_graph(const std::string& scene_path, std::string out, long every, const cli::SolverFlags& flags,
                    const cli::OdeCliFlags& ode_flags) {
   refuse_chain_solver_flags(flags);
-  GraphScene scene = load_graph_scene(scene_path);
+  return simulate_graph_scene(load_graph_scene(scene_path), std::move(out), every, flags, ode_flags);
+}
+
+int simulate_graph_scene(GraphScene scene, std::string out, long every, const cli::SolverFlags& flags,
+                         const cli::OdeCliFlags& ode_flags) {
+  refuse_chain_solver_flags(flags);
   if (!flags.dt.empty()) scene.dt = cli::parse_double("--dt", flags.dt);
   if (!flags.duration.empty()) scene.duration = cli::parse_double("--duration", flags.duration);
   if (!(scene.dt > 0 && scene.dt <= 0.1)) throw InputError("--dt: must lie in (0, 0.1] s");
@@ -140,12 +146,14 @@ int simulate_graph(const std::string& scene_path, std::string out, long every, c
   const long n_steps = std::lround(scene.duration / scene.dt);
   double step_seconds = 0.0;
   InterruptGuard interrupt;
+  GraphRangeCheck ranges(scene.limits);
   try {
     for (long i = 1; i <= n_steps && !interrupt.interrupted(); ++i) {
       q_before = sim.q();
       if (ode.world) ode.world->set_efforts(tau);  // held over this step in both worlds
       const auto t0 = std::chrono::steady_clock::now();
       sim.step(tau);
+      ranges.after_step(sim);
       work += tau.dot(sim.q() - q_before);  // held efforts: exact over the step
       tau = law.evaluate(sim);              // the next step's, as the row shows them
       step_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -206,6 +214,7 @@ int simulate_graph(const std::string& scene_path, std::string out, long every, c
                   ode.world->stand_in_bodies() == 1 ? "y" : "ies");
   }
   std::printf(" -> %s\n", out.c_str());
+  if (const std::string w = ranges.warning(); !w.empty()) std::fprintf(stderr, "loopsim: %s\n", w.c_str());
   return 0;
 }
 

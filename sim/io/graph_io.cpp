@@ -29,6 +29,13 @@ GraphJoint read_tree_joint(JsonObject o, std::string& parent, double& home) {
   j.actuated = o.boolean("actuated", false);
   home = o.number("home", 0.0);
   if (!(std::abs(home) <= 1e3)) o.fail("home", "must lie within 1e3 (rad or m)");
+  if (o.has("range")) {
+    const std::vector<double> r = o.numbers("range", 2);
+    if (!(r[0] < r[1]) || !(std::abs(r[0]) <= 1e3 && std::abs(r[1]) <= 1e3))
+      o.fail("range", "expected [lower, upper] with lower < upper, within 1e3 (rad or m)");
+    j.lower = r[0];
+    j.upper = r[1];
+  }
   o.finish();
   return j;
 }

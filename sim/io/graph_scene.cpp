@@ -6,6 +6,7 @@
 
 #include "sim/io/json_reader.hpp"
 #include "sim/model/error.hpp"
+#include "sim/model/graph_from_chains.hpp"
 
 namespace loopsim {
 namespace {
@@ -169,9 +170,69 @@ GraphScene load_graph_scene(const std::string& path) {
     s.law.effort = s.efforts;
   }
   if (o.has("solver")) read_solver(o.object("solver"), s);
+  const std::string limits = o.string("limits", "stop");
+  if (!parse_policy(limits, s.limits))
+    o.fail("limits", "'" + limits + "': expected one of " + name_list(kPolicies));
   if (!(s.duration / s.dt <= 1e9)) o.fail("duration", "gives more than 1e9 steps of dt");
   o.finish();
   return s;
+}
+
+GraphScene graph_scene_from_chain_scene(const Scene& s) {
+  auto refuse = [&](const std::string& field, const std::string& why) {
+    throw InputError(s.file + ": field '" + field + "': " + why + " (--path general)");
+  };
+  GraphScene g;
+  g.file = s.file;
+  g.name = s.name;
+  g.description = s.description;
+  g.mechanism_file = s.mechanism.file;
+  g.mechanism = graph_file_from_chains(s.mechanism);
+  g.gravity = s.gravity;
+  g.duration = s.duration;
+  g.dt = s.solver.dt;
+  g.limits = s.limits;
+  if (s.solver.integrator != Integrator::Rk4 && s.solver.integrator != Integrator::Rk45)
+    refuse("solver.integrator", std::string("'") + integrator_name(s.solver.integrator) +
+                                    "': the general path steps with rk4 or rk45");
+  g.integrator = integrator_name(s.solver.integrator);
+  g.tol = s.solver.tol;
+  if (!s.initial.home || !s.initial.actuated_positions.empty())
+    refuse("initial", "the general path starts at the home pose");
+  const GraphMechanism& m = g.mechanism.mechanism;
+  const ChainGraphIndex ix = chain_graph_index(s.mechanism);
+  std::vector<int> actuated;  // tree joint of actuator i, in the chain law's order
+  for (size_t r = 0; r < s.mechanism.chains.size(); ++r)
+    for (size_t j = 0; j < s.mechanism.chains[r].joints.size(); ++j)
+      if (s.mechanism.chains[r].joints[j].actuated) actuated.push_back(ix.chain_joint(static_cast<int>(r), static_cast<int>(j)));
+  for (size_t i = 0; i < s.initial.actuated_velocities.size() && i < actuated.size(); ++i)
+    g.initial_rates[m.joints[actuated[i]].name] = s.initial.actuated_velocities[i];
+  const int n = m.coordinates();
+  const ActuatorLaw& a = s.actuator;
+  GraphLaw& law = g.law;
+  law.effort.setZero(n);
+  g.efforts.setZero(n);
+  if (a.kind == ActuatorLaw::Kind::Csv) refuse("actuator.law", "a torque history is not taken by the general path");
+  if (a.kind != ActuatorLaw::Kind::None && std::abs(a.period - s.solver.dt) > 1e-12 * a.period)
+    refuse("actuator.period", "the general path evaluates the law every step: the period must equal solver.dt");
+  law.kind = a.kind == ActuatorLaw::Kind::Pd         ? GraphLaw::Kind::Pd
+             : a.kind == ActuatorLaw::Kind::Constant ? GraphLaw::Kind::Constant
+                                                     : GraphLaw::Kind::None;
+  law.kp = a.kp;
+  law.kd = a.kd;
+  law.frequency = a.frequency;
+  law.amplitude.setZero(n);
+  law.phase.setZero(n);
+  law.offset.setConstant(n, std::numeric_limits<double>::quiet_NaN());  // NaN: the assembled home
+  for (size_t i = 0; i < actuated.size(); ++i) {
+    const int j = actuated[i];
+    if (i < a.amplitude.size()) law.amplitude[j] = a.amplitude[i];
+    if (i < a.phase.size()) law.phase[j] = a.phase[i];
+    if (!s.offset_is_home && i < a.offset.size()) law.offset[j] = a.offset[i];
+    if (i < a.constant.size()) law.effort[j] = a.constant[i];
+  }
+  g.efforts = law.effort;
+  return g;
 }
 
 }  // namespace loopsim

@@ -19,6 +19,8 @@
 
 #include "sim/io/graph_io.hpp"
 #include "sim/model/graph_actuator.hpp"
+#include "sim/model/scene.hpp"
+#include "sim/model/solver.hpp"
 
 namespace loopsim {
 
@@ -33,6 +35,7 @@ struct GraphScene {
   Eigen::VectorXd efforts;                       // the constant law's, per tree joint (0 otherwise)
   std::string integrator = "rk4";
   double tol = 1e-9;                             // rk45's absolute tolerance
+  Policy limits = Policy::Stop;                  // a joint leaving its range while running
 };
 
 // Whether the scene file at `path` names a mechanism in the graph format
@@ -41,5 +44,15 @@ bool is_graph_scene(const std::string& path);
 
 // Every error is an InputError naming the file and the field.
 GraphScene load_graph_scene(const std::string& path);
+
+// A chain-format scene (scene_file.hpp) as a graph scene, to run its
+// mechanism on the general path (`loopsim simulate SCENE --path general`):
+// the mechanism by graph_file_from_chains (joints "chain/joint"), the same
+// gravity, duration, step and integrator, the pd law's gains and reference
+// per actuated joint, the constant law's efforts, the actuated joints'
+// initial rates. What the general path does not take is refused naming the
+// scene's field: a csv law, a control period other than the step, a start
+// other than the home pose, an integrator other than rk4 and rk45.
+GraphScene graph_scene_from_chain_scene(const Scene& s);
 
 }  // namespace loopsim

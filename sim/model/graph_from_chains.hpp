@@ -79,6 +79,10 @@ inline void add_chain(const ChainDesc& c, int first_joint, GraphMechanism& g) {
     gj.origin = jd.origin;
     gj.axis = jd.axis;
     gj.actuated = jd.actuated;
+    if (jd.limits_motion) {  // a "range"; a "branch" only picks the assembly, which the home targets do here
+      gj.lower = jd.lower;
+      gj.upper = jd.upper;
+    }
     g.joints.push_back(gj);
     GraphBody body;
     body.name = c.name + "/link" + std::to_string(j);

@@ -48,6 +48,10 @@ struct GraphJoint {
   Pose origin;     // parent body frame -> joint frame at q = 0
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // unit, in the joint frame
   bool actuated = false;
+  // The joint's range (rad or m, "range" in the file): checked at the
+  // assembled home and after every step (the scene's "limits" policy).
+  double lower = -INFINITY, upper = INFINITY;
+  bool has_range() const { return std::isfinite(lower) || std::isfinite(upper); }
 };
 
 enum class CutKind { Weld, Point, Revolute, Universal, Prismatic, Planar3 };

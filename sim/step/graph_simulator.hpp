@@ -46,6 +46,10 @@ class GraphSimulator {
     graph_partition(g_, d_);
     project(false);
     check_rank_at_home();
+    if (const int j = joint_out_of_range(); j >= 0)
+      throw InputError("graph mechanism '" + g_.name + "': field 'range': joint '" + g_.joints[j].name +
+                       "' is at " + std::to_string(q_[j]) + " at the assembled home, outside its range [" +
+                       std::to_string(g_.joints[j].lower) + ", " + std::to_string(g_.joints[j].upper) + "]");
     qd_a_.setZero(d_.dof);
     tau_.setZero(g_.coordinates());
   }
@@ -101,26 +105,36 @@ class GraphSimulator {
     tau_ = tau;
     if (!partition_checked_) repartition_if_ill_conditioned();
     partition_checked_ = false;
-    if (rk45()) {
-      step_rk45();
-    } else {
-      for (int s = 0; s < 4; ++s) {
-        static constexpr double kStage[4] = {0.0, 0.5, 0.5, 1.0};
-        q_stage_ = q_;
-        qd_stage_ = qd_a_;
-        if (s > 0) {
-          q_stage_.noalias() += (kStage[s] * dt_) * kq_[s - 1];
-          qd_stage_.noalias() += (kStage[s] * dt_) * kv_[s - 1];
-        }
-        graph_forward_dynamics(g_, d_, gravity_, q_stage_, qd_stage_, tau_);
-        kq_[s].noalias() = d_.G * qd_stage_;
-        kv_[s] = d_.qdd_a;
-      }
-      q_.noalias() += (dt_ / 6.0) * (kq_[0] + 2.0 * kq_[1] + 2.0 * kq_[2] + kq_[3]);
-      qd_a_.noalias() += (dt_ / 6.0) * (kv_[0] + 2.0 * kv_[1] + 2.0 * kv_[2] + kv_[3]);
+    Dopri5Result r;
+    try {
+      r = integrate();
+    } catch (const SimulationError& e) {  // a singular A_p or I_aa inside the step: say when
+      char at[64];
+      std::snprintf(at, sizeof at, " (in the step from t = %.6f s)", time());
+      throw SimulationError(e.what() + std::string(at));
+    }
+    if (!r.ok) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "rk45's step fell to %.3g s at t = %.6f s (tol %.3g): stiff or singular here",
+                    r.h_last, time() + r.t_fail, rk45_tol_);
+      throw SimulationError("graph mechanism '" + g_.name + "': " + buf);
+    }
+    if (!q_.allFinite() || !qd_a_.allFinite() || !(qd_a_.cwiseAbs().maxCoeff() <= kMaxRate)) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "diverged in the step from t = %.6f s: %s", time(),
+                    q_.allFinite() && qd_a_.allFinite() ? "an independent rate passed 1e6 rad/s or m/s"
+                                                        : "the state is not finite");
+      throw SimulationError("graph mechanism '" + g_.name + "': " + buf);
     }
     project(true);
     ++steps_;
+  }
+
+  // The first joint outside its range at q() (GraphJoint::lower, upper), or -1.
+  int joint_out_of_range() const {
+    for (int j = 0; j < g_.coordinates(); ++j)
+      if (q_[j] < g_.joints[j].lower || q_[j] > g_.joints[j].upper) return j;
+    return -1;
   }
 
   double time() const { return static_cast<double>(steps_) * dt_; }
@@ -223,8 +237,31 @@ class GraphSimulator {
     ++switches_;
   }
 
+  // dt by rk4 (one step) or rk45 on (q, qd_a), the partition held.
+  Dopri5Result integrate() {
+    if (rk45()) {
+      return step_rk45();
+    } else {
+      for (int s = 0; s < 4; ++s) {
+        static constexpr double kStage[4] = {0.0, 0.5, 0.5, 1.0};
+        q_stage_ = q_;
+        qd_stage_ = qd_a_;
+        if (s > 0) {
+          q_stage_.noalias() += (kStage[s] * dt_) * kq_[s - 1];
+          qd_stage_.noalias() += (kStage[s] * dt_) * kv_[s - 1];
+        }
+        graph_forward_dynamics(g_, d_, gravity_, q_stage_, qd_stage_, tau_);
+        kq_[s].noalias() = d_.G * qd_stage_;
+        kv_[s] = d_.qdd_a;
+      }
+      q_.noalias() += (dt_ / 6.0) * (kq_[0] + 2.0 * kq_[1] + 2.0 * kq_[2] + kq_[3]);
+      qd_a_.noalias() += (dt_ / 6.0) * (kv_[0] + 2.0 * kv_[1] + 2.0 * kv_[2] + kv_[3]);
+    }
+    return Dopri5Result{};  // ok
+  }
+
   // dt by rk45 on (q, qd_a), the partition held over the interval.
-  void step_rk45() {
+  Dopri5Result step_rk45() {
     auto deriv = [&](const Eigen::VectorXd& q, const Eigen::VectorXd& qd_a, Eigen::VectorXd& qdot,
                      Eigen::VectorXd& qdd_a) {
       graph_forward_dynamics(g_, d_, gravity_, q, qd_a, tau_);
@@ -236,15 +273,11 @@ class GraphSimulator {
         [] { return false; });
     rk45_accepted_ += r.accepted;
     rk45_rejected_ += r.rejected;
-    if (!r.ok) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "rk45's step fell to %.3g s at t = %.6f s (tol %.3g): stiff or singular here",
-                    r.h_last, time() + r.t_fail, rk45_tol_);
-      throw SimulationError("graph mechanism '" + g_.name + "': " + buf);
-    }
+    return r;
   }
 
   static constexpr double kSwitchRcond = 0.1;  // of A_p: below it the partition is chosen again
+  static constexpr double kMaxRate = 1e6;      // rad/s or m/s: beyond it the integration has diverged
 
   // Newton on the dependent joints; `after_step`: in step(), else the assembly.
   void project(bool after_step) {

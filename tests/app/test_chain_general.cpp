@@ -7,7 +7,9 @@
 // "chain/joint".
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -108,6 +110,84 @@ TEST(ChainGeneral, TheTwoLegShoulderCoastsClosed) {
   const RunResult bad = run_loopsim({"simulate", write(d, "bad.json", s), "--out", out}, d.path());
   EXPECT_EQ(bad.code, 2) << bad.out << bad.err;
   EXPECT_NE(bad.err.find("field 'actuator.efforts'"), std::string::npos) << bad.err;
+  d.remove();
+}
+
+// A chain joint's "range" bounds the motion on the general path too (the
+// Stewart platform's sliders as a graph); a "branch" only picks the assembly,
+// which the home targets do there, so the shoulder's joints stay unbounded.
+TEST(ChainGeneral, RangesCarryOverToTheGeneralPathAndBranchesDoNot) {
+  const GraphFile stewart = load_graph_file((fs::path(LOOPSIM_ASSETS) / "mechanisms/stewart_platform.json").string());
+  int bounded = 0;
+  for (const GraphJoint& j : stewart.mechanism.joints)
+    if (j.has_range()) {
+      ++bounded;
+      EXPECT_NE(j.name.find("/slider"), std::string::npos) << j.name;
+      EXPECT_DOUBLE_EQ(j.lower, 0.9);
+      EXPECT_DOUBLE_EQ(j.upper, 1.5);
+    }
+  EXPECT_EQ(bounded, 6);
+  const GraphFile shoulder_graph = load_graph_file((fs::path(LOOPSIM_ASSETS) / "mechanisms/planar_shoulder.json").string());
+  for (const GraphJoint& j : shoulder_graph.mechanism.joints) EXPECT_FALSE(j.has_range()) << j.name;
+}
+
+// The four reference scenes on both paths (`simulate SCENE` and `simulate
+// SCENE --path general`): every row's actuated coordinates (rad, and m for
+// the Stewart platform's sliders), their rates and the energy agree. The
+// general path integrates all joints and the independent rates with the
+// same RK4 and projection, so the two differ by round-off only.
+struct PathRun {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  size_t col(const std::string& name) const {
+    const size_t c = std::find(header.begin(), header.end(), name) - header.begin();
+    EXPECT_LT(c, header.size()) << name;
+    return std::min(c, header.size() - 1);
+  }
+};
+
+PathRun run_path(const ScratchDir& d, const std::string& scene, const std::string& path, const std::string& duration) {
+  const std::string csv = (d.path() / (scene + "." + path + ".csv")).string();
+  const RunResult r = run_loopsim({"simulate", (fs::path(LOOPSIM_ASSETS) / "scenes" / (scene + ".json")).string(),
+                                   "--path", path, "--duration", duration, "--out", csv}, d.path());
+  EXPECT_EQ(r.code, 0) << r.err;
+  if (path == "general") EXPECT_NE(r.out.find("general path (graph:"), std::string::npos) << r.out;
+  PathRun p;
+  p.rows = csv_rows(csv, p.header);
+  return p;
+}
+
+TEST(ChainGeneral, TheReferenceScenesAgreeOnBothPaths) {
+  ScratchDir d("chain_general_paths");
+  const std::pair<const char*, std::vector<std::string>> scenes[] = {
+      {"shoulder-track", {"leg0/base", "leg1/base", "leg2/base"}},
+      {"shoulder-coast", {"leg0/base", "leg1/base", "leg2/base"}},
+      {"stewart-track", {"leg0/slider", "leg1/slider", "leg2/slider", "leg3/slider", "leg4/slider", "leg5/slider"}},
+      {"stewart-sway", {"leg0/slider", "leg1/slider", "leg2/slider", "leg3/slider", "leg4/slider", "leg5/slider"}},
+  };
+  for (const auto& [scene, actuated] : scenes) {
+    const PathRun fast = run_path(d, scene, "fast", "2"), general = run_path(d, scene, "general", "2");
+    ASSERT_EQ(fast.rows.size(), general.rows.size()) << scene;
+    ASSERT_EQ(fast.rows.size(), 2001u) << scene;
+    double dq = 0.0, dqd = 0.0, de = 0.0, travel = 0.0;
+    for (size_t i = 0; i < actuated.size(); ++i) {
+      const size_t qf = fast.col("q_a" + std::to_string(i)), vf = fast.col("qd_a" + std::to_string(i));
+      const size_t qg = general.col(actuated[i]), vg = general.col(actuated[i] + ".rate");
+      for (size_t k = 0; k < fast.rows.size(); ++k) {
+        dq = std::max(dq, std::abs(fast.rows[k][qf] - general.rows[k][qg]));
+        dqd = std::max(dqd, std::abs(fast.rows[k][vf] - general.rows[k][vg]));
+        travel = std::max(travel, std::abs(fast.rows[k][qf] - fast.rows[0][qf]));
+      }
+    }
+    const size_t ef = fast.col("energy"), eg = general.col("energy");
+    for (size_t k = 0; k < fast.rows.size(); ++k) de = std::max(de, std::abs(fast.rows[k][ef] - general.rows[k][eg]));
+    std::printf("%s, 2 s: fast against general path, actuated coordinates %.3g, rates %.3g, energy %.3g J\n", scene,
+                dq, dqd, de);
+    EXPECT_LT(dq, 1e-12) << scene << ": rad or m";
+    EXPECT_LT(dqd, 1e-10) << scene << ": rad/s or m/s";
+    EXPECT_LT(de, 1e-9) << scene << ": J";
+    EXPECT_GT(travel, 0.01) << scene << ": it moves";
+  }
   d.remove();
 }
 

@@ -15,6 +15,7 @@
 #include <Eigen/Dense>
 
 #include "fixtures.hpp"
+#include "graph_lagrange.hpp"
 #include "sim/algorithm/graph_effort_distribution.hpp"
 #include "sim/io/graph_io.hpp"
 #include "sim/step/graph_actuator_law.hpp"
@@ -182,52 +183,6 @@ TEST(GraphActuation, AHeavierWeightLoadsItsActuatorLess) {
   EXPECT_LT(peak_elbow(100.0), 0.5 * peak_elbow(1.0));
 }
 
-// The reference: q and qd in all joint coordinates, qdd from
-// [M A^T; A 0] [qdd; lambda] = [tau - C; -b], classical RK4, and after each
-// step q and qd projected onto Phi = 0, A qd = 0 by least-norm Gauss-Newton
-// corrections (all coordinates moved, not a partition's dependent ones).
-struct LagrangeReference {
-  GraphMechanism g;
-  GraphData d;
-  Eigen::VectorXd q, qd;
-
-  Eigen::VectorXd accelerations(const Eigen::VectorXd& q_, const Eigen::VectorXd& qd_) {
-    graph_positions(g, d, q_);
-    graph_velocities(g, d, qd_);
-    graph_constraints(g, d, true);
-    graph_mass_matrix(g, d);
-    graph_bias_forces(g, d, kGravity);
-    const int n = d.n, m = d.m;
-    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + m, n + m);
-    K.topLeftCorner(n, n) = d.M;
-    K.topRightCorner(n, m) = d.A.transpose();
-    K.bottomLeftCorner(m, n) = d.A;
-    Eigen::VectorXd rhs(n + m);
-    rhs << -d.C, -d.b;
-    // redundant rows make K singular: the least-squares solution of a consistent system
-    return K.completeOrthogonalDecomposition().solve(rhs).head(n);
-  }
-  void step(double h) {
-    Eigen::VectorXd kq[4], kv[4];
-    const double c[4] = {0.0, 0.5, 0.5, 1.0};
-    for (int s = 0; s < 4; ++s) {
-      const Eigen::VectorXd qs = s ? Eigen::VectorXd(q + c[s] * h * kq[s - 1]) : q;
-      const Eigen::VectorXd vs = s ? Eigen::VectorXd(qd + c[s] * h * kv[s - 1]) : qd;
-      kq[s] = vs;
-      kv[s] = accelerations(qs, vs);
-    }
-    q += h / 6 * (kq[0] + 2 * kq[1] + 2 * kq[2] + kq[3]);
-    qd += h / 6 * (kv[0] + 2 * kv[1] + 2 * kv[2] + kv[3]);
-    for (int it = 0; it < 10; ++it) {
-      graph_positions(g, d, q);
-      graph_constraints(g, d, false);
-      if (d.phi.cwiseAbs().maxCoeff() < 1e-14) break;
-      q -= d.A.completeOrthogonalDecomposition().solve(d.phi);
-    }
-    qd -= d.A.completeOrthogonalDecomposition().solve(d.A * qd);
-  }
-};
-
 // The five-bar swinging through its stretched pose under gravity for 1 s:
 // the general path at rk45 tol 1e-12 and the reference agree to 1e-8 rad
 // in every joint coordinate (the closure makes that metres at the links'
@@ -237,7 +192,7 @@ TEST(GraphActuation, Rk45AgreesWithLagrangeMultipliersInAllCoordinates) {
   GraphSimulator sim(f.mechanism, kGravity, 1e-3, f.home);
   sim.use_rk45(1e-12);
   sim.set_joint_rates({{joint(f.mechanism, "left.motor"), 1.0}, {joint(f.mechanism, "right.motor"), -1.0}});
-  LagrangeReference ref{f.mechanism, make_graph_data(f.mechanism), sim.q(), sim.rates()};
+  test::LagrangeReference ref{f.mechanism, make_graph_data(f.mechanism), kGravity, sim.q(), sim.rates()};
   const Eigen::VectorXd none = Eigen::VectorXd::Zero(f.mechanism.coordinates());
   double worst = 0.0;
   for (int k = 0; k < 1000; ++k) {

@@ -30,6 +30,7 @@ constexpr double kRoundTrip = 1e-9;   // relative, inverse then forward dynamics
 constexpr double kGradient = 1e-6;    // relative, holding efforts against dV/dq_a
 constexpr double kCoastDt = 1e-3;     // s, rk4
 constexpr int kCoastSteps = 1000;     // 1 s
+constexpr int kRk45Steps = 300;      // 0.3 s, rk45
 
 struct Example {
   const char* name;  // the test's suffix
@@ -193,6 +194,67 @@ TEST_P(GraphExample, CoastsKeepingItsEnergyAndItsLoops) {
   if (platform > 0) {
     EXPECT_LT(turn, 1e-10) << "the platform only translates";
   }
+}
+
+// Coasting at rk45 tol 1e-10 (gravity off) the energy holds to 1e-10 of the
+// kinetic energy, the worst of the reference mechanisms' rk45 runs at a
+// looser tol 1e-9 being 2.3e-10 (docs/accuracy.md), and the loops to 1e-12.
+TEST_P(GraphExample, CoastsAtRk45KeepingItsEnergyToTheTolerance) {
+  const Example& e = GetParam();
+  Loaded m(e);
+  GraphSimulator sim(m.g, Eigen::Vector3d::Zero(), kCoastDt, m.home);
+  sim.use_rk45(1e-10);
+  std::mt19937 rng(5);
+  sim.set_independent_rates(random_vector(rng, sim.data().dof, e.coast_rate));
+  const Eigen::VectorXd tau = Eigen::VectorXd::Zero(m.d.n);
+  const GraphSimulator::Observation start = sim.observe();
+  double drift = 0.0, closure = start.closure;
+  for (int step = 0; step < kRk45Steps; ++step) {
+    sim.step(tau);
+    const GraphSimulator::Observation o = sim.observe();
+    drift = std::max(drift, std::abs(o.energy - start.energy));
+    closure = std::max(closure, o.closure);
+  }
+  std::printf("%s: coasting %.1f s at rk45 tol 1e-10, energy drift relative %.3g, largest closure %.2g, %ld steps "
+              "taken\n", e.name, kRk45Steps * kCoastDt, drift / start.kinetic, closure, sim.rk45_accepted());
+  EXPECT_LT(drift / start.kinetic, 1e-10);
+  EXPECT_LT(closure, kClosure);
+}
+
+// Against an independent reference: Lagrange multipliers in all joint
+// coordinates (graph_lagrange.hpp: RK4 at 0.1 ms, positions and rates
+// projected) from the same closed start under the example's gravity, the
+// general path at rk45 tol 1e-12 puts every joint within 1e-8 rad or m and
+// every body's centre of mass within 1e-8 m of it over 0.3 s.
+TEST_P(GraphExample, Rk45AgreesWithLagrangeMultipliersInAllCoordinates) {
+  const Example& e = GetParam();
+  Loaded m(e);
+  GraphSimulator sim(m.g, e.gravity, 1e-3, m.home);
+  sim.use_rk45(1e-12);
+  std::mt19937 rng(11);
+  sim.set_independent_rates(random_vector(rng, sim.data().dof, e.coast_rate));
+  test::LagrangeReference ref{m.g, make_graph_data(m.g), e.gravity, sim.q(), sim.rates()};
+  GraphData pose = make_graph_data(m.g);
+  auto com = [&](const Eigen::VectorXd& q, int b) {
+    graph_positions(m.g, pose, q);
+    return Eigen::Vector3d(pose.p[b] + pose.R[b] * m.g.bodies[b].com);
+  };
+  const Eigen::VectorXd tau = Eigen::VectorXd::Zero(m.d.n);
+  double joints = 0.0, bodies = 0.0, travel = 0.0;
+  const Eigen::VectorXd q0 = sim.q();
+  for (int k = 0; k < 300; ++k) {
+    sim.step(tau);
+    for (int s = 0; s < 10; ++s) ref.step(1e-4);
+    joints = std::max(joints, max_abs(sim.q() - ref.q));
+    travel = std::max(travel, max_abs(sim.q() - q0));
+    for (int b = 1; b < static_cast<int>(m.g.bodies.size()); ++b)
+      bodies = std::max(bodies, (com(sim.q(), b) - com(ref.q, b)).norm());
+  }
+  std::printf("%s: 0.3 s at rk45 1e-12 against Lagrange multipliers (RK4 0.1 ms, projected): joints %.3g rad or m, "
+              "centres of mass %.3g m, joints travel up to %.3g\n", e.name, joints, bodies, travel);
+  EXPECT_LT(joints, 1e-8) << "rad or m";
+  EXPECT_LT(bodies, 1e-8) << "m";
+  EXPECT_GT(travel, 0.02) << "it must move";
 }
 
 // The tree terms that the Lagrange-multiplier reference below takes from the
