@@ -39,12 +39,15 @@ struct OdeCliFlags;
 // The solver flags of a chain scene that a graph scene does not take, refused
 // by name (InputError); simulate and render (simulate_graph.cpp).
 void refuse_chain_solver_flags(const cli::SolverFlags& f);
+struct GraphScene;
+// --dt, --duration, --tol and --independent over a graph scene's settings,
+// checked; returns the integrator (--integrator or the scene's).
+std::string apply_graph_solver_flags(const cli::SolverFlags& flags, GraphScene& scene);
 // simulate for a scene whose mechanism is in the graph format (simulate_graph.cpp).
 int simulate_graph(const std::string& scene_path, std::string out, long every, const cli::SolverFlags& flags,
                    const cli::OdeCliFlags& ode_flags);
 // The same for a scene already read: a graph scene, or a chain scene made
 // one by graph_scene_from_chain_scene (`simulate SCENE --path general`).
-struct GraphScene;
 int simulate_graph_scene(GraphScene scene, std::string out, long every, const cli::SolverFlags& flags,
                          const cli::OdeCliFlags& ode_flags);
 

@@ -70,8 +70,8 @@ const std::string kHelp =
     "A scene whose mechanism is in the graph format runs on the general path (rk4\n"
     "or rk45, projection on, the scene's law), as simulate runs it: the same frames,\n"
     "video and overlay (status line and joint key), trajectory.csv in simulate's\n"
-    "graph columns (one row per frame); --method, --projection, --independent,\n"
-    "--on-defect and the ODE flags are refused.\n"
+    "graph columns (one row per frame); --method, --projection, --on-defect and\n"
+    "the ODE flags are refused.\n"
     "\n"
     "A progress bar is shown on stderr when it is a terminal. Ctrl-C stops cleanly:\n"
     "every frame written so far is complete, in order, and the video is closed.\n"
@@ -218,17 +218,7 @@ void refuse_chain_flags(const RenderFlags& f) {
 int render_graph(RenderFlags& f) {
   refuse_chain_flags(f);
   GraphScene scene = load_graph_scene(f.scene);
-  if (!f.solver.dt.empty()) scene.dt = cli::parse_double("--dt", f.solver.dt);
-  if (!f.solver.duration.empty()) scene.duration = cli::parse_double("--duration", f.solver.duration);
-  if (!(scene.dt > 0 && scene.dt <= 0.1)) throw InputError("--dt: must lie in (0, 0.1] s");
-  if (!(scene.duration > 0 && scene.duration / scene.dt <= 1e9))
-    throw InputError("--duration: must be positive, at most 1e9 steps");
-  const std::string integrator = f.solver.integrator.empty() ? scene.integrator : f.solver.integrator;
-  if (!f.solver.tol.empty()) {
-    scene.tol = cli::parse_double("--tol", f.solver.tol);
-    if (!(scene.tol >= 1e-15 && scene.tol <= 1.0)) throw InputError("--tol: must lie in [1e-15, 1]");
-    if (integrator != "rk45") throw InputError("--tol: only rk45 takes a tolerance (--integrator rk45)");
-  }
+  const std::string integrator = apply_graph_solver_flags(f.solver, scene);
   const GraphMechanism& g = scene.mechanism.mechanism;
   mallopt(M_MMAP_THRESHOLD, 256 << 20);  // as for a chain scene (cmd_render)
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
@@ -245,6 +235,7 @@ int render_graph(RenderFlags& f) {
     auto sim = std::make_unique<GraphSimulator>(g, scene.gravity, scene.dt, scene.mechanism.home, GraphSettings{},
                                                 scene.mechanism.home_targets);
     if (integrator == "rk45") sim->use_rk45(scene.tol);
+    sim->set_adaptive_partition(scene.adaptive_partition);
     sim->set_joint_rates(given);
     return sim;
   };

@@ -35,13 +35,30 @@ namespace loopsim {
 
 void refuse_chain_solver_flags(const cli::SolverFlags& f) {
   const std::pair<const char*, const std::string*> only_chains[] = {
-      {"--method", &f.method}, {"--projection", &f.projection}, {"--independent", &f.independent},
-      {"--on-defect", &f.on_defect}};
+      {"--method", &f.method}, {"--projection", &f.projection}, {"--on-defect", &f.on_defect}};
   for (const auto& [flag, value] : only_chains)
     if (!value->empty())
       throw InputError(std::string(flag) + ": a graph mechanism runs the general path (projection on, adaptive partition)");
   if (!f.integrator.empty() && f.integrator != "rk4" && f.integrator != "rk45")
     throw InputError("--integrator: '" + f.integrator + "': a graph mechanism steps with rk4 or rk45");
+  if (!f.independent.empty() && f.independent != "adaptive" && f.independent != "actuated")
+    throw InputError("--independent: expected adaptive or actuated, got '" + f.independent + "'");
+}
+
+std::string apply_graph_solver_flags(const cli::SolverFlags& flags, GraphScene& scene) {
+  if (!flags.dt.empty()) scene.dt = cli::parse_double("--dt", flags.dt);
+  if (!flags.duration.empty()) scene.duration = cli::parse_double("--duration", flags.duration);
+  if (!(scene.dt > 0 && scene.dt <= 0.1)) throw InputError("--dt: must lie in (0, 0.1] s");
+  if (!(scene.duration > 0 && scene.duration / scene.dt <= 1e9))
+    throw InputError("--duration: must be positive, at most 1e9 steps");
+  std::string integrator = flags.integrator.empty() ? scene.integrator : flags.integrator;
+  if (!flags.tol.empty()) {
+    scene.tol = cli::parse_double("--tol", flags.tol);
+    if (!(scene.tol >= 1e-15 && scene.tol <= 1.0)) throw InputError("--tol: must lie in [1e-15, 1]");
+    if (integrator != "rk45") throw InputError("--tol: only rk45 takes a tolerance (--integrator rk45)");
+  }
+  if (!flags.independent.empty()) scene.adaptive_partition = flags.independent == "adaptive";
+  return integrator;
 }
 
 namespace {
@@ -105,21 +122,13 @@ int simulate_graph(const std::string& scene_path, std::string out, long every, c
 int simulate_graph_scene(GraphScene scene, std::string out, long every, const cli::SolverFlags& flags,
                          const cli::OdeCliFlags& ode_flags) {
   refuse_chain_solver_flags(flags);
-  if (!flags.dt.empty()) scene.dt = cli::parse_double("--dt", flags.dt);
-  if (!flags.duration.empty()) scene.duration = cli::parse_double("--duration", flags.duration);
-  if (!(scene.dt > 0 && scene.dt <= 0.1)) throw InputError("--dt: must lie in (0, 0.1] s");
-  if (!(scene.duration > 0 && scene.duration / scene.dt <= 1e9)) throw InputError("--duration: must be positive, at most 1e9 steps");
-  std::string integrator = flags.integrator.empty() ? scene.integrator : flags.integrator;
-  if (!flags.tol.empty()) {
-    scene.tol = cli::parse_double("--tol", flags.tol);
-    if (!(scene.tol >= 1e-15 && scene.tol <= 1.0)) throw InputError("--tol: must lie in [1e-15, 1]");
-    if (integrator != "rk45") throw InputError("--tol: only rk45 takes a tolerance (--integrator rk45)");
-  }
+  const std::string integrator = apply_graph_solver_flags(flags, scene);
   GraphOdeRun ode;
   const double ode_dt = graph_ode_step(ode_flags, scene, every, ode.settings);
   const GraphMechanism& g = scene.mechanism.mechanism;
   GraphSimulator sim(g, scene.gravity, scene.dt, scene.mechanism.home, {}, scene.mechanism.home_targets);
   if (integrator == "rk45") sim.use_rk45(scene.tol);
+  sim.set_adaptive_partition(scene.adaptive_partition);
   std::vector<std::pair<int, double>> given;
   for (const auto& [name, v] : scene.initial_rates)
     for (int j = 0; j < g.coordinates(); ++j)

@@ -109,7 +109,12 @@ void GraphView::make_bodies(const GraphData& home, double r_min) {
       if (c.body_b == b) attach(c.frame_b.p);
     }
     Body& B = bodies_[b];
-    if (tips.empty() && gb.com.norm() >= kTiny) tips.push_back(2.0 * gb.com);  // a uniform rod through the COM
+    // A body whose attachments stop short of its centre of mass (none at all,
+    // or a tail link such as a shin below its knee lever) also gets a uniform
+    // rod through the COM, out to twice its distance.
+    double reach = 0;
+    for (const Eigen::Vector3d& t : tips) reach = std::max(reach, t.dot(gb.com.normalized()));
+    if (gb.com.norm() >= kTiny && reach < gb.com.norm()) attach(2.0 * gb.com);
     double longest = 0;
     for (const Eigen::Vector3d& t : tips) longest = std::max(longest, t.norm());
     for (const Eigen::Vector3d& t : tips) {

@@ -128,6 +128,10 @@ void read_solver(JsonObject o, GraphScene& s) {
     o.fail("integrator", "'" + s.integrator + "': a graph mechanism steps with rk4 or rk45");
   if (o.has("tol")) s.tol = o.positive("tol");
   if (!(s.tol >= 1e-15 && s.tol <= 1.0)) o.fail("tol", "must lie in [1e-15, 1]");
+  const std::string independent = o.string("independent_joints", "adaptive");
+  if (independent != "adaptive" && independent != "actuated")
+    o.fail("independent_joints", "expected \"adaptive\" or \"actuated\", got '" + independent + "'");
+  s.adaptive_partition = independent == "adaptive";
   o.finish();
 }
 
@@ -192,6 +196,7 @@ GraphScene graph_scene_from_chain_scene(const Scene& s) {
   g.duration = s.duration;
   g.dt = s.solver.dt;
   g.limits = s.limits;
+  g.adaptive_partition = s.solver.adaptive_partition;
   if (s.solver.integrator != Integrator::Rk4 && s.solver.integrator != Integrator::Rk45)
     refuse("solver.integrator", std::string("'") + integrator_name(s.solver.integrator) +
                                     "': the general path steps with rk4 or rk45");

@@ -36,6 +36,7 @@ struct GraphScene {
   std::string integrator = "rk4";
   double tol = 1e-9;                             // rk45's absolute tolerance
   Policy limits = Policy::Stop;                  // a joint leaving its range while running
+  bool adaptive_partition = true;                // solver.independent_joints: "adaptive" or "actuated"
 };
 
 // Whether the scene file at `path` names a mechanism in the graph format

@@ -82,6 +82,10 @@ class GraphSimulator {
 
   double dt() const { return dt_; }
 
+  // Off: the independent joints stay those chosen at the home pose (the
+  // actuated ones first), as the fast path's "independent_joints": "actuated".
+  void set_adaptive_partition(bool on) { adaptive_ = on; }
+
   // Steps with rk45 to the absolute tolerance tol (m, rad, m/s, rad/s) over
   // every dt instead of one rk4 step.
   void use_rk45(double tol) {
@@ -203,7 +207,7 @@ class GraphSimulator {
   void repartition_if_ill_conditioned() {
     graph_rate_map(d_);
     recheck_rcond_ = std::min(kSwitchRcond, std::max(recheck_rcond_, 0.25 * d_.rcond_p));  // back up as it recovers
-    if (d_.rcond_p >= recheck_rcond_) return;
+    if (!adaptive_ || d_.rcond_p >= recheck_rcond_) return;
     const double current = d_.rcond_p;
     const Eigen::VectorXd qd = d_.G * qd_a_;
     std::vector<int> all(g_.coordinates());
@@ -304,7 +308,8 @@ class GraphSimulator {
   double recheck_rcond_ = kSwitchRcond;  // A_p's rcond below which another partition is sought
   long steps_ = 0, switches_ = 0;
   double rk45_tol_ = 0.0;  // 0: rk4
-  bool partition_checked_ = false;  // rate_map() has run the adaptive partition at q_ since the last step
+  bool partition_checked_ = false;
+  bool adaptive_ = true;  // rate_map() has run the adaptive partition at q_ since the last step
   Dopri5States<Eigen::VectorXd, Eigen::VectorXd> dopri_;
   long rk45_accepted_ = 0, rk45_rejected_ = 0;
 };

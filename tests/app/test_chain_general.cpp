@@ -131,11 +131,14 @@ TEST(ChainGeneral, RangesCarryOverToTheGeneralPathAndBranchesDoNot) {
   for (const GraphJoint& j : shoulder_graph.mechanism.joints) EXPECT_FALSE(j.has_range()) << j.name;
 }
 
-// The four reference scenes on both paths (`simulate SCENE` and `simulate
-// SCENE --path general`): every row's actuated coordinates (rad, and m for
-// the Stewart platform's sliders), their rates and the energy agree. The
-// general path integrates all joints and the independent rates with the
-// same RK4 and projection, so the two differ by round-off only.
+// The four reference scenes, whole, on both paths (`simulate SCENE` and
+// `simulate SCENE --path general`) at rk45 tol 1e-13: every row's actuated
+// coordinates (rad, and m for the Stewart platform's sliders) agree to
+// 1e-12, their rates and the energy to round-off's growth, each path
+// changing its independent joints by its own rule. At rk4 1 ms the two
+// differ by RK4's truncation error instead (its stages leave the closure,
+// and off it the two paths' rate maps differ, as the fast path's ICTM and
+// PCDM do: 1e-10..1e-9 after one step of stewart-track).
 struct PathRun {
   std::vector<std::string> header;
   std::vector<std::vector<double>> rows;
@@ -146,12 +149,14 @@ struct PathRun {
   }
 };
 
-PathRun run_path(const ScratchDir& d, const std::string& scene, const std::string& path, const std::string& duration) {
+PathRun run_path(const ScratchDir& d, const std::string& scene, const std::string& path) {
   const std::string csv = (d.path() / (scene + "." + path + ".csv")).string();
   const RunResult r = run_loopsim({"simulate", (fs::path(LOOPSIM_ASSETS) / "scenes" / (scene + ".json")).string(),
-                                   "--path", path, "--duration", duration, "--out", csv}, d.path());
+                                   "--path", path, "--integrator", "rk45", "--tol", "1e-13", "--out", csv}, d.path());
   EXPECT_EQ(r.code, 0) << r.err;
-  if (path == "general") EXPECT_NE(r.out.find("general path (graph:"), std::string::npos) << r.out;
+  if (path == "general") {
+    EXPECT_NE(r.out.find("general path (graph:"), std::string::npos) << r.out;
+  }
   PathRun p;
   p.rows = csv_rows(csv, p.header);
   return p;
@@ -166,9 +171,9 @@ TEST(ChainGeneral, TheReferenceScenesAgreeOnBothPaths) {
       {"stewart-sway", {"leg0/slider", "leg1/slider", "leg2/slider", "leg3/slider", "leg4/slider", "leg5/slider"}},
   };
   for (const auto& [scene, actuated] : scenes) {
-    const PathRun fast = run_path(d, scene, "fast", "2"), general = run_path(d, scene, "general", "2");
+    const PathRun fast = run_path(d, scene, "fast"), general = run_path(d, scene, "general");
     ASSERT_EQ(fast.rows.size(), general.rows.size()) << scene;
-    ASSERT_EQ(fast.rows.size(), 2001u) << scene;
+    ASSERT_GE(fast.rows.size(), 3001u) << scene;
     double dq = 0.0, dqd = 0.0, de = 0.0, travel = 0.0;
     for (size_t i = 0; i < actuated.size(); ++i) {
       const size_t qf = fast.col("q_a" + std::to_string(i)), vf = fast.col("qd_a" + std::to_string(i));
@@ -181,11 +186,11 @@ TEST(ChainGeneral, TheReferenceScenesAgreeOnBothPaths) {
     }
     const size_t ef = fast.col("energy"), eg = general.col("energy");
     for (size_t k = 0; k < fast.rows.size(); ++k) de = std::max(de, std::abs(fast.rows[k][ef] - general.rows[k][eg]));
-    std::printf("%s, 2 s: fast against general path, actuated coordinates %.3g, rates %.3g, energy %.3g J\n", scene,
+    std::printf("%s: fast against general path at rk45 1e-13, actuated coordinates %.3g, rates %.3g, energy %.3g J\n", scene,
                 dq, dqd, de);
     EXPECT_LT(dq, 1e-12) << scene << ": rad or m";
     EXPECT_LT(dqd, 1e-10) << scene << ": rad/s or m/s";
-    EXPECT_LT(de, 1e-9) << scene << ": J";
+    EXPECT_LT(de, 1e-10) << scene << ": J";
     EXPECT_GT(travel, 0.01) << scene << ": it moves";
   }
   d.remove();

@@ -524,7 +524,7 @@ TEST_F(RenderCli, GraphSceneRefusesChainFlagsByName) {
   const std::string scene = test::scene_path("five-bar-swing"), out = (dir / "f").string();
   for (const std::vector<std::string>& extra :
        {std::vector<std::string>{"--method", "hocm"}, {"--integrator", "heun"}, {"--tol", "1e-9"},
-        {"--projection", "off"}, {"--independent", "actuated"}, {"--on-defect", "warn"}, {"--compare-ode"},
+        {"--projection", "off"}, {"--independent", "sometimes"}, {"--on-defect", "warn"}, {"--compare-ode"},
         {"--ode-erp", "0.3"}, {"--dt", "0"}, {"--duration", "-1"}}) {
     std::vector<std::string> args{"render", scene, "--out", out};
     args.insert(args.end(), extra.begin(), extra.end());

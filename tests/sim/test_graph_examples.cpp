@@ -222,7 +222,7 @@ TEST_P(GraphExample, CoastsAtRk45KeepingItsEnergyToTheTolerance) {
 }
 
 // Against an independent reference: Lagrange multipliers in all joint
-// coordinates (graph_lagrange.hpp: RK4 at 0.1 ms, positions and rates
+// coordinates (graph_lagrange.hpp: RK4 at 0.025 ms, positions and rates
 // projected) from the same closed start under the example's gravity, the
 // general path at rk45 tol 1e-12 puts every joint within 1e-8 rad or m and
 // every body's centre of mass within 1e-8 m of it over 0.3 s.
@@ -244,13 +244,13 @@ TEST_P(GraphExample, Rk45AgreesWithLagrangeMultipliersInAllCoordinates) {
   const Eigen::VectorXd q0 = sim.q();
   for (int k = 0; k < 300; ++k) {
     sim.step(tau);
-    for (int s = 0; s < 10; ++s) ref.step(1e-4);
+    for (int s = 0; s < 40; ++s) ref.step(2.5e-5);
     joints = std::max(joints, max_abs(sim.q() - ref.q));
     travel = std::max(travel, max_abs(sim.q() - q0));
     for (int b = 1; b < static_cast<int>(m.g.bodies.size()); ++b)
       bodies = std::max(bodies, (com(sim.q(), b) - com(ref.q, b)).norm());
   }
-  std::printf("%s: 0.3 s at rk45 1e-12 against Lagrange multipliers (RK4 0.1 ms, projected): joints %.3g rad or m, "
+  std::printf("%s: 0.3 s at rk45 1e-12 against Lagrange multipliers (RK4 0.025 ms, projected): joints %.3g rad or m, "
               "centres of mass %.3g m, joints travel up to %.3g\n", e.name, joints, bodies, travel);
   EXPECT_LT(joints, 1e-8) << "rad or m";
   EXPECT_LT(bodies, 1e-8) << "m";
