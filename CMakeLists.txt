@@ -96,6 +96,7 @@ add_library(loopsim_io STATIC
   sim/io/json_reader.cpp
   sim/io/graph_io.cpp
   sim/io/graph_scene.cpp
+  sim/io/graph_spanning_tree.cpp
   sim/io/mechanism_io.cpp
   sim/io/ode_settings_file.cpp
   sim/io/output_file.cpp

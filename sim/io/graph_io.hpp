@@ -9,6 +9,17 @@
 //                          "origin": {"xyz": [0, 0, 0]}, "axis": [0, 0, 1], "actuated": true}}, ...],
 //    "loops": [{"name": "rocker.pin", "closes": "revolute",
 //               "a": {"body": "coupler", "xyz": [0.35, 0, 0]}, "b": {"body": "rocker", "xyz": [0.3, 0, 0]}}]}
+//
+// or as a joint graph ("Joint graph"): bodies without "joint" and a top-level
+// "joints" array, each joint joining a "parent" and a "child" body; loopsim
+// chooses the spanning tree (graph_spanning_tree.hpp) and makes every other
+// joint a cut.
+//
+//   {"name": "crank-rocker", "bodies": [{"name": "crank", "mass": 0.5, ..}, ..],
+//    "joints": [{"name": "crank.pin", "type": "revolute", "parent": "ground", "child": "crank",
+//                "axis": [0, 0, 1], "actuated": true}, ..,
+//               {"name": "rocker.pin", "type": "revolute", "parent": "coupler", "child": "rocker",
+//                "origin": {"xyz": [0.35, 0, 0]}, "child_frame": {"xyz": [0.3, 0, 0]}, "axis": [0, 0, 1]}]}
 #pragma once
 
 #include <string>
@@ -20,14 +31,26 @@
 
 namespace loopsim {
 
+// A joint of a joint-graph file that loopsim made a cut.
+struct ChosenCut {
+  std::string joint;              // its name, which the cut keeps
+  std::string type;               // its type in the file ("revolute", "spherical", ..)
+  bool carries = true;            // 1 DOF; a joint of another type is always a cut
+  std::vector<std::string> loop;  // the tree joints of its loop, from its parent body round to its child body
+};
+
 // A graph file: the mechanism and its home guess, each joint's "home"
 // coordinate (rad or m, default 0), from which the loops are closed. A file in
 // the chain format adds, per chain, a target for the assembly: the chain's
-// platform frame at the mechanism's home pose (graph_reach_targets).
+// platform frame at the mechanism's home pose (graph_reach_targets). A joint
+// graph adds the cuts loopsim chose, in file order (mechanism.cuts begins
+// with them, the file's "loops" follow).
 struct GraphFile {
   GraphMechanism mechanism;
   Eigen::VectorXd home;
   std::vector<GraphCut> home_targets;
+  bool joint_graph = false;
+  std::vector<ChosenCut> chosen_cuts;
 };
 
 // A chain-format mechanism as a graph (graph_from_chains.hpp: joints named

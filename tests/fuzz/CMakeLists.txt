@@ -8,7 +8,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 get_filename_component(ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
 add_executable(fuzz_loaders fuzz_loaders.cpp
-  ${ROOT}/sim/model/actuator.cpp ${ROOT}/sim/model/scene.cpp ${ROOT}/sim/io/torque_csv.cpp ${ROOT}/sim/io/json_reader.cpp ${ROOT}/sim/io/graph_io.cpp ${ROOT}/sim/io/graph_scene.cpp ${ROOT}/sim/io/mechanism_io.cpp ${ROOT}/sim/io/ode_settings_file.cpp
+  ${ROOT}/sim/model/actuator.cpp ${ROOT}/sim/model/scene.cpp ${ROOT}/sim/io/torque_csv.cpp ${ROOT}/sim/io/json_reader.cpp ${ROOT}/sim/io/graph_io.cpp ${ROOT}/sim/io/graph_spanning_tree.cpp ${ROOT}/sim/io/graph_scene.cpp ${ROOT}/sim/io/mechanism_io.cpp ${ROOT}/sim/io/ode_settings_file.cpp
   ${ROOT}/sim/io/render_settings_file.cpp ${ROOT}/sim/io/scene_file.cpp ${ROOT}/sim/pack/chain_pack.cpp ${ROOT}/app/cli.cpp ${ROOT}/app/view/view_script.cpp)
 target_include_directories(fuzz_loaders PRIVATE ${ROOT})
 target_link_libraries(fuzz_loaders PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
