@@ -2,7 +2,8 @@
 // (sim/io/graph_io.hpp): bodies and joints, what each loop holds, the rank of
 // the loop closure at the home pose and the degrees of freedom it leaves, the
 // rows it finds redundant (dropped), and the independent and dependent
-// coordinates. No assembly (the loops do not close from the file's homes) is
+// coordinates. For a joint graph, the cuts loopsim chose and why, a line per
+// loop. No assembly (the loops do not close from the file's homes) is
 // exit 3 with the closest residual; no freedom at all is bad input (exit 2).
 #include <cstdio>
 #include <string>
@@ -31,6 +32,25 @@ std::string joint_list(const GraphMechanism& g, const std::vector<int>& joints) 
   return s.empty() ? "(none)" : s;
 }
 
+// A joint graph's chosen cuts: what each cut closes and the tree joints of its loop.
+void print_chosen_cuts(const GraphFile& file) {
+  const GraphMechanism& g = file.mechanism;
+  std::printf("cuts       chosen by loopsim: %zu of %zu joints, the tree grown from the ground by actuated joints "
+              "first, then breadth first, then file order
+",
+              file.chosen_cuts.size(), file.chosen_cuts.size() + g.joints.size());
+  for (size_t k = 0; k < file.chosen_cuts.size(); ++k) {
+    const ChosenCut& c = file.chosen_cuts[k];
+    std::string loop;
+    for (const std::string& j : c.loop) loop += " " + j;
+    std::printf("  %-14s %s, %s; closes the loop through%s
+", c.joint.c_str(), c.type.c_str(),
+                c.carries ? "cut: both its bodies were in the tree before it came up"
+                          : "cut: only a 1-DOF joint can be a tree joint",
+                loop.c_str());
+  }
+}
+
 void print_structure(const GraphMechanism& g, const std::string& path, bool chain_format) {
   std::printf("mechanism  %s (%s), %s\n", g.name.c_str(), path.c_str(),
               chain_format ? "chain format, not fully parallel: the general path (joints named chain/joint)"
@@ -53,6 +73,7 @@ int inspect_graph(const std::string& path) {
   const GraphMechanism& g = file.mechanism;
   GraphData d = make_graph_data(g);
   print_structure(g, path, !file.home_targets.empty());
+  if (file.joint_graph) print_chosen_cuts(file);
   Eigen::VectorXd q = file.home;
   if (!file.home_targets.empty()) {
     const GraphReachResult reach = graph_reach_targets(g, file.home_targets, q);
