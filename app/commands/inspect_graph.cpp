@@ -36,15 +36,13 @@ std::string joint_list(const GraphMechanism& g, const std::vector<int>& joints) 
 void print_chosen_cuts(const GraphFile& file) {
   const GraphMechanism& g = file.mechanism;
   std::printf("cuts       chosen by loopsim: %zu of %zu joints, the tree grown from the ground by actuated joints "
-              "first, then breadth first, then file order
-",
+              "first, then breadth first, then file order\n",
               file.chosen_cuts.size(), file.chosen_cuts.size() + g.joints.size());
   for (size_t k = 0; k < file.chosen_cuts.size(); ++k) {
     const ChosenCut& c = file.chosen_cuts[k];
     std::string loop;
     for (const std::string& j : c.loop) loop += " " + j;
-    std::printf("  %-14s %s, %s; closes the loop through%s
-", c.joint.c_str(), c.type.c_str(),
+    std::printf("  %-14s %s, %s; closes the loop through%s\n", c.joint.c_str(), c.type.c_str(),
                 c.carries ? "cut: both its bodies were in the tree before it came up"
                           : "cut: only a 1-DOF joint can be a tree joint",
                 loop.c_str());
