@@ -29,7 +29,8 @@ option(LOOPSIM_CORE_TESTS "Build the core's tests (always on with LOOPSIM_CORE_O
 if(LOOPSIM_CORE_TESTS OR LOOPSIM_CORE_ONLY)
 foreach(t actuator_law allocation assets chain_inverse chain_kinematics chain_pack closed_chain_dynamics
           assembly dormand_prince integrators lagrange loop_constraints platform_wrench scale scene_writer simulation sincos
-          solver_names graph_actuation graph_dynamics graph_examples graph_io graph_mechanism graph_simulator
+          solver_names graph_actuation graph_dynamics graph_examples graph_io graph_joints graph_mechanism graph_simulator
+          graph_spanning_tree
           torque_distribution)
   loopsim_test(sim/test_${t} loopsim_io)
 endforeach()
@@ -61,6 +62,7 @@ loopsim_binary_test(render/test_render_pipeline loopsim_app)
 loopsim_binary_test(render/test_plots loopsim_app)
 loopsim_binary_test(render/test_mechanism_visual loopsim_app)
 foreach(t bad_input bench chain_general cli csv_physics energy_balance graph_example_scenes graph_simulate inspect_graph
+          inspect_joint_graph
           invariance op_count output_paths simd_environment stepping write_failures)
   loopsim_binary_test(app/test_${t} loopsim_app)
 endforeach()
