@@ -21,6 +21,6 @@ for f in "$root"/tests/fuzz/seeds/scene-*.json; do seed 00 "$f"; done
 for f in "$root"/tests/fuzz/seeds/flags-*.txt; do seed 03 "$f"; done
 for f in "$root"/tests/fuzz/seeds/script-*.json; do seed 04 "$f"; done
 for f in "$root"/tests/fuzz/seeds/cmd-*.txt; do seed 05 "$f"; done
-for f in "$root"/tests/data/graph-*.json; do seed 06 "$f"; done
+for f in "$root"/tests/data/graph-*.json "$root"/tests/fuzz/seeds/graph-*.json; do seed 06 "$f"; done
 "$bin" -max_total_time="$seconds" -timeout=5 -rss_limit_mb=2048 -max_len=32768 -print_final_stats=1 \
   -artifact_prefix="$out/findings/" "$out/corpus" "$seeds"
