@@ -29,7 +29,7 @@ std::string write(const ScratchDir& d, const std::string& name, const json& j) {
 }
 
 // From the "rank" line on, what inspect says about a mechanism.
-std::string analysis(const std::string& out) { return out.substr(out.find("rank ")); }
+std::string analysis(const std::string& out) { return out.substr(out.find("\nrank ")); }
 
 TEST(InspectJointGraph, SaysWhichJointItCutAndWhy) {
   ScratchDir d("inspect_joint_graph");
@@ -55,8 +55,9 @@ TEST(InspectJointGraph, AJointOfMoreThanOneDofIsAlwaysACut) {
   json j = four_bar_joints();
   j["bodies"].push_back({{"name", "carriage"}, {"mass", 0.2}});
   j["bodies"].push_back({{"name", "slider"}, {"mass", 0.1}});
-  j["joints"].insert(j["joints"].begin(), {{"name", "ball"}, {"type", "spherical"}, {"parent", "coupler"},
-                                           {"child", "slider"}, {"origin", {{"xyz", {0.175, 0, 0}}}}});
+  const json ball = {{"name", "ball"}, {"type", "spherical"}, {"parent", "coupler"}, {"child", "slider"},
+                     {"origin", {{"xyz", {0.175, 0, 0}}}}};
+  j["joints"].insert(j["joints"].begin(), ball);
   j["joints"].push_back({{"name", "x.rail"}, {"type", "prismatic"}, {"parent", "ground"}, {"child", "carriage"},
                          {"axis", {1, 0, 0}}, {"home", 0.1}});
   j["joints"].push_back({{"name", "y.rail"}, {"type", "prismatic"}, {"parent", "carriage"}, {"child", "slider"},
