@@ -30,6 +30,37 @@ double small_angle(const Eigen::Matrix3d& R) {
   return 0.5 * Eigen::Vector3d(S(2, 1), S(0, 2), S(1, 0)).norm();
 }
 
+bool is_massless(const GraphBody& b) { return b.mass == 0.0 && b.inertia.isZero(0.0); }
+
+// The signed turn about the unit n that takes `from` to `to` (their parts normal to n).
+double turn_about(const Eigen::Vector3d& n, const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
+  return std::atan2(n.dot(from.cross(to)), from.dot(to) - n.dot(from) * n.dot(to));
+}
+
+// The point nearest to every line (p[i], n[i]) and its largest distance from one.
+Eigen::Vector3d meeting_point(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::Vector3d>& n,
+                              double& miss) {
+  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d r = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Eigen::Matrix3d normal = Eigen::Matrix3d::Identity() - n[i] * n[i].transpose();
+    S += normal;
+    r += normal * p[i];
+  }
+  const Eigen::Vector3d x = S.colPivHouseholderQr().solve(r);
+  miss = 0.0;
+  for (size_t i = 0; i < p.size(); ++i) miss = std::max(miss, n[i].cross(x - p[i]).norm());
+  return x;
+}
+
+int rank_of(const Eigen::MatrixXd& A, double tolerance) {
+  if (A.rows() == 0) return 0;
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr;
+  qr.setThreshold(tolerance);
+  qr.compute(A.transpose());
+  return static_cast<int>(qr.rank());
+}
+
 const char* cut_kind_label(CutKind k) {
   switch (k) {
     case CutKind::Weld: return "weld";
@@ -44,7 +75,20 @@ const char* cut_kind_label(CutKind k) {
 
 }  // namespace
 
+// Tree revolutes in a row through massless bodies, their axes through one
+// point: one ODE joint between the outer bodies (the massless ones get no
+// ODE body; their poses follow from the outer ones).
+struct SphericalGroup {
+  std::vector<int> joints;  // in tree order, 2 (universal) or 3 (ball)
+  int inner = 0, outer = 0;  // the first joint's parent, the last one's child
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // where the axes meet, world, at build
+};
+
 struct GraphOdeWorld::Impl {
+  static constexpr double kAxesMeet = 1e-9;        // m: the largest miss of the axes' common point
+  static constexpr double kBallIndependence = 1e-3;  // |det| of the ball's three axes at the start
+  static constexpr double kPinLever = 1.0;         // m: a pin in the plane's distance rows
+
   GraphMechanism g;
   GraphData d;  // poses of the mechanism's bodies: at build, then read from ODE
   Eigen::Vector3d gravity;
@@ -52,10 +96,10 @@ struct GraphOdeWorld::Impl {
   double dt = 1e-3;
   long steps = 0;
   dWorldID world = nullptr;
-  std::vector<dBodyID> bodies;  // by graph body index; [0] (the ground) null
-  std::vector<double> ode_mass;
-  std::vector<Eigen::Matrix3d> ode_inertia;  // body frame, about the COM
-  std::vector<dJointID> tree, cuts;
+  std::vector<dBodyID> bodies;  // by graph body index; null: the ground and the grouped massless bodies
+  std::vector<dJointID> tree;   // by tree joint; null where it is in a group
+  std::vector<SphericalGroup> groups;
+  std::vector<int> group_of;  // by tree joint: its group, -1 for none
   GraphOdeJointCounts counts;
   int stand_ins = 0;
   Eigen::VectorXd q, raw, tau;  // raw: the last wrapped hinge angle
@@ -67,19 +111,15 @@ struct GraphOdeWorld::Impl {
   dBodyID body(int b) const { return b == 0 ? nullptr : bodies[b]; }
 
   void build(const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0);
+  void find_groups();
+  bool try_group(const std::vector<int>& joints);
   void add_body(int b, double m_ref, double i_ref);
   void add_tree_joint(int j);
+  void add_group_joint(const SphericalGroup& s);
   void add_cut(int c, const Eigen::VectorXd& q0);
-
-  // d.R, d.p of every body from the ODE bodies (origin = COM - R com).
-  void read_poses() {
-    for (int b = 1; b < d.nb; ++b) {
-      const dReal* R = dBodyGetRotation(bodies[b]);  // 3x4, row-major
-      for (int i = 0; i < 3; ++i)
-        for (int k = 0; k < 3; ++k) d.R[b](i, k) = R[4 * i + k];
-      d.p[b] = vec(dBodyGetPosition(bodies[b])) - d.R[b] * g.bodies[b].com;
-    }
-  }
+  bool out_of_plane_rows_redundant(int c) const;
+  void add_planar_pin(dBodyID b1, dBodyID b2, const Eigen::Vector3d& pin, const Eigen::Matrix3d& Ra);
+  void add_efforts() const;
 
   // Joint j's frame at the parent's current pose.
   void joint_frame(int j, Eigen::Matrix3d& Rj, Eigen::Vector3d& pj) const {
@@ -87,6 +127,34 @@ struct GraphOdeWorld::Impl {
     Rj = d.R[gj.parent] * gj.origin.R;
     pj = d.p[gj.parent] + d.R[gj.parent] * gj.origin.p;
   }
+  Eigen::Vector3d world_axis(int j) const {
+    return d.R[g.joints[j].parent] * g.joints[j].origin.R * g.joints[j].axis;
+  }
+
+  // The child of revolute j placed at angle a on its parent's current pose.
+  void place_child(int j, double a) {
+    Eigen::Matrix3d Rj;
+    Eigen::Vector3d pj;
+    joint_frame(j, Rj, pj);
+    d.R[g.joints[j].child] = Rj * Eigen::AngleAxisd(a, g.joints[j].axis).toRotationMatrix();
+    d.p[g.joints[j].child] = pj;
+  }
+
+  // d.R, d.p of every body: the ODE bodies' (origin = COM - R com), then the
+  // grouped massless ones from them.
+  void read_poses() {
+    for (int b = 1; b < d.nb; ++b) {
+      if (!bodies[b]) continue;
+      const dReal* R = dBodyGetRotation(bodies[b]);  // 3x4, row-major
+      for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < 3; ++k) d.R[b](i, k) = R[4 * i + k];
+      d.p[b] = vec(dBodyGetPosition(bodies[b])) - d.R[b] * g.bodies[b].com;
+    }
+    for (const SphericalGroup& s : groups) place_massless(s);
+  }
+  void place_massless(const SphericalGroup& s);
+  void place_universal_cross(const SphericalGroup& s);
+  void place_ball_crosses(const SphericalGroup& s);
 
   // The turn of the child about joint j's axis, in (-pi, pi] (needs read_poses).
   double hinge_angle(int j) const {
@@ -121,14 +189,119 @@ struct GraphOdeWorld::Impl {
   }
 
   Eigen::Vector3d angular_velocity(int b) const {
-    return b == 0 ? Eigen::Vector3d::Zero() : vec(dBodyGetAngularVel(bodies[b]));
+    return body(b) ? vec(dBodyGetAngularVel(bodies[b])) : Eigen::Vector3d::Zero();
   }
   // Velocity of the material point x of body b.
   Eigen::Vector3d point_velocity(int b, const Eigen::Vector3d& x) const {
-    if (b == 0) return Eigen::Vector3d::Zero();
+    if (!body(b)) return Eigen::Vector3d::Zero();
     return vec(dBodyGetLinearVel(bodies[b])) + angular_velocity(b).cross(x - vec(dBodyGetPosition(bodies[b])));
   }
+  // The world axes of a group's joints at the current poses, one per column.
+  Eigen::Matrix3Xd group_axes(const SphericalGroup& s) const {
+    Eigen::Matrix3Xd N(3, s.joints.size());
+    for (size_t i = 0; i < s.joints.size(); ++i) N.col(i) = world_axis(s.joints[i]);
+    return N;
+  }
+  // The group's joint rates: the outer body's angular velocity relative to
+  // the inner one's along its axes (least squares for a universal).
+  Eigen::VectorXd group_rates(const SphericalGroup& s) const {
+    const Eigen::Vector3d w = angular_velocity(s.outer) - angular_velocity(s.inner);
+    return group_axes(s).colPivHouseholderQr().solve(w);
+  }
 };
+
+// The universal's cross turned by the first angle so that the second axis,
+// fixed in the outer body, is where the outer body has it.
+void GraphOdeWorld::Impl::place_universal_cross(const SphericalGroup& s) {
+  const int j1 = s.joints[0], j2 = s.joints[1];
+  const Eigen::Vector3d n1 = world_axis(j1);
+  const Eigen::Vector3d at_zero = d.R[g.joints[j1].parent] * g.joints[j1].origin.R * g.joints[j2].origin.R *
+                                  g.joints[j2].axis;
+  place_child(j1, turn_about(n1, at_zero, d.R[s.outer] * g.joints[j2].axis));
+}
+
+// The ball's two crosses: the third axis n3, fixed in the outer body, is
+// Rot(n1, a1) Rot(b2, a2) b3, b2 and b3 the second and third axes at a1 = a2 = 0.
+// n1 . n3 gives a2 (two branches), then a1 turns Rot(b2, a2) b3 onto n3; the
+// branch nearest the last angles is taken.
+void GraphOdeWorld::Impl::place_ball_crosses(const SphericalGroup& s) {
+  const GraphJoint &j1 = g.joints[s.joints[0]], &j2 = g.joints[s.joints[1]], &j3 = g.joints[s.joints[2]];
+  const Eigen::Matrix3d F1 = d.R[j1.parent] * j1.origin.R;
+  const Eigen::Vector3d n1 = F1 * j1.axis, b2 = F1 * j2.origin.R * j2.axis;
+  const Eigen::Vector3d b3 = F1 * j2.origin.R * j3.origin.R * j3.axis, n3 = d.R[s.outer] * j3.axis;
+  // n1 . Rot(b2, a) b3 = A cos a + B sin a + C
+  const double A = n1.dot(b3) - n1.dot(b2) * b2.dot(b3), B = n1.dot(b2.cross(b3)), C = n1.dot(b2) * b2.dot(b3);
+  const double phase = std::atan2(B, A);
+  const double spread = std::acos(std::clamp((n1.dot(n3) - C) / std::hypot(A, B), -1.0, 1.0));
+  double best = INFINITY, a1 = 0.0, a2 = 0.0;
+  for (double branch : {phase + spread, phase - spread}) {
+    const Eigen::Vector3d v = Eigen::AngleAxisd(branch, b2) * b3;
+    const double first = turn_about(n1, v, n3);
+    const double miss = std::pow(std::remainder(first - raw[s.joints[0]], 2.0 * M_PI), 2) +
+                        std::pow(std::remainder(branch - raw[s.joints[1]], 2.0 * M_PI), 2);
+    if (miss < best) {
+      best = miss;
+      a1 = first;
+      a2 = branch;
+    }
+  }
+  place_child(s.joints[0], a1);
+  place_child(s.joints[1], a2);
+}
+
+void GraphOdeWorld::Impl::place_massless(const SphericalGroup& s) {
+  if (s.joints.size() == 2) place_universal_cross(s);
+  else place_ball_crosses(s);
+}
+
+// A group where the joints' axes meet in one point at the start: two
+// perpendicular ones (a universal) or three independent ones (a ball).
+bool GraphOdeWorld::Impl::try_group(const std::vector<int>& joints) {
+  std::vector<Eigen::Vector3d> p, n;
+  for (int j : joints) {
+    Eigen::Matrix3d Rj;
+    Eigen::Vector3d pj;
+    joint_frame(j, Rj, pj);
+    p.push_back(pj);
+    n.push_back((Rj * g.joints[j].axis).normalized());
+  }
+  double miss = 0.0;
+  const Eigen::Vector3d centre = meeting_point(p, n, miss);
+  if (!(miss < kAxesMeet)) return false;
+  const bool universal = joints.size() == 2 && std::abs(n[0].dot(n[1])) < kAxesMeet;
+  const bool ball = joints.size() == 3 && std::abs(n[0].dot(n[1].cross(n[2]))) > kBallIndependence;
+  if (!universal && !ball) return false;
+  SphericalGroup s;
+  s.joints = joints;
+  s.inner = g.joints[joints.front()].parent;
+  s.outer = g.joints[joints.back()].child;
+  s.centre = centre;
+  for (int j : joints) group_of[j] = static_cast<int>(groups.size());
+  groups.push_back(s);
+  return true;
+}
+
+// From every revolute whose child is massless (no mass, no inertia, on no
+// cut, the parent of one revolute only): the revolutes in a row through such
+// bodies up to a body with mass, if there are 2 or 3 of them.
+void GraphOdeWorld::Impl::find_groups() {
+  std::vector<std::vector<int>> children(d.nb);
+  std::vector<bool> on_cut(d.nb, false);
+  for (int j = 0; j < d.n; ++j) children[g.joints[j].parent].push_back(j);
+  for (const GraphCut& c : g.cuts) on_cut[c.body_a] = on_cut[c.body_b] = true;
+  auto passes_through = [&](int b) {
+    return is_massless(g.bodies[b]) && !on_cut[b] && children[b].size() == 1 &&
+           g.joints[children[b][0]].type == JointType::Revolute;
+  };
+  group_of.assign(d.n, -1);
+  for (int j : d.order) {
+    if (g.joints[j].type != JointType::Revolute || group_of[j] >= 0) continue;
+    std::vector<int> joints{j};
+    for (int b = g.joints[j].child; passes_through(b) && joints.size() < 3; b = g.joints[joints.back()].child)
+      joints.push_back(children[b][0]);
+    if (joints.size() >= 2 && !is_massless(g.bodies[g.joints[joints.back()].child])) try_group(joints);
+  }
+}
 
 void GraphOdeWorld::Impl::add_body(int b, double m_ref, double i_ref) {
   const GraphBody& gb = g.bodies[b];
@@ -155,8 +328,6 @@ void GraphOdeWorld::Impl::add_body(int b, double m_ref, double i_ref) {
   dBodySetLinearVel(id, v.x(), v.y(), v.z());
   dBodySetAngularVel(id, w.x(), w.y(), w.z());
   bodies[b] = id;
-  ode_mass[b] = m;
-  ode_inertia[b] = I;
 }
 
 void GraphOdeWorld::Impl::add_tree_joint(int j) {
@@ -179,6 +350,56 @@ void GraphOdeWorld::Impl::add_tree_joint(int j) {
     ++counts.slider;
   }
   tree[j] = id;
+}
+
+// Attached (outer, inner): a universal's axis 1 is the last joint's (fixed in
+// the outer body), axis 2 the first one's, made exactly perpendicular.
+void GraphOdeWorld::Impl::add_group_joint(const SphericalGroup& s) {
+  const Eigen::Vector3d& x = s.centre;
+  dJointID id;
+  if (s.joints.size() == 2) {
+    const Eigen::Vector3d n1 = world_axis(s.joints[1]).normalized(), n2_raw = world_axis(s.joints[0]);
+    const Eigen::Vector3d n2 = (n2_raw - n1.dot(n2_raw) * n1).normalized();
+    id = dJointCreateUniversal(world, nullptr);
+    dJointAttach(id, body(s.outer), body(s.inner));
+    dJointSetUniversalAnchor(id, x.x(), x.y(), x.z());
+    dJointSetUniversalAxis1(id, n1.x(), n1.y(), n1.z());
+    dJointSetUniversalAxis2(id, n2.x(), n2.y(), n2.z());
+    ++counts.universal;
+  } else {
+    id = dJointCreateBall(world, nullptr);
+    dJointAttach(id, body(s.outer), body(s.inner));
+    dJointSetBallAnchor(id, x.x(), x.y(), x.z());
+    ++counts.ball;
+  }
+}
+
+// Whether a revolute cut's three rows out of its plane (d . z_a and the two
+// tilts) add nothing to the closure's rank at the start: a planar loop.
+bool GraphOdeWorld::Impl::out_of_plane_rows_redundant(int c) const {
+  int first = 0;
+  for (int k = 0; k < c; ++k) first += cut_rows(g.cuts[k].kind);
+  Eigen::MatrixXd in_plane(d.m - 3, d.n);
+  in_plane << d.A.topRows(first + 2), d.A.bottomRows(d.m - first - 5);
+  return rank_of(in_plane, d.settings.rank_tolerance) == rank_of(d.A, d.settings.rank_tolerance);
+}
+
+// The pin's two rows in the plane normal to z_a, as two distance rows: from
+// the pin on body 1 to the points kPinLever along x_a and y_a from it on
+// body 2 (to first order, d . x_a and d . y_a).
+void GraphOdeWorld::Impl::add_planar_pin(dBodyID b1, dBodyID b2, const Eigen::Vector3d& pin,
+                                         const Eigen::Matrix3d& Ra) {
+  for (int axis = 0; axis < 2; ++axis) {
+    const Eigen::Vector3d far = pin + kPinLever * Ra.col(axis).normalized();
+    const dJointID id = dJointCreateDBall(world, nullptr);
+    dJointAttach(id, b1, b2);
+    dJointSetDBallAnchor1(id, pin.x(), pin.y(), pin.z());
+    dJointSetDBallAnchor2(id, far.x(), far.y(), far.z());
+    dJointSetDBallDistance(id, kPinLever);
+    dJointSetDBallParam(id, dParamERP, settings.erp);
+    dJointSetDBallParam(id, dParamCFM, settings.cfm);
+    ++counts.distance;
+  }
 }
 
 void GraphOdeWorld::Impl::add_cut(int c, const Eigen::VectorXd& q0) {
@@ -217,6 +438,10 @@ void GraphOdeWorld::Impl::add_cut(int c, const Eigen::VectorXd& q0) {
       ++counts.ball;
       break;
     case CutKind::Revolute:
+      if (out_of_plane_rows_redundant(c)) {
+        add_planar_pin(b1, b2, pa, Ra);
+        break;
+      }
       id = dJointCreateHinge(world, nullptr);
       dJointAttach(id, b1, b2);
       dJointSetHingeAnchor(id, pa.x(), pa.y(), pa.z());
@@ -250,7 +475,6 @@ void GraphOdeWorld::Impl::add_cut(int c, const Eigen::VectorXd& q0) {
       ++counts.fixed;
       break;
   }
-  cuts[c] = id;
 }
 
 void GraphOdeWorld::Impl::build(const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0) {
@@ -265,19 +489,27 @@ void GraphOdeWorld::Impl::build(const Eigen::VectorXd& q0, const Eigen::VectorXd
   if (!(m_ref > 0.0) || !(i_ref > 0.0)) throw InputError(where + "every body is massless");
   graph_positions(g, d, q0);
   graph_velocities(g, d, qd0);
+  graph_constraints(g, d, false);
+  find_groups();
   bodies.assign(d.nb, nullptr);
-  ode_mass.assign(d.nb, 0.0);
-  ode_inertia.assign(d.nb, Eigen::Matrix3d::Zero());
-  for (int b = 1; b < d.nb; ++b) add_body(b, m_ref, i_ref);
+  std::vector<bool> grouped_massless(d.nb, false);
+  for (const SphericalGroup& s : groups)
+    for (size_t i = 1; i < s.joints.size(); ++i) grouped_massless[g.joints[s.joints[i]].parent] = true;
+  for (int b = 1; b < d.nb; ++b)
+    if (!grouped_massless[b]) add_body(b, m_ref, i_ref);
   tree.assign(d.n, nullptr);
-  for (int j : d.order) add_tree_joint(j);
-  cuts.assign(g.cuts.size(), nullptr);
+  for (int j : d.order)
+    if (group_of[j] < 0) add_tree_joint(j);
+  for (const SphericalGroup& s : groups) add_group_joint(s);
   for (size_t c = 0; c < g.cuts.size(); ++c) add_cut(static_cast<int>(c), q0);
   // the coordinates read back from the bodies just placed, each hinge on the
-  // turn nearest the given one
+  // turn nearest the given one (the massless bodies on the branch of the
+  // start's poses)
+  raw.setZero(d.n);
+  for (int j = 0; j < d.n; ++j)
+    if (g.joints[j].type == JointType::Revolute) raw[j] = hinge_angle(j);
   read_poses();
   q = q0;
-  raw.setZero(d.n);
   for (int j = 0; j < d.n; ++j) {
     if (g.joints[j].type != JointType::Revolute) {
       q[j] = slide(j);
@@ -287,6 +519,26 @@ void GraphOdeWorld::Impl::build(const Eigen::VectorXd& q0, const Eigen::VectorXd
     q[j] = raw[j] + 2.0 * M_PI * std::round((q0[j] - raw[j]) / (2.0 * M_PI));
   }
   tau.setZero(d.n);
+}
+
+// The held efforts: a hinge's torque or a slider's force on its ODE joint; a
+// group's efforts as the torque T on the outer body (-T on the inner one)
+// whose components along the group's axes are the efforts (N^T T = tau).
+void GraphOdeWorld::Impl::add_efforts() const {
+  for (int j = 0; j < d.n; ++j) {
+    if (tau[j] == 0.0 || group_of[j] >= 0) continue;
+    if (g.joints[j].type == JointType::Revolute) dJointAddHingeTorque(tree[j], tau[j]);
+    else dJointAddSliderForce(tree[j], tau[j]);
+  }
+  for (const SphericalGroup& s : groups) {
+    Eigen::VectorXd t(s.joints.size());
+    for (size_t i = 0; i < s.joints.size(); ++i) t[i] = tau[s.joints[i]];
+    if (t.isZero(0.0)) continue;
+    const Eigen::Matrix3Xd N = group_axes(s);
+    const Eigen::Vector3d T = N * (N.transpose() * N).ldlt().solve(t);
+    dBodyAddTorque(bodies[s.outer], T.x(), T.y(), T.z());
+    if (body(s.inner)) dBodyAddTorque(bodies[s.inner], -T.x(), -T.y(), -T.z());
+  }
 }
 
 GraphOdeWorld::GraphOdeWorld(const GraphMechanism& g, const Eigen::Vector3d& gravity, const Eigen::VectorXd& q,
@@ -318,11 +570,7 @@ void GraphOdeWorld::set_efforts(const Eigen::VectorXd& tau) {
 
 void GraphOdeWorld::step() {
   Impl& m = *m_;
-  for (int j = 0; j < m.d.n; ++j) {
-    if (m.tau[j] == 0.0) continue;
-    if (m.g.joints[j].type == JointType::Revolute) dJointAddHingeTorque(m.tree[j], m.tau[j]);
-    else dJointAddSliderForce(m.tree[j], m.tau[j]);
-  }
+  m.add_efforts();
   if (m.settings.stepper == OdeStepper::World) dWorldStep(m.world, m.dt);
   else dWorldQuickStep(m.world, m.dt);
   ++m.steps;
@@ -338,7 +586,9 @@ double GraphOdeWorld::time() const { return static_cast<double>(m_->steps) * m_-
 long GraphOdeWorld::steps() const { return m_->steps; }
 double GraphOdeWorld::dt() const { return m_->dt; }
 const Eigen::VectorXd& GraphOdeWorld::q() const { return m_->q; }
-int GraphOdeWorld::body_count() const { return m_->d.nb - 1; }
+int GraphOdeWorld::body_count() const {
+  return static_cast<int>(std::count_if(m_->bodies.begin(), m_->bodies.end(), [](dBodyID b) { return b != nullptr; }));
+}
 GraphOdeJointCounts GraphOdeWorld::joint_counts() const { return m_->counts; }
 int GraphOdeWorld::stand_in_bodies() const { return m_->stand_ins; }
 
@@ -347,6 +597,7 @@ Eigen::VectorXd GraphOdeWorld::qd() const {
   m.read_poses();
   Eigen::VectorXd qd(m.d.n);
   for (int j = 0; j < m.d.n; ++j) {
+    if (m.group_of[j] >= 0) continue;
     const GraphJoint& gj = m.g.joints[j];
     Eigen::Matrix3d Rj;
     Eigen::Vector3d pj;
@@ -359,6 +610,10 @@ Eigen::VectorXd GraphOdeWorld::qd() const {
       const Eigen::Vector3d pc = m.d.p[gj.child];
       qd[j] = wp.cross(n).dot(pc - pj) + n.dot(m.point_velocity(gj.child, pc) - m.point_velocity(gj.parent, pj));
     }
+  }
+  for (const SphericalGroup& s : m.groups) {
+    const Eigen::VectorXd rates = m.group_rates(s);
+    for (size_t i = 0; i < s.joints.size(); ++i) qd[s.joints[i]] = rates[i];
   }
   return qd;
 }
@@ -389,6 +644,7 @@ double GraphOdeWorld::energy() const {
   double e = 0.0;
   for (int b = 1; b < m.d.nb; ++b) {
     const dBodyID id = m.bodies[b];
+    if (!id) continue;  // a grouped massless body
     const dReal* Rp = dBodyGetRotation(id);
     Eigen::Matrix3d R;
     for (int i = 0; i < 3; ++i)

@@ -169,8 +169,9 @@ std::vector<Eigen::VectorXd> reference(const Case& c, double horizon) {
 
 // E(dt): the ODE world's largest joint deviation from `ref` (mechanism `g`,
 // which may differ from the reference's on purpose).
-double ode_error(const Case& c, const GraphMechanism& g, double dt, const std::vector<Eigen::VectorXd>& ref) {
-  GraphOdeWorld ode(g, c.gravity, c.q0, c.qd0, dt);
+double ode_error(const Case& c, const GraphMechanism& g, double dt, const std::vector<Eigen::VectorXd>& ref,
+                 const OdeSettings& settings = {}) {
+  GraphOdeWorld ode(g, c.gravity, c.q0, c.qd0, dt, settings);
   ode.set_efforts(c.tau);
   const long per_sample = std::lround(kSample / dt);
   double worst = (ode.q() - ref[0]).cwiseAbs().maxCoeff();
@@ -218,11 +219,14 @@ TEST(GraphOdeWorld, HasOneBodyPerMovingBodyAndTheJointOfEachCut) {
     GraphOdeWorld ode(scene_case("four-bar-swing.json").g, Eigen::Vector3d::Zero(), scene_case("four-bar-swing.json").q0,
                       Eigen::VectorXd::Zero(3), 1e-3);
     EXPECT_EQ(ode.body_count(), 3);
-    EXPECT_EQ(ode.joint_counts().hinge, 4);  // three tree pins and the rocker pin
+    EXPECT_EQ(ode.joint_counts().hinge, 3);     // the three tree pins
+    EXPECT_EQ(ode.joint_counts().distance, 2);  // the rocker pin, in the plane
     EXPECT_EQ(ode.stand_in_bodies(), 0);
   }
   const Case five = scene_case("five-bar-swing.json");
-  EXPECT_EQ(GraphOdeWorld(five.g, five.gravity, five.q0, five.qd0, 1e-3).joint_counts().hinge, 5);
+  const GraphOdeJointCounts five_joints = GraphOdeWorld(five.g, five.gravity, five.q0, five.qd0, 1e-3).joint_counts();
+  EXPECT_EQ(five_joints.hinge, 4);
+  EXPECT_EQ(five_joints.distance, 2);
   const Case weld = four_bar_case(test::FourBarCut::Weld), point = four_bar_case(test::FourBarCut::Point);
   const Case planar = four_bar_case(test::FourBarCut::Planar3), slider = slider_crank_case();
   GraphOdeWorld w(weld.g, weld.gravity, weld.q0, weld.qd0, 1e-3), p(point.g, point.gravity, point.q0, point.qd0, 1e-3);
@@ -233,11 +237,29 @@ TEST(GraphOdeWorld, HasOneBodyPerMovingBodyAndTheJointOfEachCut) {
   EXPECT_EQ(pl.joint_counts().fixed, 1);
   EXPECT_EQ(p.joint_counts().ball, 1);
   EXPECT_EQ(s.joint_counts().slider, 1);
-  EXPECT_EQ(s.joint_counts().hinge, 3);
+  EXPECT_EQ(s.joint_counts().hinge, 2);     // crank and rod
+  EXPECT_EQ(s.joint_counts().distance, 2);  // the pin, in the plane
   const Case guided = slider_crank_case(true);
   const GraphOdeJointCounts n = GraphOdeWorld(guided.g, guided.gravity, guided.q0, guided.qd0, 1e-3).joint_counts();
   EXPECT_EQ(n.hinge, 3);
   EXPECT_EQ(n.slider, 1);
+}
+
+// Revolutes in a row through massless crosses, their axes through one point,
+// are one ODE joint between the bodies with mass: no cross is an ODE body.
+TEST(GraphOdeWorld, MasslessCrossesBecomeOneUniversalOrBallJoint) {
+  const Case delta = scene_case("delta-sway.json"), ruu = scene_case("ruu-sway.json");
+  const GraphOdeWorld d(delta.g, delta.gravity, delta.q0, delta.qd0, 1e-3);
+  EXPECT_EQ(d.body_count(), 10);  // arms, rods, platform
+  EXPECT_EQ(d.stand_in_bodies(), 0);
+  EXPECT_EQ(d.joint_counts().hinge, 3);      // the motors
+  EXPECT_EQ(d.joint_counts().universal, 6);  // a rod's two revolutes at its arm
+  EXPECT_EQ(d.joint_counts().ball, 6);       // the platform's three revolutes and the five point cuts
+  const GraphOdeWorld r(ruu.g, ruu.gravity, ruu.q0, ruu.qd0, 1e-3);
+  EXPECT_EQ(r.body_count(), 7);
+  EXPECT_EQ(r.stand_in_bodies(), 0);
+  EXPECT_EQ(r.joint_counts().hinge, 3);
+  EXPECT_EQ(r.joint_counts().universal, 6);  // four of pairs of tree revolutes, two cuts
 }
 
 TEST(GraphOdeWorld, StartsInTheGeneralPathsClosedStateToRoundOff) {
@@ -249,6 +271,11 @@ TEST(GraphOdeWorld, StartsInTheGeneralPathsClosedStateToRoundOff) {
   expect_same_start(tilted(slider_crank_case()));
   expect_same_start(tilted(slider_crank_case(true)));
   expect_same_start(tilted(scene_case("five-bar-swing.json")));
+  // the crosses' angles recovered from the bodies with mass
+  expect_same_start(scene_case("delta-sway.json"));
+  expect_same_start(tilted(scene_case("delta-sway.json")));
+  expect_same_start(scene_case("ruu-sway.json"));
+  expect_same_start(scene_case("t3-arm-turn.json"));
 }
 
 TEST(GraphOdeWorld, ReadsAHingeAngleAcrossPiWithoutAJump) {
@@ -281,20 +308,32 @@ TEST(GraphOdeWorld, FiveBarConvergesAtFirstOrder) {
 // held efforts and gravity: every halving of ODE's step takes at least
 // kRatioLow off the error down to 0.5 ms (first order or better, no floor).
 // Near-static scenes converge faster than first order (ratios near 4): the
-// first-order term of ODE's error scales with the accelerations.
-// Not here: delta-sway and ruu-sway level off near 1.5e-6 rad at 0.5 ms,
-// the stand-in masses (GraphOdeWorld::kStandIn) of their massless joint
-// crosses (a stand-in of 1e-9 removes the floor, but ODE's integration of
-// such a body then fails on the four-bar's massless stub); t3-arm-turn levels
-// off at 1.3-1.9e-6 rad from 1 ms down, a mismatch that does not depend on
-// the step (not the reference's: a 5x finer one leaves it as it is).
+// first-order term of ODE's error scales with the accelerations. The T3 arm's
+// first-order term and a second-order one of the other sign are equal near a
+// 1 ms step: its ratios are near 5 down to 1 ms, then 2 (1.3 from 0.5 to
+// 0.25 ms, 1.7 and 1.85 below).
 TEST(GraphOdeWorld, TheShippedExamplesConvergeWithoutAFloor) {
-  for (const char* scene : {"hexapod-rss-sway.json", "knee-leg-swing.json", "rrr-redundant-push.json"}) {
+  for (const char* scene : {"hexapod-rss-sway.json", "knee-leg-swing.json", "rrr-redundant-push.json",
+                            "delta-sway.json", "ruu-sway.json", "t3-arm-turn.json"}) {
     SCOPED_TRACE(scene);
     const Case c = scene_case(scene);
     const std::vector<double> e = ode_errors(c, c.g, kHorizon);
     for (size_t i = 0; i + 1 < e.size(); ++i) EXPECT_GT(e[i] / e[i + 1], kRatioLow) << describe(e);
   }
+}
+
+// The T3 arm's parallelogram is a planar loop: its revolute cut's three rows
+// out of the plane are redundant. Given to ODE as a hinge, they make the
+// direct solver's answer depend on CFM (the drift out of the plane is held
+// by near-dependent rows): at 4 ms the error was 3.2e-4 rad with CFM 1e-10
+// and 6.9e-2 with 1e-13. As a pin in the plane it does not depend on CFM.
+TEST(GraphOdeWorld, APlanarLoopsRevoluteCutGivesOdeNoRedundantRows) {
+  const Case c = scene_case("t3-arm-turn.json");
+  const std::vector<Eigen::VectorXd> ref = reference(c, kHorizon);
+  OdeSettings stiff;
+  stiff.cfm = 1e-13;
+  const double e_default = ode_error(c, c.g, 4e-3, ref), e_stiff = ode_error(c, c.g, 4e-3, ref, stiff);
+  EXPECT_NEAR(e_stiff / e_default, 1.0, 0.05) << e_default << " " << e_stiff;
 }
 
 TEST(GraphOdeWorld, EveryCutOfTheFourBarConvergesAtFirstOrder) {
