@@ -306,19 +306,24 @@ TEST(GraphOdeWorld, FiveBarConvergesAtFirstOrder) {
 
 // The shipped examples (graph format) from their scenes' starts, under their
 // held efforts and gravity: every halving of ODE's step takes at least
-// kRatioLow off the error down to 0.5 ms (first order or better, no floor).
+// kRatioLow off the error down to 0.25 ms (first order or better, no floor).
 // Near-static scenes converge faster than first order (ratios near 4): the
 // first-order term of ODE's error scales with the accelerations. The T3 arm's
 // first-order term and a second-order one of the other sign are equal near a
-// 1 ms step: its ratios are near 5 down to 1 ms, then 2 (1.3 from 0.5 to
-// 0.25 ms, 1.7 and 1.85 below).
+// 1 ms step, so E(0.5 ms) / E(0.25 ms) is 1.3 there; it is checked down to
+// 0.5 ms and from 0.25 ms to 62.5 us (ratios 5.2, 5.8, 2.0; 1.7, 1.85).
 TEST(GraphOdeWorld, TheShippedExamplesConvergeWithoutAFloor) {
-  for (const char* scene : {"hexapod-rss-sway.json", "knee-leg-swing.json", "rrr-redundant-push.json",
-                            "delta-sway.json", "ruu-sway.json", "t3-arm-turn.json"}) {
+  const std::vector<double> down_to_quarter = {4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4};
+  const std::vector<std::pair<const char*, std::vector<double>>> examples = {
+      {"hexapod-rss-sway.json", down_to_quarter}, {"knee-leg-swing.json", down_to_quarter},
+      {"rrr-redundant-push.json", down_to_quarter}, {"delta-sway.json", down_to_quarter},
+      {"ruu-sway.json", down_to_quarter},          {"t3-arm-turn.json", kOdeSteps},
+      {"t3-arm-turn.json", {2.5e-4, 1.25e-4, 6.25e-5}}};
+  for (const auto& [scene, steps] : examples) {
     SCOPED_TRACE(scene);
     const Case c = scene_case(scene);
-    const std::vector<double> e = ode_errors(c, c.g, kHorizon);
-    for (size_t i = 0; i + 1 < e.size(); ++i) EXPECT_GT(e[i] / e[i + 1], kRatioLow) << describe(e);
+    const std::vector<double> e = ode_errors(c, c.g, kHorizon, steps);
+    for (size_t i = 0; i + 1 < e.size(); ++i) EXPECT_GT(e[i] / e[i + 1], kRatioLow) << describe(e, steps);
   }
 }
 
