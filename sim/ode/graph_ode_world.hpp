@@ -28,8 +28,8 @@
 //   cut Point      -> ball at frame a's origin
 //   cut Revolute   -> hinge about z_a; where its three rows out of the plane
 //                     normal to z_a (d . z_a and the two tilts) add nothing
-//                     to the closure's rank at the start (a planar loop: the
-//                     four-bar, the five-bar, the knee, the T3 arm's
+//                     to the closure's rank at the start (a planar loop:
+//                     the four-bar, the five-bar, the T3 arm's
 //                     parallelogram), a pin in the plane instead: two
 //                     distance rows (dDBall) from frame a's origin to the
 //                     points kPinLever along x_a and y_a from it on the other

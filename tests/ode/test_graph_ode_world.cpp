@@ -243,6 +243,10 @@ TEST(GraphOdeWorld, HasOneBodyPerMovingBodyAndTheJointOfEachCut) {
   const GraphOdeJointCounts n = GraphOdeWorld(guided.g, guided.gravity, guided.q0, guided.qd0, 1e-3).joint_counts();
   EXPECT_EQ(n.hinge, 3);
   EXPECT_EQ(n.slider, 1);
+  const Case t3 = scene_case("t3-arm-turn.json");
+  const GraphOdeJointCounts arm = GraphOdeWorld(t3.g, t3.gravity, t3.q0, t3.qd0, 1e-3).joint_counts();
+  EXPECT_EQ(arm.hinge, 8);     // every tree joint
+  EXPECT_EQ(arm.distance, 2);  // the parallelogram's pin, in its plane
 }
 
 // Revolutes in a row through massless crosses, their axes through one point,
