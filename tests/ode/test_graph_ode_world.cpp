@@ -334,8 +334,9 @@ TEST(GraphOdeWorld, TheShippedExamplesConvergeWithoutAFloor) {
 // The T3 arm's parallelogram is a planar loop: its revolute cut's three rows
 // out of the plane are redundant. Given to ODE as a hinge, they make the
 // direct solver's answer depend on CFM (the drift out of the plane is held
-// by near-dependent rows): at 4 ms the error was 3.2e-4 rad with CFM 1e-10
-// and 6.9e-2 with 1e-13. As a pin in the plane it does not depend on CFM.
+// by near-dependent rows): at 4 ms the error is then 3.2e-4 rad with CFM
+// 1e-10 and 6.9e-2 with 1e-13. As a pin in the plane it does not depend on
+// CFM (8.4e-5 with either).
 TEST(GraphOdeWorld, APlanarLoopsRevoluteCutGivesOdeNoRedundantRows) {
   const Case c = scene_case("t3-arm-turn.json");
   const std::vector<Eigen::VectorXd> ref = reference(c, kHorizon);
