@@ -23,6 +23,16 @@ constexpr CutName kCutNames[] = {{"weld", CutKind::Weld},           {"point", Cu
                                  {"universal", CutKind::Universal}, {"prismatic", CutKind::Prismatic},
                                  {"planar", CutKind::Planar3}};
 
+// "range": [lower, upper] (rad or m), where given.
+void read_range(JsonObject& o, double& lower, double& upper) {
+  if (!o.has("range")) return;
+  const std::vector<double> r = o.numbers("range", 2);
+  if (!(r[0] < r[1]) || !(std::abs(r[0]) <= 1e3 && std::abs(r[1]) <= 1e3))
+    o.fail("range", "expected [lower, upper] with lower < upper, within 1e3 (rad or m)");
+  lower = r[0];
+  upper = r[1];
+}
+
 // The joint that carries a body; its parent is resolved once every body is read.
 GraphJoint read_tree_joint(JsonObject o, std::string& parent, double& home) {
   GraphJoint j;
@@ -32,13 +42,7 @@ GraphJoint read_tree_joint(JsonObject o, std::string& parent, double& home) {
   j.actuated = o.boolean("actuated", false);
   home = o.number("home", 0.0);
   if (!(std::abs(home) <= 1e3)) o.fail("home", "must lie within 1e3 (rad or m)");
-  if (o.has("range")) {
-    const std::vector<double> r = o.numbers("range", 2);
-    if (!(r[0] < r[1]) || !(std::abs(r[0]) <= 1e3 && std::abs(r[1]) <= 1e3))
-      o.fail("range", "expected [lower, upper] with lower < upper, within 1e3 (rad or m)");
-    j.lower = r[0];
-    j.upper = r[1];
-  }
+  read_range(o, j.lower, j.upper);
   o.finish();
   return j;
 }
@@ -94,6 +98,7 @@ struct FileJoint {
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ(), axis2 = Eigen::Vector3d::UnitX();
   bool actuated = false;
   double home = 0.0;
+  double lower = -INFINITY, upper = INFINITY;  // "range"
   bool carries() const { return kind == JointKind::Revolute || kind == JointKind::Prismatic; }
 };
 
@@ -134,8 +139,9 @@ FileJoint read_graph_joint(JsonObject& o, const std::map<std::string, int>& inde
     j.actuated = o.boolean("actuated", false);
     j.home = o.number("home", 0.0);
     if (!(std::abs(j.home) <= 1e3)) o.fail("home", "must lie within 1e3 (rad or m)");
+    read_range(o, j.lower, j.upper);
   } else {
-    for (const char* key : {"actuated", "home"})
+    for (const char* key : {"actuated", "home", "range"})
       if (o.has(key)) o.fail(key, "a " + j.type + " joint is always a cut: it has no coordinate");
     if (j.kind == JointKind::Universal) {
       j.axis = unit_axis(o, "axis");
@@ -214,6 +220,11 @@ void build_joint_graph(JsonObject& root, std::vector<JsonObject>& joint_objects,
           "actuated", "every other joint of its loop (" + loop.substr(1) +
                           ") is actuated too, so one actuated joint must be a cut, and a cut has no coordinate");
     }
+  for (int e : t.cuts)
+    if (std::isfinite(joints[static_cast<size_t>(e)].lower))
+      joint_objects[static_cast<size_t>(e)].fail(
+          "range", "the joint closes a loop (it is cut), so it has no coordinate to bound; give the range to another "
+                   "joint of the loop, or make this one actuated to keep it in the tree");
   // frame[b]: the frame of the joint that carries body b, on b, in b's file frame.
   std::vector<Pose> frame(static_cast<size_t>(nb));
   for (int b = 1; b < nb; ++b) {
@@ -244,6 +255,8 @@ void build_joint_graph(JsonObject& root, std::vector<JsonObject>& joint_objects,
     gj.name = j.name;
     gj.type = j.kind == JointKind::Prismatic ? JointType::Prismatic : JointType::Revolute;
     gj.actuated = j.actuated;
+    gj.lower = j.lower;  // the coordinate keeps the file's sign either way round
+    gj.upper = j.upper;
     if (!t.reversed[e]) {  // the child body moves by q from the joint frame on the parent
       gj.parent = j.parent;
       gj.child = j.child;

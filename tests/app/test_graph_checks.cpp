@@ -126,6 +126,37 @@ TEST(GraphChecks, AHomeOutsideTheRangeAndABadRangeAreRefusedNamingTheField) {
   d.remove();
 }
 
+// In a joint graph (loopsim picks the cuts) a tree joint's range is checked
+// as in the tree format; a range on the joint that is cut is refused.
+TEST(GraphChecks, AJointGraphsRangesAreCheckedAndACutsIsRefused) {
+  ScratchDir d("graph_checks_joints");
+  const Swing s = rocker_swing(d);
+  json m = asset("mechanisms/four_bar_joints.json");
+  for (json& j : m["joints"])
+    if (j["name"] == "rocker.base") j["range"] = {s.start - 0.05, s.start + 0.05};
+  std::ofstream(d.path() / "joints.json") << m.dump(2);
+  json sc = asset("scenes/four-bar-swing.json");
+  sc["mechanism"] = (d.path() / "joints.json").string();
+  std::ofstream(d.path() / "joints-scene.json") << sc.dump(2);
+  const auto simulate = [&] {
+    return run_loopsim({"simulate", (d.path() / "joints-scene.json").string(), "--out", (d.path() / "j.csv").string()},
+                       d.path());
+  };
+  const RunResult stop = simulate();
+  EXPECT_EQ(stop.code, 3) << stop.err;
+  EXPECT_NE(stop.err.find("joint 'rocker.base' left its range"), std::string::npos) << stop.err;
+  for (json& j : m["joints"]) {
+    j.erase("range");
+    if (j["name"] == "rocker.pin") j["range"] = {-1.0, 1.0};
+  }
+  std::ofstream(d.path() / "joints.json") << m.dump(2);
+  const RunResult cut = simulate();
+  EXPECT_EQ(cut.code, 2) << cut.err;
+  EXPECT_NE(cut.err.find("range"), std::string::npos) << cut.err;
+  EXPECT_NE(cut.err.find("it is cut"), std::string::npos) << cut.err;
+  d.remove();
+}
+
 // A light pendulum (no loop) under a held effort of 1e6 N m: its rate passes
 // 1e6 rad/s in the first step, and the run stops there, naming the step.
 TEST(GraphChecks, ARunThatDivergesStopsNamingTheStep) {
