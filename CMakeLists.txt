@@ -208,7 +208,10 @@ add_library(loopsim_window STATIC
 target_link_libraries(loopsim_window PUBLIC loopsim_draw PkgConfig::GLFW PkgConfig::LIBGL)
 add_executable(loopsim-view
   app/view/main.cpp
+  app/view/graph_panel.cpp
+  app/view/graph_viewer.cpp
   app/view/viewer.cpp
+  app/view/viewer_base.cpp
   app/view/view_input.cpp
   app/view/view_output.cpp
   app/view/view_panel.cpp

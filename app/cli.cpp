@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <utility>
 
 #include "sim/model/error.hpp"
 
@@ -249,6 +250,41 @@ PackIsa simd_from_environment() {
     return out;
   }();
   return isa;
+}
+
+void refuse_chain_solver_flags(const SolverFlags& f) {
+  const std::pair<const char*, const std::string*> only_chains[] = {
+      {"--method", &f.method}, {"--projection", &f.projection}, {"--independent", &f.independent},
+      {"--on-defect", &f.on_defect}};
+  for (const auto& [flag, value] : only_chains)
+    if (!value->empty())
+      throw InputError(std::string(flag) + ": a graph mechanism runs the general path (projection on, adaptive partition)");
+  if (!f.integrator.empty() && f.integrator != "rk4" && f.integrator != "rk45")
+    throw InputError("--integrator: '" + f.integrator + "': a graph mechanism steps with rk4 or rk45");
+}
+
+void refuse_graph_ode_flags(const OdeCliFlags& f, const std::string& command) {
+  const OdeFlags& o = f.values;
+  const std::string why = ": " + command + " draws no ODE ghost for a graph scene (simulate --compare-ode compares it)";
+  if (f.compare) throw InputError("--compare-ode" + why);
+  const std::pair<const char*, const std::string*> ode[] = {
+      {"--ode-stepper", &o.stepper}, {"--ode-iterations", &o.iterations}, {"--ode-erp", &o.erp},
+      {"--ode-cfm", &o.cfm},         {"--ode-dt", &o.dt},                 {"--ode-drive", &o.drive}};
+  for (const auto& [flag, value] : ode)
+    if (!value->empty()) throw InputError(std::string(flag) + why);
+}
+
+void apply_graph_solver_flags(const SolverFlags& f, GraphScene& s) {
+  if (!f.dt.empty()) s.dt = parse_double("--dt", f.dt);
+  if (!f.duration.empty()) s.duration = parse_double("--duration", f.duration);
+  if (!(s.dt > 0 && s.dt <= 0.1)) throw InputError("--dt: must lie in (0, 0.1] s");
+  if (!(s.duration > 0 && s.duration / s.dt <= 1e9)) throw InputError("--duration: must be positive, at most 1e9 steps");
+  if (!f.integrator.empty()) s.integrator = f.integrator;
+  if (!f.tol.empty()) {
+    s.tol = parse_double("--tol", f.tol);
+    if (!(s.tol >= 1e-15 && s.tol <= 1.0)) throw InputError("--tol: must lie in [1e-15, 1]");
+    if (s.integrator != "rk45") throw InputError("--tol: only rk45 takes a tolerance (--integrator rk45)");
+  }
 }
 
 }  // namespace loopsim::cli

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/io/graph_scene.hpp"
 #include "sim/model/scene.hpp"
 #include "sim/pack/chain_pack.hpp"
 
@@ -53,6 +54,16 @@ OdeCliFlags read_ode_flags(Args& a);
 void apply_ode_flags(const OdeCliFlags& f, Scene& s);
 // The help lines of these flags.
 extern const char* kOdeHelp;
+
+// --- a scene whose mechanism is in the graph format (sim/io/graph_scene.hpp),
+// on the general path: simulate, render and view take its flags alike.
+// The flags of a chain scene that it does not take, refused by name (InputError).
+void refuse_chain_solver_flags(const SolverFlags& f);
+// --compare-ode and the --ode-* flags, which `command` (render, view) does not
+// take for it: refused by name.
+void refuse_graph_ode_flags(const OdeCliFlags& f, const std::string& command);
+// --dt, --duration, --integrator and --tol over the scene's, checked.
+void apply_graph_solver_flags(const SolverFlags& f, GraphScene& s);
 
 extern const char* kVersion;
 

@@ -36,9 +36,6 @@ namespace cli {
 struct SolverFlags;
 struct OdeCliFlags;
 }
-// The solver flags of a chain scene that a graph scene does not take, refused
-// by name (InputError); simulate and render (simulate_graph.cpp).
-void refuse_chain_solver_flags(const cli::SolverFlags& f);
 // simulate for a scene whose mechanism is in the graph format (simulate_graph.cpp).
 int simulate_graph(const std::string& scene_path, std::string out, long every, const cli::SolverFlags& flags,
                    const cli::OdeCliFlags& ode_flags);

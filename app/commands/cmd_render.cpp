@@ -27,6 +27,7 @@
 #include "sim/ode/ode_compare.hpp"
 #include "sim/io/graph_scene.hpp"
 #include "sim/io/output_file.hpp"
+#include "sim/step/graph_scene_start.hpp"
 #include "sim/step/graph_simulator.hpp"
 #include "sim/step/simulation.hpp"
 #include "sim/io/scene_file.hpp"
@@ -200,35 +201,12 @@ void check_output_files(const RenderFlags& f) {
   if (!f.no_png) check_frame_files(f.out);
 }
 
-// The flags of a chain scene that a graph scene does not take, by name.
-void refuse_chain_flags(const RenderFlags& f) {
-  refuse_chain_solver_flags(f.solver);
-  const OdeFlags& o = f.ode.values;
-  const std::pair<const char*, const std::string*> ode[] = {
-      {"--ode-stepper", &o.stepper}, {"--ode-iterations", &o.iterations}, {"--ode-erp", &o.erp},
-      {"--ode-cfm", &o.cfm},         {"--ode-dt", &o.dt},                 {"--ode-drive", &o.drive}};
-  if (f.ode.compare)
-    throw InputError("--compare-ode: render draws no ODE ghost for a graph scene (simulate --compare-ode compares it)");
-  for (const auto& [flag, value] : ode)
-    if (!value->empty())
-      throw InputError(std::string(flag) + ": render draws no ODE ghost for a graph scene (simulate --compare-ode compares it)");
-}
-
 // A graph scene (sim/io/graph_scene.hpp) on the general path.
 int render_graph(RenderFlags& f) {
-  refuse_chain_flags(f);
+  cli::refuse_chain_solver_flags(f.solver);
+  cli::refuse_graph_ode_flags(f.ode, "render");
   GraphScene scene = load_graph_scene(f.scene);
-  if (!f.solver.dt.empty()) scene.dt = cli::parse_double("--dt", f.solver.dt);
-  if (!f.solver.duration.empty()) scene.duration = cli::parse_double("--duration", f.solver.duration);
-  if (!(scene.dt > 0 && scene.dt <= 0.1)) throw InputError("--dt: must lie in (0, 0.1] s");
-  if (!(scene.duration > 0 && scene.duration / scene.dt <= 1e9))
-    throw InputError("--duration: must be positive, at most 1e9 steps");
-  const std::string integrator = f.solver.integrator.empty() ? scene.integrator : f.solver.integrator;
-  if (!f.solver.tol.empty()) {
-    scene.tol = cli::parse_double("--tol", f.solver.tol);
-    if (!(scene.tol >= 1e-15 && scene.tol <= 1.0)) throw InputError("--tol: must lie in [1e-15, 1]");
-    if (integrator != "rk45") throw InputError("--tol: only rk45 takes a tolerance (--integrator rk45)");
-  }
+  cli::apply_graph_solver_flags(f.solver, scene);
   const GraphMechanism& g = scene.mechanism.mechanism;
   mallopt(M_MMAP_THRESHOLD, 256 << 20);  // as for a chain scene (cmd_render)
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
@@ -237,18 +215,7 @@ int render_graph(RenderFlags& f) {
   const DirLock out_lock("--out", f.out);
   check_output_files(f);
 
-  std::vector<std::pair<int, double>> given;
-  for (const auto& [name, v] : scene.initial_rates)
-    for (int j = 0; j < g.coordinates(); ++j)
-      if (g.joints[j].name == name) given.emplace_back(j, v);
-  auto start = [&] {
-    auto sim = std::make_unique<GraphSimulator>(g, scene.gravity, scene.dt, scene.mechanism.home, GraphSettings{},
-                                                scene.mechanism.home_targets);
-    if (integrator == "rk45") sim->use_rk45(scene.tol);
-    sim->set_joint_rates(given);
-    return sim;
-  };
-  std::unique_ptr<GraphSimulator> sim = start();
+  std::unique_ptr<GraphSimulator> sim = start_graph_simulator(scene);
   GraphEfforts law(g, scene.law, sim->q(), sim->data().dof);
   const render::GraphView probe(g, sim->q());
   CameraSettings cs;
@@ -257,7 +224,7 @@ int render_graph(RenderFlags& f) {
   const long n_frames = static_cast<long>(std::floor(scene.duration * f.fps + 1e-9)) + 1;
   double t_prepass = 0;
   const render::Camera camera = choose_camera(probe, cs, rs, f, [&](const Eigen::Matrix3d& basis) {
-    std::unique_ptr<GraphSimulator> ahead = start();
+    std::unique_ptr<GraphSimulator> ahead = start_graph_simulator(scene);
     GraphEfforts ahead_law = law;
     return render::motion_bounds(*ahead, ahead_law, probe, f.fps, n_frames, basis, 3.0, &g_interrupted);
   }, t_prepass);

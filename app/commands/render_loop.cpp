@@ -244,10 +244,9 @@ void GraphFrameLoop::draw(long k, long n_frames) {
   const auto t0 = std::chrono::steady_clock::now();
   char more[40];
   std::snprintf(more, sizeof more, "   frame %ld/%ld", k, n_frames - 1);
-  ov.status = render::status_text(sim.time(), sim.rk45() ? "general path / rk45" : "general path / rk4", sim.dt(),
-                                  sim.steps() > 0 ? 1e9 * t_step / sim.steps() : 0.0) + more;
-  graph_positions(sim.mechanism(), pose_, sim.q());
-  renderer.graph_view().build(pose_, items_);
+  ov.status = render::graph_status_text(sim.time(), sim.rk45(), sim.dt(),
+                                        sim.steps() > 0 ? 1e9 * t_step / sim.steps() : 0.0) + more;
+  renderer.graph_view().build(sim.q(), pose_, items_);
   renderer.draw_items(items_, opt.overlay ? &ov : nullptr);
   t_draw += seconds_since(t0);
   hand_off(k);

@@ -29,20 +29,10 @@
 #include "sim/ode/graph_ode_world.hpp"
 #include "sim/step/graph_actuator_law.hpp"
 #include "sim/step/graph_range_check.hpp"
+#include "sim/step/graph_scene_start.hpp"
 #include "sim/step/graph_simulator.hpp"
 
 namespace loopsim {
-
-void refuse_chain_solver_flags(const cli::SolverFlags& f) {
-  const std::pair<const char*, const std::string*> only_chains[] = {
-      {"--method", &f.method}, {"--projection", &f.projection}, {"--independent", &f.independent},
-      {"--on-defect", &f.on_defect}};
-  for (const auto& [flag, value] : only_chains)
-    if (!value->empty())
-      throw InputError(std::string(flag) + ": a graph mechanism runs the general path (projection on, adaptive partition)");
-  if (!f.integrator.empty() && f.integrator != "rk4" && f.integrator != "rk45")
-    throw InputError("--integrator: '" + f.integrator + "': a graph mechanism steps with rk4 or rk45");
-}
 
 namespace {
 
@@ -98,33 +88,20 @@ double graph_ode_step(const cli::OdeCliFlags& f, const GraphScene& scene, long e
 
 int simulate_graph(const std::string& scene_path, std::string out, long every, const cli::SolverFlags& flags,
                    const cli::OdeCliFlags& ode_flags) {
-  refuse_chain_solver_flags(flags);
+  cli::refuse_chain_solver_flags(flags);
   return simulate_graph_scene(load_graph_scene(scene_path), std::move(out), every, flags, ode_flags);
 }
 
 int simulate_graph_scene(GraphScene scene, std::string out, long every, const cli::SolverFlags& flags,
                          const cli::OdeCliFlags& ode_flags) {
-  refuse_chain_solver_flags(flags);
-  if (!flags.dt.empty()) scene.dt = cli::parse_double("--dt", flags.dt);
-  if (!flags.duration.empty()) scene.duration = cli::parse_double("--duration", flags.duration);
-  if (!(scene.dt > 0 && scene.dt <= 0.1)) throw InputError("--dt: must lie in (0, 0.1] s");
-  if (!(scene.duration > 0 && scene.duration / scene.dt <= 1e9)) throw InputError("--duration: must be positive, at most 1e9 steps");
-  std::string integrator = flags.integrator.empty() ? scene.integrator : flags.integrator;
-  if (!flags.tol.empty()) {
-    scene.tol = cli::parse_double("--tol", flags.tol);
-    if (!(scene.tol >= 1e-15 && scene.tol <= 1.0)) throw InputError("--tol: must lie in [1e-15, 1]");
-    if (integrator != "rk45") throw InputError("--tol: only rk45 takes a tolerance (--integrator rk45)");
-  }
+  cli::refuse_chain_solver_flags(flags);
+  cli::apply_graph_solver_flags(flags, scene);
   GraphOdeRun ode;
   const double ode_dt = graph_ode_step(ode_flags, scene, every, ode.settings);
   const GraphMechanism& g = scene.mechanism.mechanism;
-  GraphSimulator sim(g, scene.gravity, scene.dt, scene.mechanism.home, {}, scene.mechanism.home_targets);
-  if (integrator == "rk45") sim.use_rk45(scene.tol);
-  std::vector<std::pair<int, double>> given;
-  for (const auto& [name, v] : scene.initial_rates)
-    for (int j = 0; j < g.coordinates(); ++j)
-      if (g.joints[j].name == name) given.emplace_back(j, v);
-  sim.set_joint_rates(given);
+  const std::unique_ptr<GraphSimulator> started = start_graph_simulator(scene);
+  GraphSimulator& sim = *started;
+  const std::vector<std::pair<int, double>> given = graph_initial_rates(scene);
   GraphEfforts law(g, scene.law, sim.q(), sim.data().dof);
   if (out.empty()) out = scene.name + ".csv";
   check_output_file("--out", out);

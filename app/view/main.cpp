@@ -6,8 +6,10 @@
 #include <string>
 
 #include "app/cli.hpp"
+#include "app/view/graph_viewer.hpp"
 #include "app/view/view_options.hpp"
 #include "app/view/viewer.hpp"
+#include "sim/io/graph_scene.hpp"
 #include "sim/model/error.hpp"
 
 namespace {
@@ -36,6 +38,11 @@ const std::string kHelp =
     "  --no-panel                start with the panel hidden (tab shows it)\n"
     "  --script FILE.json        replay timed UI actions (README, \"Interactive viewer\")\n"
     "\n"
+    "A scene whose mechanism is in the graph format runs on the general path (rk4\n"
+    "or rk45, the scene's law), drawn as loopsim render draws it; its panel tunes a\n"
+    "pd law's gains and reference or a constant law's efforts live. --method,\n"
+    "--projection, --independent, --on-defect, --csv and the ODE flags are refused.\n"
+    "\n"
     "keys: space pause/resume, right one control period (paused), backspace reset,\n"
     "[ ] slower/faster, r reset view, f follow the platform, tab panel, p screenshot,\n"
     "v record, ctrl+s save scene, ctrl+q quit. Mouse: left drag orbit, right or middle\n"
@@ -56,6 +63,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     const view::ViewOptions o = view::read_view_options(args);
+    if (is_graph_scene(o.scene_file)) {
+      view::GraphViewer viewer(o);
+      return viewer.run();
+    }
     view::Viewer viewer(o);
     return viewer.run();
   } catch (const render::NoDisplay& e) {

@@ -1,5 +1,6 @@
-// loopsim view: keyboard, mouse and the ctrl-drag spring (viewer.hpp), and
-// the script's events and the panel's fields through the same handlers.
+// loopsim view on a chain scene: its keys, the ctrl-drag spring (viewer.hpp),
+// and the panel's and the script's fields; the keys, mouse and script events
+// of every window are viewer_base.cpp's.
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
@@ -11,7 +12,7 @@
 namespace loopsim::view {
 
 // The spring of a ctrl-drag: f = k (cursor point - grabbed point), held over the frame's steps.
-void Viewer::update_perturbation() {
+void Viewer::before_steps() {
   if (!perturbing_) return;
   const BodyState& p = snap_.bodies[0];
   const Eigen::Vector3d com = running_.mechanism.platform.com;
@@ -24,63 +25,19 @@ void Viewer::update_perturbation() {
   sim_->set_platform_wrench(w);
 }
 
-Eigen::Vector3d Viewer::ray_dir(double x, double y) const {
-  int ww = opt_.width, wh = opt_.height;
-  glfwGetWindowSize(window_->handle(), &ww, &wh);
-  const render::Camera& c = draw_->camera();
-  const Eigen::Matrix4d vp = (c.projection(double(ww) / std::max(1, wh)) * c.view()).cast<double>();
-  const Eigen::Vector4d ndc(2 * x / ww - 1, 1 - 2 * y / wh, 1, 1);
-  Eigen::Vector4d p = vp.inverse() * ndc;
-  return (p.head<3>() / p.w() - c.eye()).normalized();
-}
-
-Eigen::Vector2d Viewer::project(const Eigen::Vector3d& p) const {
-  int ww = opt_.width, wh = opt_.height;
-  glfwGetWindowSize(window_->handle(), &ww, &wh);
-  const render::Camera& c = draw_->camera();
-  const Eigen::Vector4d q =
-      (c.projection(double(ww) / std::max(1, wh)) * c.view()).cast<double>() * Eigen::Vector4d(p.x(), p.y(), p.z(), 1);
-  return {0.5 * (q.x() / q.w() + 1) * ww, 0.5 * (1 - q.y() / q.w()) * wh};
-}
-
 void Viewer::key(int k, int mods) {
-  const bool ctrl = mods & GLFW_MOD_CONTROL;
-  if (k == GLFW_KEY_SPACE) {
-    if (!stopped()) paused = !paused;
-    re_anchor();
-  } else if (k == GLFW_KEY_RIGHT) {
-    if (paused) step_one_period();
-  } else if (k == GLFW_KEY_BACKSPACE) {
-    restart();
-  } else if (k == GLFW_KEY_LEFT_BRACKET) {
-    set_speed(std::max(1.0 / 16, speed / 2));
-  } else if (k == GLFW_KEY_RIGHT_BRACKET) {
-    set_speed(std::min(16.0, speed * 2));
-  } else if (k == GLFW_KEY_R && !ctrl) {
-    reset_camera();
-  } else if (k == GLFW_KEY_F) {
-    follow = !follow;
-  } else if (k == GLFW_KEY_TAB) {
-    show_panel = !show_panel;
-  } else if (k == GLFW_KEY_P) {
-    screenshot("");
-  } else if (k == GLFW_KEY_V) {
-    toggle_record("");
-  } else if (k == GLFW_KEY_S && ctrl) {
-    save_scene("");
-  } else if (k == GLFW_KEY_Q && ctrl) {
-    quit();
-  }
+  if (k == GLFW_KEY_F) follow = !follow;
+  else if (k == GLFW_KEY_S && (mods & GLFW_MOD_CONTROL)) save_scene("");
+  else ViewerBase::key(k, mods);
 }
 
 void Viewer::mouse_button(int button, bool press, int mods) {
+  ViewerBase::mouse_button(button, press, mods);
   if (!press) {
     if (perturbing_) sim_->set_platform_wrench({});
     perturbing_ = false;
-    drag_button_ = -1;
     return;
   }
-  drag_button_ = button;
   if (button != 0 || !(mods & GLFW_MOD_CONTROL)) return;
   // ctrl + left: grab the platform where the ray meets its plane, within its extent
   const render::Camera& c = draw_->camera();
@@ -102,79 +59,19 @@ void Viewer::mouse_button(int button, bool press, int mods) {
 }
 
 void Viewer::cursor(double x, double y) {
-  const double dx = x - mouse_x_, dy = y - mouse_y_;
+  if (!perturbing_) return ViewerBase::cursor(x, y);
   mouse_x_ = x;
   mouse_y_ = y;
-  render::Camera& c = draw_->camera();
-  if (perturbing_) {
-    const Eigen::Vector3d e = c.eye(), d = ray_dir(x, y), forward = (c.target - e).normalized();
-    grab_target_ = e + d * (grab_depth_ / std::max(1e-6, d.dot(forward)));
-  } else if (drag_button_ == 0) {  // orbit
-    c.azimuth_deg -= 0.3 * dx;
-    c.elevation_deg = std::clamp(c.elevation_deg + 0.3 * dy, -89.0, 89.0);
-  } else if (drag_button_ == 1 || drag_button_ == 2) {  // pan in the view plane
-    const Eigen::Vector3d forward = (c.target - c.eye()).normalized();
-    const Eigen::Vector3d right = forward.cross(c.up()).normalized(), up = right.cross(forward);
-    const double k = 2.0 * c.distance * std::tan(0.5 * c.fov_deg * M_PI / 180) / std::max(1, opt_.height);
-    c.target += k * (-dx * right + dy * up);
-    follow = false;
-  }
+  const render::Camera& c = draw_->camera();
+  const Eigen::Vector3d e = c.eye(), d = ray_dir(x, y), forward = (c.target - e).normalized();
+  grab_target_ = e + d * (grab_depth_ / std::max(1e-6, d.dot(forward)));
 }
 
-void Viewer::resize(int width, int height) {
-  glfwSetWindowSize(window_->handle(), width, height);
-  for (int i = 0; i < 100; ++i) {  // the server answers asynchronously
-    int w, h;
-    window_->framebuffer_size(w, h);
-    if (w == width && h == height) return;
-    glfwWaitEventsTimeout(0.01);
-  }
-}
-
-// each wheel step 10% nearer or farther, within the distances a scene's camera may have
-void Viewer::scroll(double dy) {
-  double& d = draw_->camera().distance;
-  d = std::clamp(d * std::pow(0.9, dy), 1e-3, 1e4);
-}
-
-// --- the script's events and the panel's fields ----------------------------
-
-int key_code(const std::string& k) {
-  if (k == "space") return GLFW_KEY_SPACE;
-  if (k == "right") return GLFW_KEY_RIGHT;
-  if (k == "backspace") return GLFW_KEY_BACKSPACE;
-  if (k == "[") return GLFW_KEY_LEFT_BRACKET;
-  if (k == "]") return GLFW_KEY_RIGHT_BRACKET;
-  if (k == "tab") return GLFW_KEY_TAB;
-  if (k.size() == 1 && k[0] >= 'a' && k[0] <= 'z') return GLFW_KEY_A + (k[0] - 'a');
-  return -1;
-}
+// --- the panel's and the script's fields --------------------------------------
 
 ScriptScene Viewer::script_scene() const { return {sim_->dof(), !tuned.actuator.csv_t.empty()}; }
 
-void Viewer::play_script(double now) {
-  while (const ScriptEvent* e = script_->next_due(now)) play(script_->action(*e));
-}
-
-void Viewer::play(const ScriptAction& a) {
-  const int mods = a.ctrl ? GLFW_MOD_CONTROL : 0;
-  const std::string file = a.name.empty() || a.name[0] == '/' ? a.name : opt_.out_dir + "/" + a.name;
-  if (a.what == "set") apply_field(*this, a.field);
-  else if (a.what == "key") key(key_code(a.name), mods);
-  else if (a.what == "mouse") {
-    Eigen::Vector2d p(a.x, a.y);
-    if (a.world) p += project(Eigen::Vector3d(a.w[0], a.w[1], a.w[2]));
-    cursor(p.x(), p.y());
-    if (a.name != "move") mouse_button(a.button, a.name == "press", mods);
-  } else if (a.what == "scroll") scroll(a.y);
-  else if (a.what == "restart") restart();
-  else if (a.what == "resize") resize(static_cast<int>(a.x), static_cast<int>(a.y));
-  else if (a.what == "quit") quit();
-  else if (a.what == "screenshot") screenshot(file);
-  else if (a.what == "save") save_scene(file);
-  else if (a.what == "dump") write_state(file);
-  else if (a.what == "record") toggle_record(file);
-}
+void Viewer::apply_set(const FieldValue& f) { apply_field(*this, f); }
 
 void set_field(Viewer& v, const std::string& name, const nlohmann::json& value, const std::string& where) {
   apply_field(v, check_field(name, value, v.script_scene(), where + ": field '" + name + "'"));

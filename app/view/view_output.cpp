@@ -1,5 +1,6 @@
-// loopsim view: what it writes: saved scenes, screenshots, recordings, the
-// script's state dumps (viewer.hpp). Scenes, screenshots and dumps are written
+// loopsim view: what it writes: screenshots, recordings and the script's
+// state dumps of every window (viewer_base.hpp), a chain scene's saved scenes
+// and dumps (viewer.hpp). Scenes, screenshots and dumps are written
 // whole to a temporary file and renamed into place only over a regular file or
 // nothing (sim/io/output_file.hpp); a failure leaves no file, names the path on
 // stderr and makes a script's exit code 1.
@@ -15,16 +16,8 @@
 #include "sim/io/scene_writer.hpp"
 
 namespace loopsim::view {
-namespace {
-
-std::string join(const std::string& dir, const std::string& name) {
-  return name.empty() || name[0] == '/' ? name : dir + "/" + name;
-}
-
-}  // namespace
-
 void Viewer::save_scene(const std::string& path) {
-  const std::string p = path.empty() ? join(opt_.out_dir, running_.name + "_tuned_" + std::to_string(save_count_++) + ".json") : path;
+  const std::string p = path.empty() ? under(opt_.out_dir, running_.name + "_tuned_" + std::to_string(save_count_++) + ".json") : path;
   Scene s = tuned;
   s.render.camera.target = draw_->camera().target;
   s.render.camera.distance = draw_->camera().distance;
@@ -40,11 +33,11 @@ void Viewer::save_scene(const std::string& path) {
   std::fprintf(stderr, "loopsim view: %s\n", message_.c_str());
 }
 
-void Viewer::screenshot(const std::string& path) {
-  pending_shots_.push_back(path.empty() ? join(opt_.out_dir, running_.name + "_screenshot_" + std::to_string(shot_count_++) + ".png") : path);
+void ViewerBase::screenshot(const std::string& path) {
+  pending_shots_.push_back(path.empty() ? under(opt_.out_dir, scene_name() + "_screenshot_" + std::to_string(shot_count_++) + ".png") : path);
 }
 
-void Viewer::toggle_record(const std::string& dir) {
+void ViewerBase::toggle_record(const std::string& dir) {
   if (writer_) {
     std::string what = "recorded " + std::to_string(record_frames_) + " frames into " + record_dir_;
     try {
@@ -63,7 +56,7 @@ void Viewer::toggle_record(const std::string& dir) {
     std::fprintf(stderr, "loopsim view: %s\n", what.c_str());
     return;
   }
-  record_dir_ = dir.empty() ? join(opt_.out_dir, running_.name + "_record_" + std::to_string(record_count_++)) : dir;
+  record_dir_ = dir.empty() ? under(opt_.out_dir, scene_name() + "_record_" + std::to_string(record_count_++)) : dir;
   std::error_code ec;
   std::filesystem::create_directories(record_dir_, ec);
   if (!std::filesystem::is_directory(record_dir_)) {
@@ -92,7 +85,7 @@ void Viewer::toggle_record(const std::string& dir) {
   message_ = "recording into " + record_dir_ + (ffmpeg.empty() ? " (no ffmpeg on PATH: PNG only)" : "");
 }
 
-void Viewer::write_state(const std::string& path) { pending_dumps_.push_back(path); }
+void ViewerBase::write_state(const std::string& path) { pending_dumps_.push_back(path); }
 
 // After the frame's steps, like a screenshot: the state the frame shows.
 void Viewer::dump_state(const std::string& path) {
@@ -129,7 +122,7 @@ void Viewer::dump_state(const std::string& path) {
   }
 }
 
-void Viewer::after_draw() {
+void ViewerBase::after_draw() {
   const int w = draw_->width(), h = draw_->height();
   for (const std::string& p : pending_dumps_) dump_state(p);
   pending_dumps_.clear();

@@ -45,19 +45,8 @@ bool prismatic(const Scene& s, int i) {
 }
 
 void time_section(Viewer& v) {
-  if (ImGui::Button(v.paused ? "Resume (space)" : "Pause (space)")) v.key(32, 0);
-  ImGui::SameLine();
-  if (ImGui::Button("Step (right)") && v.paused) v.step_one_period();
-  ImGui::SameLine();
-  if (ImGui::Button("Reset (backspace)")) v.restart();
-  ImGui::Text("speed x%g", v.speed);
-  ImGui::SameLine();
-  if (ImGui::SmallButton("slower [")) v.set_speed(std::max(1.0 / 16, v.speed / 2));
-  ImGui::SameLine();
-  if (ImGui::SmallButton("faster ]")) v.set_speed(std::min(16.0, v.speed * 2));
+  time_controls(v);
   ImGui::Checkbox("follow the platform (f)", &v.follow);
-  ImGui::SameLine();
-  if (ImGui::SmallButton("reset view (r)")) v.reset_camera();
   double w;
   if (drag_double("plot window [s]", v.plot_window, w, 0.05f, "%.2f")) set(v, "plot_window", w);
 }
@@ -149,7 +138,22 @@ void solver_section(Viewer& v) {
 
 }  // namespace
 
-void draw_panel(Viewer& v) {
+void time_controls(ViewerBase& v) {
+  if (ImGui::Button(v.paused ? "Resume (space)" : "Pause (space)")) v.key(32, 0);
+  ImGui::SameLine();
+  if (ImGui::Button("Step (right)") && v.paused) v.step_one_period();
+  ImGui::SameLine();
+  if (ImGui::Button("Reset (backspace)")) v.restart();
+  ImGui::Text("speed x%g", v.speed);
+  ImGui::SameLine();
+  if (ImGui::SmallButton("slower [")) v.set_speed(std::max(1.0 / 16, v.speed / 2));
+  ImGui::SameLine();
+  if (ImGui::SmallButton("faster ]")) v.set_speed(std::min(16.0, v.speed * 2));
+  ImGui::SameLine();
+  if (ImGui::SmallButton("reset view (r)")) v.reset_camera();
+}
+
+void begin_panel(const ViewerBase& v) {
   ImGui::SetNextWindowPos(ImVec2(kPanelLeft, kPanelTop), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSizeConstraints(ImVec2(kPanelWidth, 0),
                                       ImVec2(kPanelWidth, std::max(200.0f, ImGui::GetIO().DisplaySize.y - 90)));
@@ -161,6 +165,17 @@ void draw_panel(Viewer& v) {
     ImGui::PopStyleColor();
     ImGui::TextWrapped("Backspace (or Reset) starts again from the scene's start.");
   }
+}
+
+void end_panel(const char* hint) {
+  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+  ImGui::TextWrapped("%s", hint);
+  ImGui::PopStyleColor();
+  ImGui::End();
+}
+
+void draw_panel(Viewer& v) {
+  begin_panel(v);
   if (ImGui::CollapsingHeader("Time", ImGuiTreeNodeFlags_DefaultOpen)) time_section(v);
   if (ImGui::CollapsingHeader("Live numbers", ImGuiTreeNodeFlags_DefaultOpen)) numbers_section(v);
   if (ImGui::CollapsingHeader("Controller", ImGuiTreeNodeFlags_DefaultOpen)) law_section(v);
@@ -168,15 +183,16 @@ void draw_panel(Viewer& v) {
   if (ImGui::CollapsingHeader("Output", ImGuiTreeNodeFlags_DefaultOpen)) {
     if (ImGui::Button("Save scene (ctrl+s)")) v.save_scene("");
     ImGui::SameLine();
-    if (ImGui::Button("Screenshot (p)")) v.screenshot("");
-    ImGui::SameLine();
-    if (ImGui::Button(v.recording() ? "Stop recording (v)" : "Record (v)")) v.toggle_record("");
-    if (!v.last_message().empty()) ImGui::TextWrapped("%s", v.last_message().c_str());
+    output_buttons(v);
   }
-  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
-  ImGui::TextWrapped("drag: orbit, right/middle drag: pan, wheel: zoom, ctrl+drag: pull the platform");
-  ImGui::PopStyleColor();
-  ImGui::End();
+  end_panel("drag: orbit, right/middle drag: pan, wheel: zoom, ctrl+drag: pull the platform");
+}
+
+void output_buttons(ViewerBase& v) {
+  if (ImGui::Button("Screenshot (p)")) v.screenshot("");
+  ImGui::SameLine();
+  if (ImGui::Button(v.recording() ? "Stop recording (v)" : "Record (v)")) v.toggle_record("");
+  if (!v.last_message().empty()) ImGui::TextWrapped("%s", v.last_message().c_str());
 }
 
 }  // namespace loopsim::view

@@ -2,15 +2,11 @@
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
-#include <imgui.h>
-#include <imgui_impl_glfw.h>
-#include <imgui_impl_opengl3.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <thread>
 
 #include "app/interrupt.hpp"
 #include "app/view/view_panel.hpp"
@@ -20,79 +16,30 @@
 #include "sim/io/scene_file.hpp"
 
 namespace loopsim::view {
-namespace {
 
-constexpr double kStepBudget = 0.040;  // wall seconds of stepping per frame at most
-
-Viewer* self(GLFWwindow* w) { return static_cast<Viewer*>(glfwGetWindowUserPointer(w)); }
-
-
-}  // namespace
-
-Viewer::Viewer(const ViewOptions& o) : opt_(o) {
+Viewer::Viewer(const ViewOptions& o) : ViewerBase(o) {
   tuned = load_scene(o.scene_file);
   cli::apply_solver_flags(o.solver, tuned);
   cli::apply_ode_flags(o.ode, tuned);
   if (o.camera_given) cli::apply_camera_flag(o.camera, tuned.render.camera);
   ode_on = o.ode.compare;
-  paused = o.paused;
-  speed = o.speed;
-  show_panel = o.panel;
   // the scene, the first state and the whole script before the window: bad
   // input is exit 2 without a flash of a window
   sim_ = make_simulation(tuned, cli::simd_from_environment());
   if (!o.script.empty()) script_ = std::make_unique<Script>(o.script, script_scene());
-  std::error_code ec;
-  std::filesystem::create_directories(opt_.out_dir, ec);
-  if (!std::filesystem::is_directory(opt_.out_dir)) throw InputError("--out: cannot create directory '" + opt_.out_dir + "'");
-  window_ = std::make_unique<render::GlfwWindow>(o.width, o.height, "loopsim view - " + tuned.name, 0);
-  GLFWwindow* w = window_->handle();
-  glfwSetWindowUserPointer(w, this);
-  // ours first: ImGui's backend chains to them (and they skip what ImGui takes)
-  glfwSetKeyCallback(w, [](GLFWwindow* w, int key, int, int action, int mods) {
-    if (action != GLFW_RELEASE && !ImGui::GetIO().WantCaptureKeyboard) self(w)->key(key, mods);
-  });
-  glfwSetMouseButtonCallback(w, [](GLFWwindow* w, int button, int action, int mods) {
-    if (action == GLFW_PRESS && ImGui::GetIO().WantCaptureMouse) return;
-    const int b = button == GLFW_MOUSE_BUTTON_LEFT ? 0 : button == GLFW_MOUSE_BUTTON_RIGHT ? 1 : 2;
-    self(w)->mouse_button(b, action == GLFW_PRESS, mods);
-  });
-  glfwSetCursorPosCallback(w, [](GLFWwindow* w, double x, double y) { self(w)->cursor(x, y); });
-  glfwSetScrollCallback(w, [](GLFWwindow* w, double, double dy) {
-    if (!ImGui::GetIO().WantCaptureMouse) self(w)->scroll(dy);
-  });
-  IMGUI_CHECKVERSION();
-  ui_ = ImGui::CreateContext();
-  ImGui::SetCurrentContext(ui_);
-  ImGui::GetIO().IniFilename = nullptr;
-  ImGui::StyleColorsLight();
-  ImGui_ImplGlfw_InitForOpenGL(w, true);
-  ImGui_ImplOpenGL3_Init("#version 330 core");
-  wall0_ = std::chrono::steady_clock::now();
+  open_window("loopsim view - " + tuned.name);
   start();
   home_camera_ = draw_->camera();
 }
 
-Viewer::~Viewer() {
-  if (writer_) {
-    try {
-      toggle_record("");
-    } catch (const std::exception&) {
-    }
-  }
-  window_->make_current();
-  ImGui::SetCurrentContext(ui_);
-  ImGui_ImplOpenGL3_Shutdown();
-  ImGui_ImplGlfw_Shutdown();
-  ImGui::DestroyContext(ui_);
-  draw_.reset();
-}
+Viewer::~Viewer() = default;
 
 // The camera that frames the box of the motion (its first seconds: at most
 // 1 s of wall time ahead) in the part of the window the overlay and the panel
 // leave free, as `loopsim render` frames its frames, from the scene's
-// direction. A scene's target and distance place the mechanism in render's
-// frame, which has no panel, so they count here only when --camera gives them.
+// direction (frame_beside_panel). A scene's target and distance place the
+// mechanism in render's frame, which has no panel, so they count here only
+// when --camera gives them.
 render::Camera Viewer::default_camera(const render::MechanismView& probe, int fw, int fh) const {
   CameraSettings cs = running_.render.camera;
   if (!opt_.camera_given) {
@@ -109,13 +56,7 @@ render::Camera Viewer::default_camera(const render::MechanismView& probe, int fw
     box = render::motion_bounds(*ahead, probe, fps, n_frames, render::view_basis(cam), 1.0);
   } catch (const SimulationError&) {  // the run itself stops and says why
   }
-  render::FreeArea area = render::free_area(render_settings_, fw, fh, true);
-  int ww = fw, wh = fh;
-  glfwGetWindowSize(window_->handle(), &ww, &wh);
-  const double px = ww > 0 ? double(fw) / ww : 1.0;  // framebuffer pixels per window unit
-  const double panel_right = (kPanelLeft + kPanelWidth + 10) * px;
-  if (show_panel && area.x1 - std::max(area.x0, panel_right) >= 0.25 * fw) area.x0 = std::max(area.x0, panel_right);
-  return render::frame_bounds(probe, cs, box, area, fw, fh);
+  return frame_beside_panel(probe, cs, render_settings_, box, fw, fh);
 }
 
 // A run from the scene's start with the tuned settings. Bad tuned settings
@@ -140,9 +81,8 @@ void Viewer::start() {
   running_ = sim_->scene();
   running_ode_ = ode_on;
   tuned.actuator = running_.actuator;  // offsets filled at assembly
-  stop_message_.clear();
+  clear_stop();
   message_.clear();
-  if (paused_by_stop_) paused = paused_by_stop_ = false;  // a start after a stop runs
   window_->make_current();
   render_settings_ = render::with_deviation_plot(running_.render, running_ode_);
   if (!draw_started_) plot_window = render_settings_.plots.empty() ? 5.0 : render_settings_.plots[0].window;
@@ -172,7 +112,6 @@ void Viewer::start() {
   overlay_.ghost = running_ode_ ? "ODE world (ghost)" : "";
   step_seconds_ = 0;
   step_count_ = 0;
-  rtf_window_.clear();
   re_anchor();
 }
 
@@ -219,38 +158,6 @@ void Viewer::law_changed() {
   }
 }
 
-void Viewer::set_speed(double s) {
-  if (!(s >= 1.0 / 16 - 1e-12 && s <= 16 + 1e-12)) throw InputError("speed: must lie in 1/16 .. 16");
-  speed = s;
-  re_anchor();
-}
-
-void Viewer::reset_camera() {
-  draw_->camera() = home_camera_;
-  follow = false;
-}
-
-render::Camera& Viewer::camera() { return draw_->camera(); }
-
-double Viewer::view_clock() {
-  if (script_ && script_->frame_clock()) return static_cast<double>(frame_) / script_->fps();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
-}
-
-void Viewer::re_anchor() {
-  clock_anchor_ = view_clock();
-  sim_anchor_ = sim_->time();
-  rtf_window_.clear();
-}
-
-void Viewer::on_stop(const std::string& message) {
-  stop_message_ = message;
-  paused = true;
-  paused_by_stop_ = true;
-  std::fprintf(stderr, "loopsim view: simulation stopped: %s (the window stays open; backspace starts again)\n",
-               cli::one_line(message).c_str());
-}
-
 void Viewer::step_once() {
   // a CSV row is written when its state is left: its effort column is then the
   // effort held from it (a law changed at that instant included)
@@ -278,29 +185,6 @@ void Viewer::step_one_period() {
   re_anchor();
 }
 
-void Viewer::advance(double now) {
-  if (paused || stopped()) {
-    re_anchor();
-    return;
-  }
-  const double target = sim_anchor_ + speed * (now - clock_anchor_);
-  const double dt = running_.solver.dt;
-  const bool budget = !(script_ && script_->frame_clock());
-  const auto t0 = std::chrono::steady_clock::now();
-  // the frames clock has no budget: a signal ends a long frame within a step
-  while (sim_->time() < target - 0.5 * dt && !stopped() && !g_interrupted) {
-    step_once();
-    if (budget && std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > kStepBudget) {
-      behind_until_ = now + 1.0;
-      clock_anchor_ = now;
-      sim_anchor_ = sim_->time();
-      break;
-    }
-  }
-  rtf_window_.emplace_back(now, sim_->time());
-  while (rtf_window_.size() > 2 && now - rtf_window_.front().first > 1.0) rtf_window_.pop_front();
-}
-
 void Viewer::draw_frame() {
   int fw, fh;
   window_->framebuffer_size(fw, fh);
@@ -321,83 +205,28 @@ void Viewer::draw_frame() {
     ball.topRightCorner<3, 1>() = b.cast<float>();
     items_.push_back({render::Shape::Sphere, render::Material::Actuated, ball});
   }
-  char status[160];
-  int len = std::snprintf(status, sizeof status, "   x%.3g", speed);
-  if (!paused && stats_.behind && len > 0 && len < int(sizeof status))
-    len += std::snprintf(status + len, sizeof status - len, "   cannot keep up: x%.2g", stats_.rtf);
-  if (paused && !stopped() && len > 0 && len < int(sizeof status)) std::snprintf(status + len, sizeof status - len, "   paused");
-  if (stopped() && len > 0 && len < int(sizeof status)) std::snprintf(status + len, sizeof status - len, "   STOPPED");
-  overlay_.status = render::status_text(snap_.t, running_.solver, stats_.ns_per_step) + status;
+  overlay_.status = render::status_text(snap_.t, running_.solver, stats_.ns_per_step) + status_tail();
   draw_->draw(items_, &overlay_, 0);
 }
 
-int Viewer::run() {
-  InterruptGuard signals;
-  auto last_frame = std::chrono::steady_clock::now();
-  double fps_t0 = view_clock();
-  long fps_frames = 0;
-  while (!quit_ && !window_->should_close() && !g_interrupted) {
-    ImGui::SetCurrentContext(ui_);
-    glfwPollEvents();
-    const double now = view_clock();
-    if (script_) play_script(now);  // a quit ends the loop after this frame (its screenshots and dumps)
-    update_perturbation();
-    advance(now);
-    // live numbers
-    stats_.ns_per_step = step_count_ > 0 ? 1e9 * step_seconds_ / step_count_ : 0;
-    if (rtf_window_.size() >= 2) {
-      const auto &a = rtf_window_.front(), &b = rtf_window_.back();
-      stats_.rtf = b.first > a.first ? (b.second - a.second) / (b.first - a.first) : 0;
-    }
-    stats_.behind = now < behind_until_;
-    if (now - rcond_time_ > 0.25 || now < rcond_time_) {  // what inspect prints, at the current state
-      const ConditionReport r = sim_->conditioning();
-      stats_.rcond_mech = running_.solver.method == Method::Ictm ? r.rcond_G_ua : r.rcond_A;
-      stats_.rcond_chain = r.rcond_chain.empty() ? 0 : *std::min_element(r.rcond_chain.begin(), r.rcond_chain.end());
-      rcond_time_ = now;
-    }
-    stats_.fallbacks = sim_->fallbacks();
-    stats_.switches = sim_->partition_switches();
-    ++fps_frames;
-    if (now - fps_t0 >= 0.5) {
-      stats_.fps = fps_frames / (now - fps_t0);
-      fps_t0 = now;
-      fps_frames = 0;
-    }
-    window_->make_current();
-    ImGui::SetCurrentContext(ui_);
-    ImGui_ImplOpenGL3_NewFrame();
-    ImGui_ImplGlfw_NewFrame();
-    ImGui::NewFrame();
-    if (show_panel) draw_panel(*this);
-    ImGui::Render();
-    draw_frame();
-    ImGui::SetCurrentContext(ui_);
-    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-    after_draw();
-    window_->swap();
-    ++frame_;
-    // at most fps_cap frames per second (a script's frame clock runs as fast as it draws)
-    if (opt_.fps_cap > 0 && !(script_ && script_->frame_clock())) {
-      const auto next = last_frame + std::chrono::duration<double>(1.0 / opt_.fps_cap);
-      std::this_thread::sleep_until(next);
-    }
-    last_frame = std::chrono::steady_clock::now();
+void Viewer::draw_panel() { view::draw_panel(*this); }
+
+void Viewer::frame_stats(double now) {
+  if (now - rcond_time_ > 0.25 || now < rcond_time_) {  // what inspect prints, at the current state
+    const ConditionReport r = sim_->conditioning();
+    stats_.rcond_mech = running_.solver.method == Method::Ictm ? r.rcond_G_ua : r.rcond_A;
+    stats_.rcond_chain = r.rcond_chain.empty() ? 0 : *std::min_element(r.rcond_chain.begin(), r.rcond_chain.end());
+    rcond_time_ = now;
   }
-  if (csv_) {
-    csv_->write(snap_);  // the last state
-    csv_->close();
-  }
-  if (g_interrupted)
-    std::fprintf(stderr, "loopsim view: interrupted at t = %.6f s%s\n", snap_.t,
-                 csv_ ? ("; " + opt_.csv + " holds the rows until then").c_str() : "");
-  if (g_interrupted) return 130;
-  // a scripted session is a batch run: an output it asked for and did not get is a failure
-  if (script_ && write_failed_) {
-    std::fprintf(stderr, "loopsim view: an output of the script could not be written (above)\n");
-    return 1;
-  }
-  return 0;
+  stats_.fallbacks = sim_->fallbacks();
+  stats_.switches = sim_->partition_switches();
+}
+
+std::string Viewer::finish_run() {
+  if (!csv_) return "";
+  csv_->write(snap_);  // the last state
+  csv_->close();
+  return "; " + opt_.csv + " holds the rows until then";
 }
 
 }  // namespace loopsim::view

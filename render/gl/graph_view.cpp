@@ -432,4 +432,9 @@ void GraphView::add_symbol(const Symbol& s, const std::vector<Eigen::Matrix3d>& 
   }
 }
 
+void GraphView::build(const Eigen::VectorXd& q, GraphData& scratch, std::vector<DrawItem>& out) const {
+  graph_positions(g_, scratch, q);
+  build(scratch, out);
+}
+
 }  // namespace loopsim::render

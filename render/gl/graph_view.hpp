@@ -59,6 +59,9 @@ class GraphView : public MechanismLayout {
   // The items at the body poses of `d` (after graph_positions), into `out`
   // (cleared first).
   void build(const GraphData& d, std::vector<DrawItem>& out) const { build(d.R, d.p, out); }
+  // The same at the pose q (every tree coordinate): the body poses worked out
+  // into `scratch` (make_graph_data of mechanism(); graph_positions) first.
+  void build(const Eigen::VectorXd& q, GraphData& scratch, std::vector<DrawItem>& out) const;
   // The same from the poses (world, body frame -> world) of bodies 0..B.
   void build(const std::vector<Eigen::Matrix3d>& R, const std::vector<Eigen::Vector3d>& p,
              std::vector<DrawItem>& out) const;

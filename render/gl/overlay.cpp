@@ -90,6 +90,10 @@ std::string status_text(double t, const std::string& solver, double step, double
   return buf;
 }
 
+std::string graph_status_text(double t, bool rk45, double dt, double ns_per_step) {
+  return status_text(t, rk45 ? "general path / rk45" : "general path / rk4", dt, ns_per_step);
+}
+
 std::string status_text(double t, const SolverSettings& solver, double ns_per_step) {
   return status_text(t, std::string(method_name(solver.method)) + " / " + integrator_name(solver.integrator), solver.dt,
                      ns_per_step);

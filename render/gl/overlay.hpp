@@ -23,6 +23,8 @@ namespace loopsim::render {
 std::string status_text(double t, const SolverSettings& solver, double ns_per_step);
 // The same for the solver named `solver` ("general path / rk4") at step `dt`.
 std::string status_text(double t, const std::string& solver, double dt, double ns_per_step);
+// The general path's (a graph scene): "general path / rk4" or "general path / rk45".
+std::string graph_status_text(double t, bool rk45, double dt, double ns_per_step);
 
 struct OverlayFrame {
   std::string title;                 // first line of the status box (scene name)

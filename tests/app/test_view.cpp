@@ -15,6 +15,7 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <thread>
 
 #include "render/output/image.hpp"
@@ -486,6 +487,138 @@ TEST(View, DivergenceStopsTheSimulationNotTheWindow) {
   EXPECT_LT(s["t"].get<double>(), 0.25);
   EXPECT_FALSE(a["stopped"].get<bool>());
   EXPECT_NEAR(a["t"].get<double>(), 0.4, 0.02) << "reset starts again at t = 0";
+  if (!HasFailure()) d.remove();
+}
+
+// --- graph scenes (the general path) ------------------------------------------
+
+// The CSV column `name` of the last row of `path` (simulate's graph columns).
+double last_value(const fs::path& path, const std::string& name) {
+  const std::vector<std::string> rows = lines(path);
+  EXPECT_GE(rows.size(), 2u) << path;
+  if (rows.size() < 2) return NAN;
+  auto split = [](const std::string& l) {
+    std::vector<std::string> out;
+    std::stringstream in(l);
+    for (std::string c; std::getline(in, c, ',');) out.push_back(c);
+    return out;
+  };
+  const std::vector<std::string> head = split(rows.front()), last = split(rows.back());
+  for (size_t i = 0; i < head.size() && i < last.size(); ++i)
+    if (head[i] == name) return std::stod(last[i]);
+  ADD_FAILURE() << "no column " << name << " in " << path;
+  return NAN;
+}
+
+// four-bar-swing under a pd law on its crank (the scene's own law is none)
+void four_bar_pd(json& j, double kp) {
+  j["actuator"] = {{"law", "pd"}, {"kp", kp}, {"kd", 0.05},
+                   {"reference", {{"offset", "home"}, {"amplitude", {{"crank.pin", 0.6}}}, {"frequency", 1.0}}}};
+}
+
+// Pixels of the window right of the panel, left of where a plot would be,
+// below the status box, that differ from the backdrop's colour in their row
+// (its first pixel there): the mechanism's.
+long mechanism_pixels(const render::Image& im) {
+  long n = 0;
+  const int x0 = 400, x1 = std::min(im.width, 900), y0 = 120, y1 = im.height - 40;
+  for (int y = y0; y < y1; ++y) {
+    const std::uint8_t* ref = &im.rgb[(static_cast<size_t>(y) * im.width + x0) * 3];
+    for (int x = x0; x < x1; ++x) {
+      const std::uint8_t* p = &im.rgb[(static_cast<size_t>(y) * im.width + x) * 3];
+      int d = 0;
+      for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(p[c]) - int(ref[c])));
+      if (d > 40) ++n;
+    }
+  }
+  return n;
+}
+
+// The window on a graph scene steps as simulate does: at t = 0.5 s its energy
+// is simulate's of the same steps; the screenshot shows the mechanism.
+TEST(View, AGraphSceneRunsAsSimulateAndIsDrawn) {
+  ScratchDir d("view_graph");
+  const fs::path scene = scene_copy(d.path(), "four-bar-swing");
+  const RunResult v = view(d.path(), scene,
+                           json::array({{{"at", 0}, {"screenshot", "start.png"}},
+                                        {{"at", 0.5}, {"dump", "state.json"}},
+                                        {{"at", 0.5}, {"screenshot", "graph.png"}},
+                                        {{"at", 0.55}, {"quit", true}}}));
+  ASSERT_EQ(v.code, 0) << v.err;
+  const json st = read_json(d.path() / "state.json");
+  EXPECT_NEAR(st["t"].get<double>(), 0.5, 1e-12) << st.dump();
+  EXPECT_EQ(st["steps"].get<long>(), 500) << st.dump();
+  EXPECT_FALSE(st["stopped"].get<bool>());
+  const RunResult s = run_loopsim({"simulate", scene.string(), "--duration", "0.5", "--out",
+                                   (d.path() / "sim.csv").string()}, d.path());
+  ASSERT_EQ(s.code, 0) << s.err;
+  EXPECT_NEAR(last_value(d.path() / "sim.csv", "t"), 0.5, 1e-12);
+  EXPECT_NEAR(st["energy"].get<double>(), last_value(d.path() / "sim.csv", "energy"), 1e-9) << st.dump();
+  EXPECT_NEAR(st["e0"].get<double>(), st["energy"].get<double>(), 1e-3) << "no effort: the energy is kept";
+  EXPECT_LT(st["closure"].get<double>(), 1e-8);
+  const render::Image shot = render::read_png((d.path() / "graph.png").string());
+  const render::Image start = render::read_png((d.path() / "start.png").string());
+  ASSERT_EQ(shot.width, 1280);
+  ASSERT_EQ(shot.height, 720);
+  EXPECT_GT(mechanism_pixels(shot), 2000) << "no mechanism right of the panel";
+  EXPECT_GT(render::compare_images(start, shot, kThreshold).differing, 500) << "the mechanism did not move";
+  const std::vector<double> px = st["bodies_px"].get<std::vector<double>>();
+  EXPECT_GT(px[0], 12 + 370) << "a body behind the panel: " << st.dump();
+  EXPECT_LT(px[2], 1280) << st.dump();
+  if (!HasFailure()) d.remove();
+}
+
+// A pd law's Kp set from the script changes the motion, and the window's run
+// with it is simulate's run of the scene with that Kp.
+TEST(View, AGraphScenesKpTunedInTheWindowChangesTheMotion) {
+  ScratchDir d("view_graph_kp");
+  const fs::path scene = scene_copy(d.path(), "four-bar-swing", [](json& j) { four_bar_pd(j, 0.5); });
+  auto run = [&](const std::string& tag, bool tuned) {
+    json acts = json::array();
+    if (tuned) acts.push_back({{"at", 0}, {"set", "kp"}, {"value", 8.0}});
+    acts.push_back({{"at", 0.5}, {"dump", tag + ".json"}});
+    acts.push_back({{"at", 0.55}, {"quit", true}});
+    const RunResult r = view(d.path(), scene, acts);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return read_json(d.path() / (tag + ".json"));
+  };
+  const json plain = run("plain", false), tuned = run("tuned", true);
+  ASSERT_EQ(plain["q"].size(), tuned["q"].size());
+  double dq = 0;
+  for (size_t i = 0; i < plain["q"].size(); ++i)
+    dq = std::max(dq, std::abs(plain["q"][i].get<double>() - tuned["q"][i].get<double>()));
+  EXPECT_GT(dq, 1e-3) << "Kp did not change the motion";
+  EXPECT_NE(plain["tau"][0].get<double>(), tuned["tau"][0].get<double>());
+  const fs::path with = scene_copy(d.path(), "four-bar-swing", [](json& j) { four_bar_pd(j, 8.0); }, "kp8");
+  const RunResult s = run_loopsim({"simulate", with.string(), "--duration", "0.5", "--out",
+                                   (d.path() / "kp8.csv").string()}, d.path());
+  ASSERT_EQ(s.code, 0) << s.err;
+  EXPECT_NEAR(tuned["energy"].get<double>(), last_value(d.path() / "kp8.csv", "energy"), 1e-9);
+  EXPECT_NEAR(tuned["work"].get<double>(), last_value(d.path() / "kp8.csv", "work"), 1e-9);
+  if (!HasFailure()) d.remove();
+}
+
+// A chain scene's flags and the script's chain fields: one line, exit 2, before a window.
+TEST(View, AGraphSceneRefusesTheChainOnlyFlagsAndFields) {
+  ScratchDir d("view_graph_bad");
+  const fs::path scene = scene_copy(d.path(), "four-bar-swing");
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases{
+      {{"--method", "ictm"}, "--method"},       {{"--projection", "off"}, "--projection"},
+      {{"--compare-ode"}, "--compare-ode"},     {{"--integrator", "euler"}, "--integrator"},
+      {{"--csv", "x.csv"}, "--csv"},
+  };
+  for (const auto& [flags, name] : cases) {
+    std::vector<std::string> args{"view", scene.string()};
+    args.insert(args.end(), flags.begin(), flags.end());
+    const RunResult r = run_loopsim(args, d.path(), nullptr, [] { unsetenv("DISPLAY"); });
+    EXPECT_EQ(r.code, 2) << name << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(r.err.rfind("loopsim: error: " + name, 0), 0u) << r.err;
+  }
+  for (const json& action : {json{{"at", 0}, {"set", "method"}, {"value", "ictm"}}, json{{"at", 0}, {"save", "x.json"}}}) {
+    const std::string field = action.contains("set") ? "actions[0].set" : "actions[0].save";
+    expect_script_refused(d.path(), scene, frames_script(60, json::array({action})).dump(), field);
+  }
   if (!HasFailure()) d.remove();
 }
 
