@@ -320,7 +320,8 @@ TEST(RenderGolden, TheGraphExamplesMatchTheirGoldens) {
                                       {"ruu", "ruu-sway"},
                                       {"hexapod_rss", "hexapod-rss-sway"},
                                       {"t3_arm", "t3-arm-turn"},
-                                      {"rrr_redundant", "rrr-redundant-track"}}) {
+                                      {"rrr_redundant", "rrr-redundant-track"},
+                                      {"knee_leg", "knee-leg-swing"}}) {
     SCOPED_TRACE(scene);
     EXPECT_TRUE(matches_golden(golden, graph_frame(graph_state(scene, 200), kWidth, kHeight)));
   }
