@@ -29,7 +29,7 @@ option(LOOPSIM_CORE_TESTS "Build the core's tests (always on with LOOPSIM_CORE_O
 if(LOOPSIM_CORE_TESTS OR LOOPSIM_CORE_ONLY)
 foreach(t actuator_law allocation assets chain_inverse chain_kinematics chain_pack closed_chain_dynamics
           assembly dormand_prince integrators lagrange loop_constraints platform_wrench scale scene_writer simulation sincos
-          solver_names graph_actuation graph_dynamics graph_examples graph_io graph_mechanism graph_simulator
+          solver_names graph_actuation graph_dynamics graph_examples graph_families graph_io graph_mechanism graph_simulator
           torque_distribution)
   loopsim_test(sim/test_${t} loopsim_io)
 endforeach()
@@ -42,7 +42,8 @@ add_test(NAME Layout.SimLayersIncludeOnlyWhatIsBelowThem
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
-  add_executable(loopsim_microbench benchmarks/microbench.cpp)
+  # bench_graph.cpp: the general path's cases, shared with `loopsim bench` (it needs only loopsim_io)
+  add_executable(loopsim_microbench benchmarks/microbench.cpp ${PROJECT_SOURCE_DIR}/app/bench/bench_graph.cpp)
   target_link_libraries(loopsim_microbench PRIVATE loopsim_io benchmark::benchmark)
   target_compile_definitions(loopsim_microbench PRIVATE LOOPSIM_ASSETS="${LOOPSIM_ASSETS}")
 endif()
