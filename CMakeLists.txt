@@ -177,6 +177,7 @@ add_library(loopsim_cli STATIC
   app/trajectory_csv.cpp)
 target_link_libraries(loopsim_cli PUBLIC loopsim_io loopsim_ode)
 add_library(loopsim_app STATIC
+  app/bench/bench_graph.cpp
   app/bench/bench_opcount.cpp
   app/bench/bench_plot.cpp
   app/bench/bench_report.cpp
