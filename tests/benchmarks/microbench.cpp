@@ -2,14 +2,23 @@
 // out) and one full integrator step, per method and mechanism; and the
 // loop-constraint evaluation alone (paper step 2) against the open-chain
 // dynamics (step 1) it is said to be dominated by. The general path
-// (Graph/...): one forward-dynamics evaluation and one step on the graph
-// examples, on the reference mechanisms written as graphs (against
-// ForwardDynamics/.../hocm of the fast path), and on ladders of 1..16
-// four-bar loops (how the cost grows with the loops).
+// (Graph/...): one forward-dynamics evaluation and one step (with the
+// efforts of its law) on every shipped graph scene, on the reference
+// mechanisms written as graphs (against ForwardDynamics/.../hocm of the fast
+// path), and on the families of sim/model/graph_families.hpp, a ladder of
+// k = 1..16 four-bar loops and a platform on N = 3..12 UPS legs (how the cost
+// grows with the loops), the cases `loopsim bench --graph --scaling` times.
 #include <benchmark/benchmark.h>
 
-#include "../sim/graph_ladder.hpp"
+#include <algorithm>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+
+#include "app/bench/bench_graph.hpp"
 #include "sim/io/graph_io.hpp"
+#include "sim/io/graph_scene.hpp"
 #include "sim/io/scene_file.hpp"
 #include "sim/model/graph_from_chains.hpp"
 #include "sim/step/graph_simulator.hpp"
@@ -77,38 +86,48 @@ void BM_OpenChainDynamics(benchmark::State& st, const char* name) {
   }
 }
 
-// A moving state of `sim`, then one evaluation (or one step) per iteration.
-void BM_GraphForwardDynamics(benchmark::State& st, GraphSimulator sim) {
+// A moving state of the case (50 steps under its efforts), then one
+// evaluation per iteration.
+void BM_GraphForwardDynamics(benchmark::State& st, const GraphCase& c) {
+  GraphSimulator sim = c.sim;
+  std::optional<GraphEfforts> law = c.law;
   Eigen::VectorXd tau = Eigen::VectorXd::Zero(sim.mechanism().coordinates());
-  for (int i = 0; i < 50; ++i) sim.step(tau);
+  for (int i = 0; i < 50; ++i) {
+    graph_case_efforts(c, sim, law, tau);
+    sim.step(tau);
+  }
+  graph_case_efforts(c, sim, law, tau);
   const Eigen::VectorXd q = sim.q(), qd_a = sim.qd_a();
-  const Eigen::Vector3d g(0, -9.81, 0);
   for (auto _ : st) {
-    graph_forward_dynamics(sim.mechanism(), sim.data(), g, q, qd_a, tau);
+    graph_forward_dynamics(sim.mechanism(), sim.data(), c.gravity, q, qd_a, tau);
     benchmark::DoNotOptimize(sim.data().qdd_a);
   }
   st.counters["joints"] = sim.mechanism().coordinates();
+  st.counters["loops"] = static_cast<double>(sim.mechanism().cuts.size());
   st.counters["dof"] = sim.data().dof;
 }
 
-void BM_GraphStep(benchmark::State& st, GraphSimulator sim) {
+// One step and its efforts per iteration; a scene starts again from its
+// start state at the end of its duration (outside the timing).
+void BM_GraphStep(benchmark::State& st, const GraphCase& c) {
+  GraphSimulator sim = c.sim;
+  std::optional<GraphEfforts> law = c.law;
   Eigen::VectorXd tau = Eigen::VectorXd::Zero(sim.mechanism().coordinates());
-  for (auto _ : st) sim.step(tau);
+  long steps = 0;
+  for (auto _ : st) {
+    if (c.max_steps > 0 && steps == c.max_steps) {
+      st.PauseTiming();
+      sim = c.sim;
+      law = c.law;
+      steps = 0;
+      st.ResumeTiming();
+    }
+    graph_case_efforts(c, sim, law, tau);
+    sim.step(tau);
+    ++steps;
+  }
   st.counters["joints"] = sim.mechanism().coordinates();
-}
-
-GraphSimulator graph_file(const char* name) {
-  const GraphFile f = load_graph_file(std::string(LOOPSIM_ASSETS) + "/mechanisms/" + name + ".json");
-  GraphSimulator sim(f.mechanism, Eigen::Vector3d(0, -9.81, 0), 1e-3, f.home);
-  Eigen::VectorXd v = Eigen::VectorXd::Constant(sim.data().dof, 1.0);
-  sim.set_independent_rates(v);
-  return sim;
-}
-
-GraphSimulator ladder(int k) {
-  GraphSimulator sim(test::ladder(k), Eigen::Vector3d(0, -9.81, 0), 1e-3, test::ladder_home(k));
-  sim.set_independent_rates(Eigen::VectorXd::Constant(k, 0.3));
-  return sim;
+  st.counters["loops"] = static_cast<double>(sim.mechanism().cuts.size());
 }
 
 // A reference mechanism as a graph, at its scene's start pose.
@@ -135,17 +154,32 @@ GraphSimulator reference_as_graph(const char* scene_name) {
 
 void register_graph() {
   using benchmark::RegisterBenchmark;
-  for (const char* name : {"four_bar", "five_bar"}) {
-    const std::string n = name;
-    RegisterBenchmark(("Graph/ForwardDynamics/" + n).c_str(), [=](benchmark::State& st) { BM_GraphForwardDynamics(st, graph_file(n.c_str())); });
-    RegisterBenchmark(("Graph/Step/" + n + "/rk4").c_str(), [=](benchmark::State& st) { BM_GraphStep(st, graph_file(n.c_str())); });
-  }
+  // Each case is built once, when its benchmark first runs.
+  auto add = [](const std::string& name, std::function<GraphCase()> make) {
+    auto made = std::make_shared<std::optional<GraphCase>>();
+    auto get = [made, make]() -> const GraphCase& {
+      if (!*made) made->emplace(make());
+      return **made;
+    };
+    RegisterBenchmark(("Graph/ForwardDynamics/" + name).c_str(), [get](benchmark::State& st) { BM_GraphForwardDynamics(st, get()); });
+    RegisterBenchmark(("Graph/Step/" + name + "/rk4").c_str(), [get](benchmark::State& st) { BM_GraphStep(st, get()); });
+  };
+  std::vector<std::string> scenes;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(LOOPSIM_ASSETS) + "/scenes"))
+    if (is_graph_scene(e.path().string())) scenes.push_back(e.path().string());
+  std::sort(scenes.begin(), scenes.end());
+  for (const std::string& p : scenes) add(std::filesystem::path(p).stem().string(), [p] { return graph_scene_case(p); });
   for (const char* name : {"shoulder-track", "stewart-track"}) {
     const std::string n = name;
-    RegisterBenchmark(("Graph/ForwardDynamics/" + n).c_str(), [=](benchmark::State& st) { BM_GraphForwardDynamics(st, reference_as_graph(n.c_str())); });
+    RegisterBenchmark(("Graph/ForwardDynamics/" + n + "-as-graph").c_str(), [=](benchmark::State& st) {
+      GraphCase c("", "", reference_as_graph(n.c_str()), scene(n.c_str()).gravity);
+      c.stiffness = c.home = Eigen::VectorXd::Zero(c.sim.mechanism().coordinates());
+      BM_GraphForwardDynamics(st, c);
+    });
   }
-  for (int k : {1, 2, 4, 8, 16})
-    RegisterBenchmark(("Graph/ForwardDynamics/ladder/" + std::to_string(k)).c_str(), [=](benchmark::State& st) { BM_GraphForwardDynamics(st, ladder(k)); });
+  for (int k = 1; k <= 16; ++k) add("ladder/" + std::to_string(k), [k] { return graph_family_case("ladder-" + std::to_string(k), four_bar_ladder_member(k)); });
+  for (int legs = 3; legs <= 12; ++legs)
+    add("ups/" + std::to_string(legs), [legs] { return graph_family_case("ups-" + std::to_string(legs), ups_platform_member(legs)); });
 }
 
 const std::pair<const char*, Method> kMethods[] = {{"ictm", Method::Ictm}, {"hocm", Method::Hocm}, {"pcdm", Method::Pcdm}};
