@@ -1,5 +1,11 @@
 // loopsim bench --quick: the outputs are complete and well formed; the rk45
-// runs are there, ok, and a tighter tolerance gives a smaller error.
+// runs are there, ok, and a tighter tolerance gives a smaller error. On the
+// general path (a few evaluations and steps, no timing asserted): --graph
+// prints a row per graph scene or mechanism file with its sizes and finite,
+// positive times; a graph scene among --scenarios is timed into graph.csv and
+// report.md; --scaling covers the ladder of k = 1..16 four-bar loops and the
+// platform on N = 3..12 legs; bad flags and bad graph input are refused on
+// one line with exit code 2.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -14,6 +20,7 @@
 #include <vector>
 
 #include "render/output/image.hpp"
+#include "run_loopsim.hpp"
 
 namespace fs = std::filesystem;
 
@@ -198,6 +205,214 @@ TEST(BenchQuick, OutputsAreCompleteAndWellFormed) {
   fs::remove_all(*dir_);
   fs::remove(dir_->string() + ".log");
   delete dir_;
+}
+
+// [SECTION] the general path ---------------------------------------------------
+
+using loopsim::test::RunResult;
+using loopsim::test::run_loopsim;
+
+const std::string kAssets = LOOPSIM_ASSETS;
+const std::vector<std::string> kTiny = {"--evals", "20", "--steps", "10", "--repeats", "2"};
+
+std::vector<std::string> with_tiny(std::vector<std::string> a) {
+  a.insert(a.end(), kTiny.begin(), kTiny.end());
+  return a;
+}
+
+std::string trim(const std::string& s) {
+  const size_t a = s.find_first_not_of(' '), b = s.find_last_not_of(' ');
+  return a == std::string::npos ? "" : s.substr(a, b - a + 1);
+}
+
+std::vector<std::string> cells(const std::string& line) {
+  std::vector<std::string> c = split(line, '|');
+  std::vector<std::string> out;
+  for (size_t i = 1; i + 1 < c.size(); ++i) out.push_back(trim(c[i]));  // the text outside the first and last bar
+  return out;
+}
+
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+};
+
+// The markdown table of `text` whose first column is headed `first`.
+Table markdown_table(const std::string& text, const std::string& first) {
+  Table t;
+  std::stringstream ss(text);
+  std::string line;
+  while (std::getline(ss, line))
+    if (line.rfind("| " + first + " |", 0) == 0) {
+      t.header = cells(line);
+      std::getline(ss, line);  // |---|...
+      while (std::getline(ss, line) && line.rfind("|", 0) == 0) t.rows.push_back(cells(line));
+      break;
+    }
+  return t;
+}
+
+int column(const Table& t, const std::string& name) {
+  for (size_t i = 0; i < t.header.size(); ++i)
+    if (t.header[i] == name) return static_cast<int>(i);
+  ADD_FAILURE() << "no column " << name;
+  return 0;
+}
+
+double cell(const Table& t, size_t row, const std::string& name) {
+  double v = std::nan("");
+  EXPECT_TRUE(number(t.rows[row][column(t, name)], v)) << name << ": '" << t.rows[row][column(t, name)] << "'";
+  return v;
+}
+
+void expect_positive_times(const Table& t) {
+  for (size_t r = 0; r < t.rows.size(); ++r)
+    for (const char* c : {"us/eval", "us/step"}) {
+      const double v = cell(t, r, c);
+      EXPECT_TRUE(std::isfinite(v) && v > 0.0) << t.rows[r][0] << " " << c << " = " << v;
+    }
+}
+
+TEST(BenchGraph, GraphScenesAndMechanismFilesGetARowWithSizesAndTimes) {
+  const fs::path dir = loopsim::test::fresh_test_dir("bench_graph");
+  const RunResult r = run_loopsim(
+      with_tiny({"bench", "--graph", "--scenarios", "four-bar-swing,delta-sway," + kAssets + "/mechanisms/five_bar.json"}),
+      dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Table t = markdown_table(r.out, "scene");
+  const std::vector<std::string> header = {"scene", "mechanism", "joints", "loops", "rows", "rank", "DOF",
+                                           "dt (s)", "us/eval", "us/step", "spread eval / step"};
+  EXPECT_EQ(t.header, header) << r.out;
+  ASSERT_EQ(t.rows.size(), 3u) << r.out;
+  for (const auto& row : t.rows) ASSERT_EQ(row.size(), header.size());
+  // name, file, joints, loops, rows, rank, DOF (the mechanisms' own, docs/mechanisms.md)
+  const std::vector<std::vector<std::string>> want = {
+      {"four-bar-swing", "four_bar.json", "3", "1", "5", "2", "1"},
+      {"delta-sway", "delta.json", "18", "5", "15", "15", "3"},
+      {"five-bar", "five_bar.json", "4", "1", "5", "2", "2"}};
+  for (size_t i = 0; i < want.size(); ++i)
+    for (size_t c = 0; c < want[i].size(); ++c) EXPECT_EQ(t.rows[i][c], want[i][c]) << "row " << i << " " << header[c];
+  expect_positive_times(t);
+  EXPECT_DOUBLE_EQ(cell(t, 0, "dt (s)"), 0.001);
+  EXPECT_NE(r.out.find("CPU: "), std::string::npos);
+  EXPECT_NE(r.out.find("No operation counts"), std::string::npos) << "the word on why the general path has none";
+}
+
+TEST(BenchGraph, WithoutAListGraphTimesEveryShippedGraphScene) {
+  const fs::path dir = loopsim::test::fresh_test_dir("bench_graph");
+  const RunResult r = run_loopsim({"bench", "--graph", "--evals", "1", "--steps", "1", "--repeats", "1"}, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Table t = markdown_table(r.out, "scene");
+  std::set<std::string> names;
+  for (const auto& row : t.rows) names.insert(row[0]);
+  const std::set<std::string> shipped = {"delta-sway",         "five-bar-swing",      "four-bar-swing",
+                                         "hexapod-rss-sway",   "knee-leg-swing",      "rrr-redundant-push",
+                                         "rrr-redundant-track", "ruu-sway",           "t3-arm-turn"};
+  EXPECT_EQ(names, shipped) << r.out;
+  expect_positive_times(t);
+}
+
+TEST(BenchGraph, AGraphSceneAmongTheScenariosIsTimedIntoGraphCsvAndTheReport) {
+  const fs::path dir = loopsim::test::fresh_test_dir("bench_graph");
+  const RunResult r = run_loopsim(with_tiny({"bench", "--scenarios", "four-bar-swing,knee-leg-swing", "--out",
+                                             (dir / "b").string()}),
+                                  dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "b" / "bench.csv")) << "no chain scene: no sweep";
+  std::ifstream f(dir / "b" / "graph.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(f, line));
+  EXPECT_EQ(line, "name,mechanism,joints,loops,rows,rank,dof,dt,steps,us_eval,us_step,eval_spread,step_spread");
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(f, line)) rows.push_back(split(line, ','));
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0][0], "four-bar-swing");
+  EXPECT_EQ(rows[1][0], "knee-leg-swing");
+  for (const auto& c : rows) {
+    ASSERT_EQ(c.size(), 13u);
+    EXPECT_EQ(c[8], "10") << "--steps";
+    for (int i = 2; i < 13; ++i) {
+      double v = 0;
+      EXPECT_TRUE(number(c[i], v) && std::isfinite(v) && v >= 0.0) << "column " << i << ": " << c[i];
+      if (i == 9 || i == 10) {
+        EXPECT_GT(v, 0.0) << "column " << i;
+      }
+    }
+  }
+  const std::string report = slurp(dir / "b" / "report.md");
+  EXPECT_NE(report.find("## General path"), std::string::npos);
+  EXPECT_EQ(markdown_table(report, "scenario").rows.size(), 2u);
+  EXPECT_EQ(markdown_table(r.out, "scenario").rows.size(), 2u) << r.out;
+}
+
+TEST(BenchGraph, ScalingCoversTheLadderAndTheLeggedPlatform) {
+  const fs::path dir = loopsim::test::fresh_test_dir("bench_graph");
+  const RunResult r = run_loopsim({"bench", "--scaling", "--evals", "2", "--steps", "2", "--repeats", "1"}, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Table ladder = markdown_table(r.out, "k"), legs = markdown_table(r.out, "N");
+  ASSERT_EQ(ladder.rows.size(), 16u) << r.out;
+  ASSERT_EQ(legs.rows.size(), 10u) << r.out;
+  for (int k = 1; k <= 16; ++k) {
+    const size_t i = k - 1;
+    EXPECT_EQ(cell(ladder, i, "k"), k);
+    EXPECT_EQ(cell(ladder, i, "joints"), 3 * k);
+    EXPECT_EQ(cell(ladder, i, "loops"), k);
+    EXPECT_EQ(cell(ladder, i, "rows"), 5 * k);
+    EXPECT_EQ(cell(ladder, i, "rank"), 2 * k);
+    EXPECT_EQ(cell(ladder, i, "DOF"), k);
+    EXPECT_EQ(ladder.rows[i].back().empty(), k % 2 == 1) << "an exponent against k/2 for even k";
+  }
+  for (int n = 3; n <= 12; ++n) {
+    const size_t i = n - 3;
+    EXPECT_EQ(cell(legs, i, "N"), n);
+    EXPECT_EQ(cell(legs, i, "joints"), 6 * n);
+    EXPECT_EQ(cell(legs, i, "loops"), n - 1);
+    EXPECT_EQ(cell(legs, i, "rows"), 6 * (n - 1));
+    EXPECT_EQ(cell(legs, i, "rank"), 6 * (n - 1));
+    EXPECT_EQ(cell(legs, i, "DOF"), 6);
+  }
+  expect_positive_times(ladder);
+  expect_positive_times(legs);
+  EXPECT_NE(r.out.find("Least-squares fit over k = 1..16"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Least-squares fit over N = 3..12"), std::string::npos) << r.out;
+}
+
+TEST(BenchGraph, BadFlagsAndBadGraphInputAreRefusedOnOneLine) {
+  const fs::path dir = loopsim::test::fresh_test_dir("bench_graph");
+  {
+    std::ofstream(dir / "bad-law.json") << R"({"name": "bad-law", "mechanism": ")" << kAssets
+                                         << R"(/mechanisms/four_bar.json", "actuator": {"law": "bogus"}})";
+    std::ofstream(dir / "broken.json")
+        << R"({"name": "broken", "bodies": [{"name": "crank", "mass": 1, "com": [0, 0, 0], "inertia": [1, 1, 1],)"
+        << R"( "joint": {"name": "pin", "type": "revolute", "parent": "nowhere", "axis": [0, 0, 1]}}]})";
+  }
+  const std::string bad_law = (dir / "bad-law.json").string(), broken = (dir / "broken.json").string();
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--graph", "--evals", "0"}, "--evals"},
+      {{"--graph", "--steps", "x"}, "--steps"},
+      {{"--scaling", "--repeats", "101"}, "--repeats"},
+      {{"--graph", "--scenarios", "shoulder-track"}, "--graph"},
+      {{"--graph", "--scenarios", bad_law}, "law"},
+      {{"--graph", "--scenarios", broken}, "nowhere"},
+      {{"--scenarios", bad_law, "--out", (dir / "o1").string()}, "law"},
+      {{"--scenarios", "four-bar-swing,no-such-scene", "--out", (dir / "o2").string()}, "no-such-scene"},
+      {{"--scaling", "--out", (dir / "o3").string()}, "--out"},
+      {{"--scaling", "--scenarios", "four-bar-swing"}, "--scenarios"},
+      {{"--op-counts", "--graph"}, "--op-counts"},
+  };
+  for (const auto& [flags, names] : cases) {
+    std::vector<std::string> a = {"bench"};
+    a.insert(a.end(), flags.begin(), flags.end());
+    std::string shown;
+    for (const std::string& s : a) shown += s + " ";
+    const RunResult r = run_loopsim(a, dir);
+    EXPECT_EQ(r.code, 2) << shown << r.err;
+    EXPECT_EQ(r.out, "") << shown;
+    EXPECT_EQ(r.err.rfind("loopsim: error: ", 0), 0u) << shown << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << shown << r.err;
+    EXPECT_NE(r.err.find(names), std::string::npos) << shown << r.err;
+  }
+  for (const char* o : {"o1", "o2", "o3"}) EXPECT_FALSE(fs::exists(dir / o)) << o << ": nothing written on bad input";
 }
 
 }  // namespace
