@@ -226,7 +226,7 @@ std::string graph_scaling_table(const std::vector<GraphTiming>& ladder, const st
 std::string graph_cost_note(const GraphBenchCounts& n) {
   std::ostringstream o;
   o << "CPU: " << cpu_model_name() << ", " << std::thread::hardware_concurrency()
-    << " logical CPUs, one thread. Medians of " << n.repeats << " repeats: each repeat steps the mechanism from its "
+    << " logical CPUs, one thread, wall time. Medians of " << n.repeats << " repeats: each repeat steps the mechanism from its "
     << "start state (up to " << n.steps << " steps, at most a scene's duration; rk4 at its dt with the closure "
     << "projection, only the step timed, not the law's efforts), then " << n.evals
     << " forward-dynamics evaluations at the first repeat's end state. spread: (largest - smallest) / median of "
