@@ -29,10 +29,11 @@ option(LOOPSIM_CORE_TESTS "Build the core's tests (always on with LOOPSIM_CORE_O
 if(LOOPSIM_CORE_TESTS OR LOOPSIM_CORE_ONLY)
 foreach(t actuator_law allocation assets chain_inverse chain_kinematics chain_pack closed_chain_dynamics
           assembly dormand_prince integrators lagrange loop_constraints platform_wrench scale scene_writer simulation sincos
-          solver_names graph_actuation graph_dynamics graph_examples graph_families graph_io graph_mechanism graph_simulator
+          solver_names graph_actuation graph_dynamics graph_examples graph_io graph_mechanism graph_simulator
           torque_distribution)
   loopsim_test(sim/test_${t} loopsim_io)
 endforeach()
+loopsim_test(sim/test_graph_families loopsim_io)  # the generated families of sim/model/graph_families.hpp
 endif()
 add_test(NAME ChainPack.IsaObjectsExportOnlyTheirEntryPoints
          COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DOBJECTS=$<TARGET_OBJECTS:loopsim_core>"
