@@ -34,6 +34,7 @@ foreach(t actuator_law allocation assets chain_inverse chain_kinematics chain_pa
           torque_distribution)
   loopsim_test(sim/test_${t} loopsim_io)
 endforeach()
+loopsim_test(sim/test_graph_families loopsim_io)  # the generated families of sim/model/graph_families.hpp
 endif()
 add_test(NAME ChainPack.IsaObjectsExportOnlyTheirEntryPoints
          COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DOBJECTS=$<TARGET_OBJECTS:loopsim_core>"
@@ -43,7 +44,8 @@ add_test(NAME Layout.SimLayersIncludeOnlyWhatIsBelowThem
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
-  add_executable(loopsim_microbench benchmarks/microbench.cpp)
+  # bench_graph.cpp: the general path's cases, shared with `loopsim bench` (it needs only loopsim_io)
+  add_executable(loopsim_microbench benchmarks/microbench.cpp ${PROJECT_SOURCE_DIR}/app/bench/bench_graph.cpp)
   target_link_libraries(loopsim_microbench PRIVATE loopsim_io benchmark::benchmark)
   target_compile_definitions(loopsim_microbench PRIVATE LOOPSIM_ASSETS="${LOOPSIM_ASSETS}")
 endif()
