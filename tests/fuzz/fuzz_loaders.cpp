@@ -73,6 +73,10 @@ void command_flags(cli::Args& a, const std::string& command) {
     a.flag("--quick");
     if (a.value("--jobs", v)) cli::parse_long("--jobs", v);
     a.flag("--op-counts");
+    a.flag("--graph");
+    a.flag("--scaling");
+    for (const char* count : {"--evals", "--steps", "--repeats"})
+      if (a.value(count, v)) cli::parse_long(count, v);
     a.positional();
     return;
   }
@@ -88,6 +92,7 @@ void command_flags(cli::Args& a, const std::string& command) {
     if (a.value("--threads", v)) cli::parse_long("--threads", v);
   }
   if (command == "simulate" && a.value("--every", v)) cli::parse_long("--every", v);
+  if (command == "simulate") a.value("--path", v);
   const cli::SolverFlags sf = command == "inspect" ? cli::SolverFlags{} : cli::read_solver_flags(a);
   const cli::OdeCliFlags of = command == "inspect" ? cli::OdeCliFlags{} : cli::read_ode_flags(a);
   a.positional();
