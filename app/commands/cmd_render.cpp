@@ -27,7 +27,7 @@
 #include "sim/ode/ode_compare.hpp"
 #include "sim/io/graph_scene.hpp"
 #include "sim/io/output_file.hpp"
-#include "sim/step/graph_scene_start.hpp"
+#include "app/graph_scene_start.hpp"
 #include "sim/step/graph_simulator.hpp"
 #include "sim/step/simulation.hpp"
 #include "sim/io/scene_file.hpp"

@@ -29,7 +29,7 @@
 #include "sim/ode/graph_ode_world.hpp"
 #include "sim/step/graph_actuator_law.hpp"
 #include "sim/step/graph_range_check.hpp"
-#include "sim/step/graph_scene_start.hpp"
+#include "app/graph_scene_start.hpp"
 #include "sim/step/graph_simulator.hpp"
 
 namespace loopsim {

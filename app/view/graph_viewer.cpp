@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "app/cli.hpp"
 #include "app/interrupt.hpp"
@@ -15,7 +17,7 @@
 #include "sim/model/error.hpp"
 #include "sim/step/graph_actuator_law.hpp"
 #include "sim/step/graph_range_check.hpp"
-#include "sim/step/graph_scene_start.hpp"
+#include "app/graph_scene_start.hpp"
 
 namespace loopsim::view {
 namespace {
@@ -246,19 +248,8 @@ void GraphViewer::dump_state(const std::string& path) {
   };
   list("q", sim_->q(), nullptr);
   list("tau", tau_, &actuated_);  // the efforts held now, per actuated joint
-  // the window rectangle the moving bodies' origins project to (the frame's poses)
-  Eigen::AlignedBox2d box;
-  for (size_t i = 1; i < pose_->p.size(); ++i) box.extend(project(pose_->p[i]));
-  std::snprintf(buf, sizeof buf, ", \"bodies_px\": [%.1f, %.1f, %.1f, %.1f]}\n", box.min().x(), box.min().y(),
-                box.max().x(), box.max().y());
-  text += buf;
-  try {
-    write_file_atomic(path, text, true);
-  } catch (const std::exception& e) {
-    message_ = std::string("dump failed: ") + e.what();
-    write_failed_ = true;
-    std::fprintf(stderr, "loopsim view: %s\n", message_.c_str());
-  }
+  // the moving bodies' origins (the frame's poses)
+  write_dump(std::move(text), std::vector<Eigen::Vector3d>(pose_->p.begin() + 1, pose_->p.end()), path);
 }
 
 std::string GraphViewer::finish_run() {

@@ -108,18 +108,10 @@ void Viewer::dump_state(const std::string& path) {
     std::snprintf(buf, sizeof buf, "%s%.17g", i ? ", " : "", snap_.tau_a[i]);
     text += buf;
   }
-  Eigen::AlignedBox2d box;
-  for (const BodyState& b : snap_.bodies) box.extend(project(b.x));
-  std::snprintf(buf, sizeof buf, "], \"bodies_px\": [%.1f, %.1f, %.1f, %.1f]}\n", box.min().x(), box.min().y(),
-                box.max().x(), box.max().y());
-  text += buf;
-  try {
-    write_file_atomic(path, text, true);
-  } catch (const std::exception& e) {
-    message_ = std::string("dump failed: ") + e.what();
-    write_failed_ = true;
-    std::fprintf(stderr, "loopsim view: %s\n", message_.c_str());
-  }
+  text += "]";
+  std::vector<Eigen::Vector3d> points;
+  for (const BodyState& b : snap_.bodies) points.push_back(b.x);
+  write_dump(std::move(text), points, path);
 }
 
 void ViewerBase::after_draw() {

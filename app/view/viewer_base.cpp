@@ -14,6 +14,8 @@
 #include <filesystem>
 #include <thread>
 
+#include "sim/io/output_file.hpp"
+
 #include "app/cli.hpp"
 #include "app/interrupt.hpp"
 #include "app/view/view_panel.hpp"
@@ -234,6 +236,22 @@ Eigen::Vector3d ViewerBase::ray_dir(double x, double y) const {
   const Eigen::Vector4d ndc(2 * x / ww - 1, 1 - 2 * y / wh, 1, 1);
   Eigen::Vector4d p = vp.inverse() * ndc;
   return (p.head<3>() / p.w() - c.eye()).normalized();
+}
+
+void ViewerBase::write_dump(std::string text, const std::vector<Eigen::Vector3d>& points, const std::string& path) {
+  Eigen::AlignedBox2d box;
+  for (const Eigen::Vector3d& p : points) box.extend(project(p));
+  char buf[128];
+  std::snprintf(buf, sizeof buf, ", \"bodies_px\": [%.1f, %.1f, %.1f, %.1f]}\n", box.min().x(), box.min().y(),
+                box.max().x(), box.max().y());
+  text += buf;
+  try {
+    write_file_atomic(path, text, true);
+  } catch (const std::exception& e) {
+    message_ = std::string("dump failed: ") + e.what();
+    write_failed_ = true;
+    std::fprintf(stderr, "loopsim view: %s\n", message_.c_str());
+  }
 }
 
 Eigen::Vector2d ViewerBase::project(const Eigen::Vector3d& p) const {

@@ -97,6 +97,10 @@ class ViewerBase {
   // one step (its time into step_seconds_, step_count_); a failure calls on_stop
   virtual void step_once() = 0;
   void on_stop(const std::string& message);  // pauses, says why on stderr
+  // A dump's JSON object `text` (open, its last field written) closed with
+  // "bodies_px", the window box the points project to, and written to path;
+  // a failure is said on stderr and fails a script.
+  void write_dump(std::string text, const std::vector<Eigen::Vector3d>& points, const std::string& path);
   void clear_stop();  // a new start: a stop's pause ends
   // per frame: before the steps (the ctrl-drag's spring), the numbers after them
   virtual void before_steps() {}
