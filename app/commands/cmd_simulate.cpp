@@ -134,7 +134,11 @@ int cmd_simulate(int argc, char** argv) {
     return simulate_graph(pos[0], out, every, flags, ode_flags);
   }
   Scene scene = load_scene(pos[0]);
-  if (path == "general") return simulate_graph_scene(graph_scene_from_chain_scene(scene), out, every, flags, ode_flags);
+  if (path == "general") {
+    cli::refuse_chain_solver_flags(flags);  // before the scene's own settings are checked: a flag overrides them
+    if (!flags.integrator.empty()) parse_integrator(flags.integrator, scene.solver.integrator);
+    return simulate_graph_scene(graph_scene_from_chain_scene(scene), out, every, flags, ode_flags);
+  }
   cli::apply_solver_flags(flags, scene);
   cli::apply_ode_flags(ode_flags, scene);
   if (compare_ode) check_ode_rows(scene, every, ode_flags.values.dt.empty() ? scene.file + ": field 'ode.dt'" : "--ode-dt");

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -193,6 +194,47 @@ TEST(ChainGeneral, TheReferenceScenesAgreeOnBothPaths) {
     EXPECT_LT(de, 1e-10) << scene << ": J";
     EXPECT_GT(travel, 0.01) << scene << ": it moves";
   }
+  d.remove();
+}
+
+// What the general path does not take of a chain scene is refused with one
+// line naming the field or the flag; a flag overrides the scene's setting.
+TEST(ChainGeneral, TheGeneralPathRefusesWhatItDoesNotTakeByName) {
+  ScratchDir d("chain_general_refusals");
+  auto scene = [&](const std::function<void(json&)>& edit) {
+    std::ifstream in(fs::path(LOOPSIM_ASSETS) / "scenes/shoulder-track.json");
+    json j = json::parse(in);
+    j["mechanism"] = (fs::path(LOOPSIM_ASSETS) / "mechanisms/planar_shoulder.json").string();
+    j["duration"] = 0.01;
+    edit(j);
+    return write(d, "scene.json", j);
+  };
+  auto run = [&](const std::string& file, std::vector<std::string> extra) {
+    std::vector<std::string> args{"simulate", file, "--path", "general", "--out", (d.path() / "o.csv").string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run_loopsim(args, d.path());
+  };
+  const std::pair<std::function<void(json&)>, std::string> refused[] = {
+      {[](json& j) { j["actuator"]["period"] = 0.002; }, "field 'actuator.period'"},
+      {[](json& j) { j["solver"]["integrator"] = "heun"; }, "field 'solver.integrator'"},
+  };
+  for (const auto& [edit, field] : refused) {
+    const RunResult r = run(scene(edit), {});
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find(field), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  const std::string heun = scene([](json& j) { j["solver"]["integrator"] = "heun"; });
+  const RunResult over = run(heun, {"--integrator", "rk4"});
+  EXPECT_EQ(over.code, 0) << over.err;
+  EXPECT_NE(over.out.find("general path"), std::string::npos) << over.out;
+  const RunResult method = run(heun, {"--method", "hocm"});
+  EXPECT_EQ(method.code, 2);
+  EXPECT_NE(method.err.find("--method"), std::string::npos) << method.err;
+  const RunResult fast = run_loopsim({"simulate", (fs::path(LOOPSIM_ASSETS) / "scenes/four-bar-swing.json").string(),
+                                      "--path", "fast", "--out", (d.path() / "o.csv").string()}, d.path());
+  EXPECT_EQ(fast.code, 2);
+  EXPECT_NE(fast.err.find("--path fast"), std::string::npos) << fast.err;
   d.remove();
 }
 
