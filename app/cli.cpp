@@ -253,11 +253,19 @@ PackIsa simd_from_environment() {
 }
 
 void refuse_chain_solver_flags(const SolverFlags& f) {
-  const std::pair<const char*, const std::string*> only_chains[] = {
-      {"--method", &f.method}, {"--projection", &f.projection}, {"--on-defect", &f.on_defect}};
-  for (const auto& [flag, value] : only_chains)
-    if (!value->empty())
-      throw InputError(std::string(flag) + ": a graph mechanism runs the general path (projection on, its own checks)");
+  struct OnlyChains {
+    const char* flag;
+    const std::string* value;
+    const char* why;
+  };
+  const OnlyChains only_chains[] = {
+      {"--method", &f.method,
+       "the general path evaluates every loop by its cut's position constraints differentiated in closed form (pcdm); "
+       "ictm and hocm need the N chains of a fully parallel mechanism"},
+      {"--projection", &f.projection, "the general path always projects onto the loop closure"},
+      {"--on-defect", &f.on_defect, "the general path reports the energy balance in its summary line, with no per-step check"}};
+  for (const OnlyChains& o : only_chains)
+    if (!o.value->empty()) throw InputError(std::string(o.flag) + ": " + o.why);
   if (!f.integrator.empty() && f.integrator != "rk4" && f.integrator != "rk45")
     throw InputError("--integrator: '" + f.integrator + "': a graph mechanism steps with rk4 or rk45");
   if (!f.independent.empty() && f.independent != "adaptive" && f.independent != "actuated")

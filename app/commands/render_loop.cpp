@@ -317,7 +317,7 @@ void print_summary(const std::string& name, const RenderFlags& f, const GraphFra
   const double balance = loop.energy - loop.e0 - loop.work;
   char buf[400];
   std::snprintf(buf, sizeof buf,
-                "; general path (graph: %d joints, %zu loop%s, %d DOF) %s dt=%g projection=on, largest closure "
+                "; general path (graph: %d joints, %zu loop%s, %d DOF) pcdm on every loop, %s dt=%g projection=on, largest closure "
                 "%.2e, energy change %.6g J (work %.6g J, balance error %.3g J, %.3g of the largest kinetic energy), "
                 "partition switches %ld",
                 g.coordinates(), g.cuts.size(), g.cuts.size() == 1 ? "" : "s", loop.sim.data().dof,

@@ -169,7 +169,8 @@ int simulate_graph_scene(GraphScene scene, std::string out, long every, const cl
     std::snprintf(actuation + std::strlen(actuation), sizeof actuation - std::strlen(actuation),
                   ", peak effort %.3g of its half range from the middle (%ld evaluations beyond a limit)",
                   law.peak_limit_use(), law.beyond_limits());
-  std::printf("simulate %s: general path (graph: %d joints, %zu loop%s, %d DOF) %s projection=on: %ld steps, "
+  std::printf("simulate %s: general path (graph: %d joints, %zu loop%s, %d DOF) pcdm on every loop, %s "
+              "projection=on: %ld steps, "
               "%.0f ns/step, initial rates %s, largest closure %.2e, energy change %.6g J (work %.6g J, balance "
               "error %.3g J, %.3g of the largest kinetic energy), partition switches %ld%s",
               scene.name.c_str(), g.coordinates(), g.cuts.size(), g.cuts.size() == 1 ? "" : "s", sim.data().dof,
