@@ -42,33 +42,32 @@ void law_section(GraphViewer& v) {
     return;
   }
   ImGui::TextDisabled("changes apply from the next step");
-  auto at = [](const Eigen::VectorXd& x, int j) { return j < x.size() ? x[j] : 0.0; };
+  // One field per actuated joint: `field`[i] of x, labelled with the joint's name and unit.
+  auto per_joint = [&](const char* field, const Eigen::VectorXd& x, const char* revolute_unit,
+                       const char* prismatic_unit, float speed, const char* format) {
+    for (size_t i = 0; i < act.size(); ++i) {
+      const GraphJoint& j = g.joints[act[i]];
+      char label[160];
+      std::snprintf(label, sizeof label, "%s [%s]", j.name.c_str(),
+                    j.type == JointType::Prismatic ? prismatic_unit : revolute_unit);
+      ImGui::PushID(static_cast<int>(i));
+      edit(v, label, std::string(field) + "[" + std::to_string(i) + "]", act[i] < x.size() ? x[act[i]] : 0.0, speed,
+           format);
+      ImGui::PopID();
+    }
+  };
   if (a.kind == GraphLaw::Kind::Pd) {
     ImGui::Text("law pd");
     edit(v, "Kp", "kp", a.kp, 1.0f, "%.4g");
     edit(v, "Kd", "kd", a.kd, 0.1f, "%.4g");
     edit(v, "frequency [Hz]", "frequency", a.frequency, 0.01f, "%.3f");
     if (ImGui::TreeNodeEx("reference amplitude per actuated joint", ImGuiTreeNodeFlags_DefaultOpen)) {
-      for (size_t i = 0; i < act.size(); ++i) {
-        const GraphJoint& j = g.joints[act[i]];
-        char label[160];
-        std::snprintf(label, sizeof label, "%s [%s]", j.name.c_str(), j.type == JointType::Prismatic ? "m" : "rad");
-        ImGui::PushID(static_cast<int>(i));
-        edit(v, label, "amplitude[" + std::to_string(i) + "]", at(a.amplitude, act[i]), 0.001f, "%.4f");
-        ImGui::PopID();
-      }
+      per_joint("amplitude", a.amplitude, "rad", "m", 0.001f, "%.4f");
       ImGui::TreePop();
     }
   } else {
     ImGui::Text("law constant");
-    for (size_t i = 0; i < act.size(); ++i) {
-      const GraphJoint& j = g.joints[act[i]];
-      char label[160];
-      std::snprintf(label, sizeof label, "%s [%s]", j.name.c_str(), j.type == JointType::Prismatic ? "N" : "N m");
-      ImGui::PushID(static_cast<int>(i));
-      edit(v, label, "effort[" + std::to_string(i) + "]", at(a.effort, act[i]), 0.5f, "%.3f");
-      ImGui::PopID();
-    }
+    per_joint("effort", a.effort, "N m", "N", 0.5f, "%.3f");
   }
 }
 
