@@ -40,7 +40,8 @@ struct OdeCliFlags;
 int simulate_graph(const std::string& scene_path, std::string out, long every, const cli::SolverFlags& flags,
                    const cli::OdeCliFlags& ode_flags);
 // The same for a scene already read: a graph scene, or a chain scene made
-// one by graph_scene_from_chain_scene (`simulate SCENE --path general`).
+// one by graph_scene_from_chain_scene (`simulate SCENE --path general`);
+// the caller has refused the chain-only flags (cli::refuse_chain_solver_flags).
 struct GraphScene;
 int simulate_graph_scene(GraphScene scene, std::string out, long every, const cli::SolverFlags& flags,
                          const cli::OdeCliFlags& ode_flags);

@@ -94,8 +94,7 @@ int simulate_graph(const std::string& scene_path, std::string out, long every, c
 
 int simulate_graph_scene(GraphScene scene, std::string out, long every, const cli::SolverFlags& flags,
                          const cli::OdeCliFlags& ode_flags) {
-  cli::refuse_chain_solver_flags(flags);
-  cli::apply_graph_solver_flags(flags, scene);
+  cli::apply_graph_solver_flags(flags, scene);  // its callers have refused the chain-only flags
   GraphOdeRun ode;
   const double ode_dt = graph_ode_step(ode_flags, scene, every, ode.settings);
   const GraphMechanism& g = scene.mechanism.mechanism;

@@ -99,7 +99,10 @@ class GraphSimulator {
   // G at q() for the partition the next step uses (the adaptive partition
   // applied first): what a law that maps efforts through the rate map needs.
   const Eigen::MatrixXd& rate_map() {
-    if (!partition_checked_) repartition_if_ill_conditioned();
+    if (!partition_checked_) {
+      if (adaptive_) repartition_if_ill_conditioned();
+      else graph_rate_map(d_);
+    }
     partition_checked_ = true;  // the next step() takes it as it is
     return d_.G;
   }
@@ -107,7 +110,7 @@ class GraphSimulator {
   // One step of dt under the tree efforts tau (n: one per joint, 0 for a passive one).
   void step(const Eigen::VectorXd& tau) {
     tau_ = tau;
-    if (!partition_checked_) repartition_if_ill_conditioned();
+    if (!partition_checked_ && adaptive_) repartition_if_ill_conditioned();  // else the step's own evaluation finds G
     partition_checked_ = false;
     Dopri5Result r;
     try {
@@ -207,7 +210,7 @@ class GraphSimulator {
   void repartition_if_ill_conditioned() {
     graph_rate_map(d_);
     recheck_rcond_ = std::min(kSwitchRcond, std::max(recheck_rcond_, 0.25 * d_.rcond_p));  // back up as it recovers
-    if (!adaptive_ || d_.rcond_p >= recheck_rcond_) return;
+    if (d_.rcond_p >= recheck_rcond_) return;
     const double current = d_.rcond_p;
     const Eigen::VectorXd qd = d_.G * qd_a_;
     std::vector<int> all(g_.coordinates());
@@ -308,8 +311,8 @@ class GraphSimulator {
   double recheck_rcond_ = kSwitchRcond;  // A_p's rcond below which another partition is sought
   long steps_ = 0, switches_ = 0;
   double rk45_tol_ = 0.0;  // 0: rk4
-  bool partition_checked_ = false;
-  bool adaptive_ = true;  // rate_map() has run the adaptive partition at q_ since the last step
+  bool partition_checked_ = false;  // rate_map() has found G at q_ (and run the adaptive partition) since the last step
+  bool adaptive_ = true;            // set_adaptive_partition
   Dopri5States<Eigen::VectorXd, Eigen::VectorXd> dopri_;
   long rk45_accepted_ = 0, rk45_rejected_ = 0;
 };
